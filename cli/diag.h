@@ -1,0 +1,24 @@
+/* Messages to the user on stderr, and the program's exit codes. */
+#ifndef DOSESIM_DIAG_H
+#define DOSESIM_DIAG_H
+
+#if defined(__GNUC__)
+#define DIAG_PRINTF(fmt, args) __attribute__((format(printf, fmt, args)))
+#else
+#define DIAG_PRINTF(fmt, args)
+#endif
+
+/* Exit codes (docs/dosesim.md, "Exit codes"). */
+enum {
+    EXIT_DONE = 0,        /* success */
+    EXIT_IO = 1,          /* an output could not be written, or out of memory outside a run */
+    EXIT_USAGE = 2,       /* usage or configuration error: nothing was run, nothing written */
+    EXIT_SIMULATION = 3   /* the simulation failed: what was computed is printed and written */
+};
+
+/* "dosesim: MESSAGE" on stderr. */
+void diag_error(const char *fmt, ...) DIAG_PRINTF(1, 2);
+/* MESSAGE on stderr as it is: for messages that begin with their own location ("pump.ini:12: "). */
+void diag_located(const char *fmt, ...) DIAG_PRINTF(1, 2);
+
+#endif

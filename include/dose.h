@@ -1,0 +1,332 @@
+/*
+ * dose.h - libdose, dynamics of volumetric liquid dosing systems (metering pumps).
+ *
+ * The whole public API in one C99 header:
+ *   1. versions, error codes and conventions
+ *   2. dose_ode_*   a self-contained ODE integrator (DOPRI5, RK4, a stiff Rosenbrock method)
+ *                   with dense output and root finding
+ *   3. dose_model_* the dosing-system model of docs/model.md: parameters by name, state,
+ *                   dose_step (controller-driven) and dose_run_cycle (built-in controller)
+ *
+ * Conventions (docs/api.md has the details):
+ *   - Functions that can fail return an int: DOSE_OK (0) or a positive status on success,
+ *     a negative DOSE_E* code on failure. dose_strerror() names a code; dose_last_error()
+ *     says what exactly went wrong on a model. A failed call changes nothing.
+ *   - Structs that cross the API begin with `uint32_t size`, which the caller sets to
+ *     sizeof(the struct) before the call. A newer library fills only the first `size`
+ *     bytes of an older caller's struct, so structs may grow at their end without an ABI break.
+ *   - Parameters cross by dotted name (dose_set/dose_get), never by struct layout.
+ *   - No global mutable state: distinct objects may be used from distinct threads at once.
+ *     One object must not be used from two threads at the same time.
+ *   - Objects allocate only when created (dose_*_new); everything after that runs in the
+ *     memory they were given. dose_*_init_in() places an object in caller memory instead.
+ *   - All quantities are SI; pressures are absolute (Pa), angles in rad.
+ *
+ * SPDX-License-Identifier: MIT
+ */
+#ifndef DOSE_H
+#define DOSE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(_WIN32) && defined(DOSE_BUILD_SHARED)
+#define DOSE_API __declspec(dllexport)
+#elif defined(__GNUC__) && __GNUC__ >= 4
+#define DOSE_API __attribute__((visibility("default")))
+#else
+#define DOSE_API
+#endif
+
+/* ---------------------------------------------------------------------------------------------
+ * 1. Versions and errors
+ * ------------------------------------------------------------------------------------------- */
+
+#define DOSE_VERSION_MAJOR 1
+#define DOSE_VERSION_MINOR 0
+#define DOSE_VERSION_PATCH 0
+#define DOSE_VERSION_NUMBER (DOSE_VERSION_MAJOR * 10000 + DOSE_VERSION_MINOR * 100 + DOSE_VERSION_PATCH)
+
+/** Run-time version, MAJOR*10000 + MINOR*100 + PATCH (compare with DOSE_VERSION_NUMBER). */
+DOSE_API int dose_version(void);
+/** Run-time version as "MAJOR.MINOR.PATCH". Static storage; never NULL. */
+DOSE_API const char *dose_version_string(void);
+
+enum {
+    DOSE_OK = 0,
+    DOSE_ROOT = 1,            /* dose_ode_advance stopped at a root of a g_i */
+    DOSE_EINVAL = -1,         /* a NULL pointer, NaN or otherwise invalid argument */
+    DOSE_ENOMEM = -2,         /* allocation failed, or caller memory too small */
+    DOSE_ESTEP = -3,          /* step size underflow: the integrator cannot go on */
+    DOSE_EMAXSTEPS = -4,      /* the step budget of one call was used up */
+    DOSE_ECALLBACK = -5,      /* a user callback (rhs, root, jacobian, hook, observer) failed */
+    DOSE_ENONFINITE = -6,     /* the right-hand side or a hook produced NaN or infinity */
+    DOSE_EUNKNOWN = -7,       /* unknown parameter name or enumeration label */
+    DOSE_ERANGE = -8,         /* a value outside its documented bounds */
+    DOSE_EINCONSISTENT = -9,  /* parameters that are valid alone contradict each other */
+    DOSE_ESTALL = -10,        /* a cycle did not end within cycle.t_max */
+    DOSE_ESTATE = -11,        /* call out of order (e.g. advance before init) */
+    DOSE_ESINGULAR = -12      /* the stiff method's iteration matrix stayed singular */
+};
+
+/** A short, static description of a status or error code; never NULL. */
+DOSE_API const char *dose_strerror(int code);
+
+/* ---------------------------------------------------------------------------------------------
+ * 2. The ODE integrator
+ *
+ * Solves y' = f(t, y), y in R^n, with error control, dense output and root finding on g(t, y).
+ * Methods: DOSE_METHOD_DOPRI5 (Dormand-Prince 5(4), Hairer's dopri5 step control; default),
+ * DOSE_METHOD_RK4 (classic fixed-step Runge-Kutta, deterministic cost per step),
+ * DOSE_METHOD_RODAS4 (L-stable Rosenbrock 4(3) with dense output, for stiff problems).
+ *
+ * Callback contract (as SUNDIALS): return 0 on success, > 0 for a recoverable failure (the
+ * step is retried with a smaller size), < 0 to stop the integration with DOSE_ECALLBACK.
+ * ------------------------------------------------------------------------------------------- */
+
+typedef struct dose_ode dose_ode_t; /* opaque */
+
+typedef int (*dose_rhs_fn)(double t, const double *y, double *dydt, void *user);
+typedef int (*dose_root_fn)(double t, const double *y, double *g, void *user);
+/** Jacobian J[i*n + j] = d f_i / d y_j (row-major n x n); fy = f(t, y) is given for free. */
+typedef int (*dose_jac_fn)(double t, const double *y, const double *fy, double *jac, void *user);
+
+enum { DOSE_METHOD_DOPRI5 = 0, DOSE_METHOD_RK4 = 1, DOSE_METHOD_RODAS4 = 2 };
+
+/** The most root functions one integrator watches (storage is part of the object). */
+#define DOSE_ODE_MAX_ROOTS 32
+
+typedef struct dose_ode_stats {
+    uint32_t size;      /* caller sets sizeof(dose_ode_stats_t) */
+    uint64_t nfev;      /* right-hand-side evaluations (all of them, also for roots' sake) */
+    uint64_t nsteps;    /* steps attempted */
+    uint64_t naccept;   /* steps accepted */
+    uint64_t nreject;   /* steps rejected by the error test */
+    uint64_t nroots;    /* roots reported */
+    int stiff;          /* DOPRI5's stiffness test has fired */
+    double h_last;      /* size of the last accepted step */
+    uint64_t njac;      /* Jacobian evaluations (stiff method) */
+    uint64_t ndecomp;   /* LU factorizations (stiff method) */
+} dose_ode_stats_t;
+
+/** A new integrator for n equations; NULL on bad arguments (n == 0, f == NULL) or no memory. */
+DOSE_API dose_ode_t *dose_ode_new(size_t n, dose_rhs_fn f, void *user);
+DOSE_API void dose_ode_free(dose_ode_t *ode);
+/** Bytes dose_ode_init_in needs for n equations (0 if n is 0 or absurdly large). */
+DOSE_API size_t dose_ode_size(size_t n);
+/** Place an integrator in caller memory (suitably aligned for double, size >= dose_ode_size(n)).
+ *  Returns the handle (== mem) or NULL on bad arguments. Do not call dose_ode_free on it. */
+DOSE_API dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, void *user);
+
+DOSE_API int dose_ode_set_method(dose_ode_t *ode, int method);
+/** Scalar tolerances: rtol > 0, atol >= 0 (defaults 1e-6, 1e-9). */
+DOSE_API int dose_ode_set_tolerances(dose_ode_t *ode, double rtol, double atol);
+/** Per-component absolute tolerances atol[0..n-1], copied. */
+DOSE_API int dose_ode_set_tolerances_v(dose_ode_t *ode, double rtol, const double *atol);
+/** Step budget per dose_ode_advance call (default 100000; 0 = unlimited). */
+DOSE_API int dose_ode_set_max_steps(dose_ode_t *ode, uint64_t max_steps);
+/** Largest step size (default: infinity, i.e. |tout - t|). */
+DOSE_API int dose_ode_set_max_step_size(dose_ode_t *ode, double hmax);
+/** First step size (0 = automatic, Hairer's HINIT; the default). For RK4 the fixed step. */
+DOSE_API int dose_ode_set_initial_step(dose_ode_t *ode, double h0);
+/** Watch ng <= DOSE_ODE_MAX_ROOTS root functions g; direction[i]: +1 rising only, -1 falling
+ *  only, 0 both (copied; NULL = all 0). ng = 0 removes them. */
+DOSE_API int dose_ode_set_roots(dose_ode_t *ode, size_t ng, dose_root_fn g, const int *direction);
+/** Interior points at which g is sampled in every step, so that two sign changes inside one
+ *  step are not missed (default 4; 0 compares the step's ends only). */
+DOSE_API int dose_ode_set_root_samples(dose_ode_t *ode, unsigned samples);
+/** A user Jacobian for the stiff method (NULL: finite differences, the default). */
+DOSE_API int dose_ode_set_jacobian(dose_ode_t *ode, dose_jac_fn jac);
+
+/** (Re)start at (t0, y0): counters of the current run kept, step history and FSAL stage reset.
+ *  Root functions that are exactly zero at t0 stay inactive until they move away from zero. */
+DOSE_API int dose_ode_init(dose_ode_t *ode, double t0, const double *y0);
+/** Integrate towards tout (either direction), writing the reached time and state.
+ *  DOSE_OK: *t == tout. DOSE_ROOT: stopped at the earliest root, *t its time (see root_info);
+ *  calling again goes on from there. On failure *t, y hold the last good point. */
+DOSE_API int dose_ode_advance(dose_ode_t *ode, double tout, double *t, double *y);
+/** One step: like dose_ode_advance, but returns after the next accepted step (DOSE_OK, *t its
+ *  end, which may be tout) or at a root inside it (DOSE_ROOT); never passes tout. For callers
+ *  that watch every step, as CVODE's CV_ONE_STEP mode with a stop time. */
+DOSE_API int dose_ode_step(dose_ode_t *ode, double tout, double *t, double *y);
+/** which[i] for i < ng: +1 g_i rose through 0, -1 fell, 0 no root, for the last DOSE_ROOT. */
+DOSE_API int dose_ode_root_info(const dose_ode_t *ode, int *which);
+/** The dense-output solution at any t inside the last accepted step. */
+DOSE_API int dose_ode_dense(const dose_ode_t *ode, double t, double *y);
+DOSE_API int dose_ode_get_stats(const dose_ode_t *ode, dose_ode_stats_t *stats);
+/** Zero the counters of dose_ode_get_stats (the stiffness flag too). */
+DOSE_API int dose_ode_reset_stats(dose_ode_t *ode);
+
+/* ---------------------------------------------------------------------------------------------
+ * 3. The dosing model
+ * ------------------------------------------------------------------------------------------- */
+
+typedef struct dose_model dose_model_t; /* opaque */
+
+enum { DOSE_DRIVE_CAM = 0, DOSE_DRIVE_HYDRAULIC = 1 }; /* the paper's D */
+
+/** Plunger modes of the hybrid automaton (cam drive: the direction the cam moves it). */
+enum {
+    DOSE_MODE_STUCK = 0,     /* at rest mid-stroke, held by static friction */
+    DOSE_MODE_SLIDE_FWD = 1, /* moving, v > 0 (delivery) */
+    DOSE_MODE_SLIDE_BWD = 2, /* moving, v < 0 (return / intake) */
+    DOSE_MODE_AT_BOTTOM = 3, /* resting on the bottom stop, x = 0 */
+    DOSE_MODE_AT_TOP = 4     /* resting on the top stop, x = L */
+};
+
+/** Flags of a cycle (dose_cycle_t.flags) */
+enum {
+    DOSE_FLAG_STALLED = 1,    /* cycle.t_max reached before the cycle ended */
+    DOSE_FLAG_CAVITATION = 2, /* p_disp fell below liquid.vapor_pressure */
+    DOSE_FLAG_STIFF = 4       /* DOPRI5's stiffness test fired */
+};
+
+/** Parameter kinds and bound flags (dose_param_info_t.flags) */
+enum {
+    DOSE_PARAM_REAL = 0,
+    DOSE_PARAM_INTEGER = 1,   /* value must be integral */
+    DOSE_PARAM_ENUM = 2,      /* value is an index into labels */
+    DOSE_PARAM_KIND_MASK = 3,
+    DOSE_PARAM_MIN_OPEN = 4,  /* value must be > min (else >= min) */
+    DOSE_PARAM_MAX_OPEN = 8   /* value must be < max (else <= max) */
+};
+
+/** Which drives use a parameter (dose_param_info_t.drives, a bit mask) */
+enum { DOSE_USED_BY_CAM = 1 << DOSE_DRIVE_CAM, DOSE_USED_BY_HYDRAULIC = 1 << DOSE_DRIVE_HYDRAULIC };
+
+typedef struct dose_param_info {
+    uint32_t size;              /* caller sets sizeof(dose_param_info_t) */
+    int flags;                  /* DOSE_PARAM_* kind | bound flags */
+    int drives;                 /* DOSE_USED_BY_* mask */
+    int nlabels;                /* enumerations: number of labels (value = label index) */
+    const char *name;           /* dotted name, e.g. "dispenser.bore" (static storage) */
+    const char *unit;           /* SI unit, "" for dimensionless */
+    const char *doc;            /* one-line description */
+    const char *const *labels;  /* enumerations: nlabels labels, else NULL */
+    double default_cam;         /* default for DOSE_DRIVE_CAM */
+    double default_hydraulic;   /* default for DOSE_DRIVE_HYDRAULIC */
+    double min, max;            /* bounds (see DOSE_PARAM_MIN_OPEN / _MAX_OPEN; +-inf if none) */
+} dose_param_info_t;
+
+typedef struct dose_state {
+    uint32_t size;   /* caller sets sizeof(dose_state_t) */
+    int mode;        /* DOSE_MODE_* */
+    double t;        /* model time, s */
+    double phi;      /* driven-shaft angle, rad */
+    double omega;    /* driven-shaft speed, rad/s */
+    double x;        /* plunger displacement, m (0 bottom .. L top) */
+    double v;        /* plunger speed, m/s (> 0 delivery) */
+    double p_pow;    /* power-chamber pressure, Pa (0 for the cam drive) */
+    double p_disp;   /* dispenser-chamber pressure, Pa */
+    double p7;       /* power-cylinder overflow pressure, Pa (constant) */
+    double p8;       /* dispenser overflow pressure, Pa (constant) */
+    double v_out;    /* volume delivered to the consumer since reset, m^3 */
+    double v_in;     /* volume drawn from the tank since reset, m^3 */
+    double e_motor;  /* energy given by the motor shaft since reset, J */
+    double u;        /* control input last applied, 0..1 */
+} dose_state_t;
+
+/** What an observer sees: the state plus the flows and torques at that instant. */
+typedef struct dose_sample {
+    uint32_t size;        /* set by the library to sizeof(dose_sample_t) */
+    int mode;             /* DOSE_MODE_* */
+    double t, phi, omega, x, v, p_pow, p_disp, p7, p8, v_out, v_in, e_motor, u;
+    double q_delivery;    /* Q1, to the consumer, m^3/s */
+    double q_supply;      /* Q2, from the tank, m^3/s */
+    double q_unload;      /* power chamber to the pump inlet, m^3/s (hydraulic) */
+    double motor_torque;  /* u * M_m(i*omega) at the motor shaft, N*m */
+    double drive_torque;  /* u * M_m(i*omega) * i * eta_gear on the driven shaft, N*m */
+    double load_torque;   /* pump g1*(p_pow - p0) or cam F_follower*s' on the driven shaft, N*m */
+    double pressure_angle;/* cam pressure angle alpha, rad (0 for the hydraulic drive) */
+} dose_sample_t;
+
+/** The figures of one cycle (docs/model.md, "Cycle figures"). */
+typedef struct dose_cycle {
+    uint32_t size;                 /* caller sets sizeof(dose_cycle_t) */
+    int flags;                     /* DOSE_FLAG_* */
+    double t_start;                /* model time the cycle began, s */
+    double duration;               /* s */
+    double forward_duration;       /* delivery stroke (hydraulic: to x = L; cam: the rise), s */
+    double v_delivered;            /* V_out over the cycle, m^3 */
+    double v_intake;               /* V_in over the cycle, m^3 */
+    double v_geometric;            /* A2 * L, m^3 */
+    double volumetric_efficiency;  /* v_delivered / v_geometric */
+    double p_disp_max, p_disp_min; /* Pa */
+    double p_pow_max;              /* Pa (0 for the cam drive) */
+    double omega_min, omega_max;   /* driven shaft, rad/s */
+    double motor_torque_max;       /* at the motor shaft, N*m */
+    double e_motor;                /* J */
+    double mean_power;             /* e_motor / duration, W */
+    double pressure_angle_max;     /* max |alpha|, rad (cam; 0 hydraulic) */
+    uint64_t nsteps, nrejected, nfev, nevents;
+    uint64_t njac, ndecomp;        /* stiff method's work */
+} dose_cycle_t;
+
+/** Motor hook: torque at the motor shaft (N*m) for motor speed omega_motor (rad/s). */
+typedef double (*dose_motor_fn)(double omega_motor, void *user);
+/** Cam hook: s[0] = s(phi) (m), s[1] = ds/dphi, s[2] = d2s/dphi2 for phi in [0, 2*pi).
+ *  Return 0 on success, nonzero to stop the run (DOSE_ECALLBACK). */
+typedef int (*dose_cam_fn)(double phi, double s[3], void *user);
+/** Observer: return 0 to go on, nonzero to stop the run (DOSE_ECALLBACK, state kept). */
+typedef int (*dose_observer_fn)(const dose_sample_t *sample, void *user);
+
+/** A new model of the given drive with every parameter at its default and the default initial
+ *  state; NULL on a bad drive or no memory. */
+DOSE_API dose_model_t *dose_model_new(int drive);
+DOSE_API void dose_model_free(dose_model_t *m);
+/** Bytes a model needs (for dose_model_init_in). */
+DOSE_API size_t dose_model_size(void);
+/** Place a model in caller memory (aligned for double, size >= dose_model_size()); NULL on
+ *  bad arguments. Do not call dose_model_free on it. */
+DOSE_API dose_model_t *dose_model_init_in(void *mem, size_t size, int drive);
+DOSE_API int dose_model_drive(const dose_model_t *m);
+
+/** Set a parameter by dotted name. Checks the value alone (finite, bounds, integral, label
+ *  index); rules across parameters are checked by dose_validate and when a run starts. */
+DOSE_API int dose_set(dose_model_t *m, const char *name, double value);
+/** As dose_set, the value given as text: a number, or an enumeration label ("gear", "poly7"). */
+DOSE_API int dose_set_string(dose_model_t *m, const char *name, const char *text);
+DOSE_API int dose_get(const dose_model_t *m, const char *name, double *value);
+/** What the last failed call on m was about; "" if none. Owned by m. */
+DOSE_API const char *dose_last_error(const dose_model_t *m);
+/** Check the rules that tie parameters together; the message names every parameter involved. */
+DOSE_API int dose_validate(dose_model_t *m);
+
+DOSE_API int dose_param_count(void);
+DOSE_API int dose_param_info(int index, dose_param_info_t *info);
+/** Index of a parameter by name, or DOSE_EUNKNOWN. */
+DOSE_API int dose_param_find(const char *name);
+
+DOSE_API int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user); /* NULL: Kloss */
+DOSE_API int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user);     /* NULL: cam.law */
+
+/** Back to the default initial state (docs/model.md), t = 0, integrals 0; parameters kept. */
+DOSE_API int dose_reset(dose_model_t *m);
+DOSE_API int dose_get_state(const dose_model_t *m, dose_state_t *s);
+/** Set the state (t, phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor, mode, u); p7, p8 come
+ *  from the parameters. x must be within [0, L]; the mode must agree with x and v. */
+DOSE_API int dose_set_state(dose_model_t *m, const dose_state_t *s);
+
+/** Advance exactly dt > 0 with the control input u in [0, 1] held, through any events. */
+DOSE_API int dose_step(dose_model_t *m, double dt, double u);
+/** One cycle with the built-in controller, its figures in *out (out may be NULL). The end state
+ *  is the start of the next cycle. DOSE_ESTALL: cycle.t_max reached, the figures so far in *out,
+ *  the model usable. */
+DOSE_API int dose_run_cycle(dose_model_t *m, dose_cycle_t *out);
+
+/** Call f at every accepted step (interval 0) or every `interval` seconds of model time (on a
+ *  grid from the start of each run, by dense output), and at every event. f NULL removes it. */
+DOSE_API int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double interval);
+/** The instantaneous sample (state, flows, torques) of the current state. */
+DOSE_API int dose_get_sample(const dose_model_t *m, dose_sample_t *s);
+/** Integrator statistics accumulated since creation or the last reset of them. */
+DOSE_API int dose_get_stats(const dose_model_t *m, dose_ode_stats_t *stats);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* DOSE_H */

@@ -1,0 +1,849 @@
+"""The dosing model from Python: :class:`Model` and the records it returns.
+
+A :class:`Model` owns one ``dose_model_t``. It is not shared between threads: use one model per
+thread (the C library has no global state, and the binding releases the GIL during every C call,
+so models in distinct threads run in parallel).
+"""
+
+import ctypes
+import dataclasses
+import enum
+import math
+import threading
+from collections.abc import Mapping
+
+import numpy as np
+
+from . import _lib
+from .errors import (ECALLBACK, EINVAL, ERANGE, ESTALL, EUNKNOWN, DoseError,
+                     InvalidParameterError, StallError, UnknownParameterError, error_class)
+
+__all__ = ["Model", "Mode", "ParamInfo", "Parameter", "Cycle", "State", "Sample", "Trajectory",
+           "parameters", "param_info", "version", "version_number", "library_path", "strerror",
+           "kloss", "DRIVES", "COLUMNS"]
+
+#: Drive names accepted by Model (the paper's D).
+DRIVES = {"cam": _lib.DRIVE_CAM, "hydraulic": _lib.DRIVE_HYDRAULIC}
+_DRIVE_NAMES = {v: k for k, v in DRIVES.items()}
+
+
+class Mode(enum.IntEnum):
+    """Plunger modes of the hybrid automaton (DOSE_MODE_*)."""
+    STUCK = _lib.MODE_STUCK
+    SLIDE_FWD = _lib.MODE_SLIDE_FWD
+    SLIDE_BWD = _lib.MODE_SLIDE_BWD
+    AT_BOTTOM = _lib.MODE_AT_BOTTOM
+    AT_TOP = _lib.MODE_AT_TOP
+
+
+# ---- library-wide information ----------------------------------------------------------------
+
+def version():
+    """The loaded library's version, "MAJOR.MINOR.PATCH"."""
+    return _lib.lib().dose_version_string().decode()
+
+
+def version_number():
+    """The loaded library's dose_version(): MAJOR*10000 + MINOR*100 + PATCH."""
+    return _lib.lib().dose_version()
+
+
+def library_path():
+    """Where the shared library was loaded from."""
+    return _lib.library_path()
+
+
+def strerror(code):
+    """dose_strerror(code): a short description of a status or error code."""
+    return _lib.strerror(code)
+
+
+def kloss(omega_motor, sync_speed, breakdown_torque, critical_slip):
+    """The Kloss law of the built-in motor: M = 2 M_k s s_k / (s^2 + s_k^2), s = (w0 - w_m)/w0.
+
+    Written in the same order of operations as the C library, so that a motor hook built on it
+    reproduces the built-in motor to the last bit."""
+    slip = (sync_speed - omega_motor) / sync_speed
+    return 2.0 * breakdown_torque * slip * critical_slip / (slip * slip + critical_slip * critical_slip)
+
+
+_KINDS = {_lib.PARAM_REAL: "real", _lib.PARAM_INTEGER: "integer", _lib.PARAM_ENUM: "enum"}
+
+
+@dataclasses.dataclass(frozen=True)
+class ParamInfo:
+    """What dose_param_info says of one parameter."""
+    index: int
+    name: str
+    unit: str
+    doc: str
+    kind: str                 # "real", "integer" or "enum"
+    labels: tuple             # enumerations: the labels (value = label index), else ()
+    drives: frozenset         # {"cam", "hydraulic"}: the drives that use it
+    default_cam: float
+    default_hydraulic: float
+    min: float
+    max: float
+    min_open: bool            # value must be > min (else >= min)
+    max_open: bool            # value must be < max (else <= max)
+
+    def default(self, drive):
+        """The default value for a drive ("cam" or "hydraulic"), typed as Model returns it."""
+        raw = self.default_cam if _drive_number(drive) == _lib.DRIVE_CAM else self.default_hydraulic
+        return _typed(self, raw)
+
+    @property
+    def bounds(self):
+        """The bounds as interval text, e.g. "(0, inf)" or "[1e-12, 0.1]"."""
+        return "%s%g, %g%s" % ("(" if self.min_open else "[", self.min, self.max,
+                               ")" if self.max_open else "]")
+
+
+_info_lock = threading.Lock()
+_infos = None
+
+
+def _param_infos():
+    global _infos
+    if _infos is None:
+        with _info_lock:
+            if _infos is None:
+                lib = _lib.lib()
+                infos = []
+                for i in range(lib.dose_param_count()):
+                    c = _lib.new(_lib.ParamInfo)
+                    rc = lib.dose_param_info(i, ctypes.byref(c))
+                    if rc != 0:
+                        raise DoseError("dose_param_info(%d) failed: %s" % (i, _lib.strerror(rc)), rc,
+                                        "dose_param_info")
+                    flags = c.flags
+                    infos.append(ParamInfo(
+                        index=i,
+                        name=c.name.decode(),
+                        unit=c.unit.decode(),
+                        doc=c.doc.decode(),
+                        kind=_KINDS.get(flags & _lib.PARAM_KIND_MASK, "real"),
+                        labels=tuple(c.labels[k].decode() for k in range(c.nlabels)) if c.labels else (),
+                        drives=frozenset(name for name, d in DRIVES.items() if c.drives & (1 << d)),
+                        default_cam=c.default_cam,
+                        default_hydraulic=c.default_hydraulic,
+                        min=c.min,
+                        max=c.max,
+                        min_open=bool(flags & _lib.PARAM_MIN_OPEN),
+                        max_open=bool(flags & _lib.PARAM_MAX_OPEN),
+                    ))
+                _infos = (tuple(infos), {p.name: p for p in infos})
+    return _infos
+
+
+def parameters(drive=None):
+    """Every parameter's :class:`ParamInfo` in the library's table order; with a drive, only those
+    that drive uses."""
+    infos = _param_infos()[0]
+    if drive is None:
+        return list(infos)
+    name = _DRIVE_NAMES[_drive_number(drive)]
+    return [p for p in infos if name in p.drives]
+
+
+def param_info(name):
+    """The :class:`ParamInfo` of one parameter by dotted name."""
+    try:
+        return _param_infos()[1][name]
+    except KeyError:
+        err = UnknownParameterError("unknown parameter '%s'" % name, EUNKNOWN, "dose_param_find")
+        err.parameter = name
+        raise err from None
+
+
+def _typed(info, raw):
+    if info.kind == "enum":
+        k = int(raw)
+        return info.labels[k] if 0 <= k < len(info.labels) else k
+    if info.kind == "integer":
+        return int(raw)
+    return raw
+
+
+def _drive_number(drive):
+    if isinstance(drive, str):
+        try:
+            return DRIVES[drive]
+        except KeyError:
+            raise ValueError("drive = %r: must be one of %s" % (drive, ", ".join(map(repr, DRIVES)))) from None
+    if drive in _DRIVE_NAMES:
+        return int(drive)
+    raise ValueError("drive = %r: must be one of %s" % (drive, ", ".join(map(repr, DRIVES))))
+
+
+# ---- records -----------------------------------------------------------------------------------
+
+def _struct_fields(struct_type):
+    return [name for name, _ in struct_type._fields_ if name != "size"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Cycle:
+    """The figures of one cycle (dose_cycle_t; MODEL.md section 7). SI units."""
+    flags: int
+    t_start: float                 # s
+    duration: float                # s
+    forward_duration: float        # s, delivery stroke (hydraulic: to x = L; cam: the rise)
+    v_delivered: float             # m^3
+    v_intake: float                # m^3
+    v_geometric: float             # m^3, A2*L
+    volumetric_efficiency: float   # v_delivered / v_geometric
+    p_disp_max: float              # Pa
+    p_disp_min: float              # Pa
+    p_pow_max: float               # Pa (0 for the cam drive)
+    omega_min: float               # rad/s, driven shaft
+    omega_max: float               # rad/s
+    motor_torque_max: float        # N*m at the motor shaft
+    e_motor: float                 # J
+    mean_power: float              # W
+    pressure_angle_max: float      # rad (cam; 0 hydraulic)
+    nsteps: int
+    nrejected: int
+    nfev: int
+    nevents: int
+    njac: int
+    ndecomp: int
+
+    @property
+    def stalled(self):
+        return bool(self.flags & _lib.FLAG_STALLED)
+
+    @property
+    def cavitation(self):
+        return bool(self.flags & _lib.FLAG_CAVITATION)
+
+    @property
+    def stiff(self):
+        return bool(self.flags & _lib.FLAG_STIFF)
+
+    @classmethod
+    def _from_c(cls, c):
+        return cls(**{name: getattr(c, name) for name in _CYCLE_FIELDS})
+
+
+_CYCLE_FIELDS = _struct_fields(_lib.Cycle)
+
+
+@dataclasses.dataclass
+class State:
+    """The model's state (dose_state_t). ``m.state`` returns one; assigning one sets the state
+    (p7 and p8 come from the parameters and are ignored when setting)."""
+    mode: Mode
+    t: float
+    phi: float
+    omega: float
+    x: float
+    v: float
+    p_pow: float
+    p_disp: float
+    p7: float
+    p8: float
+    v_out: float
+    v_in: float
+    e_motor: float
+    u: float
+
+    @classmethod
+    def _from_c(cls, c):
+        values = {name: getattr(c, name) for name in _STATE_FIELDS}
+        values["mode"] = _mode(values["mode"])
+        return cls(**values)
+
+    def _to_c(self):
+        c = _lib.new(_lib.State)
+        for name in _STATE_FIELDS:
+            setattr(c, name, int(getattr(self, name)) if name == "mode" else float(getattr(self, name)))
+        return c
+
+
+_STATE_FIELDS = _struct_fields(_lib.State)
+
+
+@dataclasses.dataclass(frozen=True)
+class Sample:
+    """The instantaneous sample of the current state: state plus flows and torques
+    (dose_sample_t)."""
+    mode: Mode
+    t: float
+    phi: float
+    omega: float
+    x: float
+    v: float
+    p_pow: float
+    p_disp: float
+    p7: float
+    p8: float
+    v_out: float
+    v_in: float
+    e_motor: float
+    u: float
+    q_delivery: float    # Q1, to the consumer, m^3/s
+    q_supply: float      # Q2, from the tank, m^3/s
+    q_unload: float      # power chamber to the pump inlet, m^3/s
+    motor_torque: float  # N*m at the motor shaft
+    drive_torque: float  # N*m on the driven shaft
+    load_torque: float   # N*m on the driven shaft
+    pressure_angle: float  # rad
+
+    @classmethod
+    def _from_c(cls, c):
+        values = {name: getattr(c, name) for name in _SAMPLE_FIELDS}
+        values["mode"] = _mode(values["mode"])
+        return cls(**values)
+
+
+_SAMPLE_FIELDS = _struct_fields(_lib.Sample)
+
+
+def _mode(value):
+    try:
+        return Mode(value)
+    except ValueError:
+        return value
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    """One parameter of a model as ``m.params[name]`` shows it: its current value and what the
+    library's table says of it."""
+    name: str
+    value: object      # float; int for integer parameters; the label (str) for enumerations
+    raw: float         # the value as the C library holds it
+    default: object    # for this model's drive, typed as value
+    unit: str
+    doc: str
+    kind: str
+    labels: tuple
+    min: float
+    max: float
+    min_open: bool
+    max_open: bool
+    drives: frozenset
+
+    @property
+    def bounds(self):
+        return "%s%g, %g%s" % ("(" if self.min_open else "[", self.min, self.max,
+                               ")" if self.max_open else "]")
+
+
+#: The columns of a simulation (the same as dosesim's CSV), with their units.
+COLUMNS = ("t", "phi", "omega", "x", "v", "p_pow", "p_disp", "Q1", "Q2", "drive_torque",
+           "motor_torque", "u", "mode")
+UNITS = {"t": "s", "phi": "rad", "omega": "rad/s", "x": "m", "v": "m/s", "p_pow": "Pa",
+         "p_disp": "Pa", "Q1": "m^3/s", "Q2": "m^3/s", "drive_torque": "N*m",
+         "motor_torque": "N*m", "u": "1", "mode": ""}
+_COLUMN_SOURCE = {"Q1": "q_delivery", "Q2": "q_supply"}
+#: numpy's view of dose_sample_t (the same layout, from the ctypes declaration).
+SAMPLE_DTYPE = np.dtype(_lib.Sample)
+
+
+class Trajectory(Mapping):
+    """Time series of a simulation: a mapping of column name -> 1-D numpy array.
+
+    The columns are those of dosesim's CSV (:data:`COLUMNS`): t, phi, omega, x, v, p_pow, p_disp,
+    Q1 (delivery flow), Q2 (supply flow), drive_torque, motor_torque, u, mode; they are also
+    attributes (``traj.t``, ``traj.Q1``). ``samples`` is the whole record as a numpy structured
+    array with every field of dose_sample_t (also v_out, v_in, e_motor, q_unload, load_torque,
+    pressure_angle). ``cycles`` lists the :class:`Cycle` figures of the cycles simulated.
+
+    Samples are in time order: the sampling grid, plus every event and the start of every run. At
+    an event the time repeats: the row before and the row after the switch.
+    """
+
+    def __init__(self, samples, cycles=(), drive=None):
+        self.samples = samples
+        self.cycles = list(cycles)
+        self.drive = drive
+        self._columns = {name: np.ascontiguousarray(samples[_COLUMN_SOURCE.get(name, name)])
+                         for name in COLUMNS}
+
+    columns = COLUMNS
+    units = UNITS
+
+    def __getitem__(self, name):
+        return self._columns[name]
+
+    def __iter__(self):
+        return iter(COLUMNS)
+
+    def __len__(self):
+        return len(COLUMNS)
+
+    def __getattr__(self, name):
+        columns = self.__dict__.get("_columns")
+        if columns is not None and name in columns:
+            return columns[name]
+        raise AttributeError("%s has no attribute or column %r" % (type(self).__name__, name))
+
+    @property
+    def n(self):
+        """Number of samples (rows)."""
+        return len(self.samples)
+
+    def __repr__(self):
+        t = self._columns["t"]
+        span = " t = %.6g .. %.6g s" % (t[0], t[-1]) if len(t) else ""
+        return "<Trajectory drive=%r, %d samples,%s %d cycle(s)>" % (self.drive, len(t), span,
+                                                                       len(self.cycles))
+
+
+def _recorder(callbacks, first=8192):
+    """An observer that copies each dose_sample_t into growing numpy chunks (one memmove per
+    sample), and the function that joins them."""
+    dtype = SAMPLE_DTYPE
+    size = dtype.itemsize
+    memmove = ctypes.memmove
+    chunks = []
+    buf = np.empty(first, dtype)
+    base = buf.ctypes.data
+    cap = first
+    n = 0
+
+    def observer(address, user):
+        nonlocal buf, base, cap, n
+        try:
+            if n == cap:
+                chunks.append(buf)
+                cap *= 2
+                buf = np.empty(cap, dtype)
+                base = buf.ctypes.data
+                n = 0
+            memmove(base + n * size, address, size)
+            n += 1
+            return 0
+        except BaseException as e:  # noqa: B902 - re-raised by the model after the C call
+            callbacks.pending = e
+            return 1
+
+    def finish():
+        return np.concatenate(chunks + [buf[:n]])
+
+    return _lib.OBSERVER_FN(observer), finish
+
+
+# ---- the model -------------------------------------------------------------------------------
+
+class _Callbacks:
+    """What the C callbacks share with the model: the Python exception a hook raised, kept for
+    re-raising once the C call has returned. (Held by the model and the hooks' closures; the
+    closures never refer to the model itself, so no reference cycle keeps it alive.)"""
+    __slots__ = ("pending",)
+
+    def __init__(self):
+        self.pending = None
+
+
+class Model:
+    """A dosing-system model (one ``dose_model_t``).
+
+    ``Model("hydraulic")`` or ``Model("cam")``, parameters at their defaults; give parameters as
+    ``params={"dispenser.bore": 0.02, "pump.type": "vane"}`` and/or as keywords with ``__`` for
+    the dots (``dispenser__bore=0.02``); keywords are applied after ``params``. Enumerations take
+    their label or their index.
+
+    ``m["dispenser.bore"]`` reads and sets a parameter; ``m.params`` is a read-only mapping of
+    the drive's parameters with their units, docs, bounds and defaults.
+    """
+
+    def __init__(self, drive="hydraulic", params=None, **kwargs):
+        self._h = None
+        self._cdll = _lib.lib()
+        self._drive = _drive_number(drive)
+        self._cb = _Callbacks()
+        self._motor_fn = self._cam_fn = self._observer_fn = None  # CFUNCTYPE objects kept alive
+        self._motor = self._cam = self._observer = None           # the Python callables
+        self._observer_interval = 0.0
+        self._law_before_cam_hook = None
+        h = self._cdll.dose_model_new(self._drive)
+        if not h:
+            raise MemoryError("dose_model_new(%d) failed" % self._drive)
+        self._h = h
+        self._free = self._cdll.dose_model_free  # reachable from __del__ at interpreter exit
+        if params:
+            self.update(params)
+        if kwargs:
+            self.update({key.replace("__", "."): value for key, value in kwargs.items()})
+
+    # -- lifetime --
+
+    def close(self):
+        """Free the C model now (also done when the object is collected)."""
+        h, self._h = self._h, None
+        if h:
+            self._free(h)
+
+    def __del__(self):
+        if getattr(self, "_h", None):
+            self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    @property
+    def _handle(self):
+        if not self._h:
+            raise ValueError("the model is closed")
+        return self._h
+
+    def __repr__(self):
+        if not self._h:
+            return "<dosing.Model %s (closed)>" % self.drive
+        s = self.state
+        return "<dosing.Model %s t=%.6g s x=%.6g m mode=%s>" % (
+            self.drive, s.t, s.x, s.mode.name if isinstance(s.mode, Mode) else s.mode)
+
+    @property
+    def drive(self):
+        """"hydraulic" or "cam"."""
+        return _DRIVE_NAMES[self._drive]
+
+    # -- errors --
+
+    def _raise_pending(self, rc):
+        exc, self._cb.pending = self._cb.pending, None
+        if hasattr(exc, "add_note"):
+            message = self._cdll.dose_last_error(self._h).decode() if self._h else ""
+            exc.add_note("(raised inside a libdose callback; the library said: %s)"
+                         % (message or _lib.strerror(rc)))
+        raise exc
+
+    def _error(self, rc, function, cls=None):
+        message = self._cdll.dose_last_error(self._h).decode() if self._h else ""
+        if not message:
+            message = "%s: %s" % (function, _lib.strerror(rc))
+        return (cls or error_class(rc))(message, rc, function)
+
+    def _check(self, rc, function):
+        """Raise what a C call's result means: a Python exception from a hook first, then a
+        negative code as a DoseError."""
+        if self._cb.pending is not None:
+            self._raise_pending(rc)
+        if rc < 0:
+            raise self._error(rc, function)
+        return rc
+
+    # -- parameters --
+
+    def __setitem__(self, name, value):
+        cname = name.encode()
+        if isinstance(value, str):
+            function = "dose_set_string"
+            rc = self._cdll.dose_set_string(self._handle, cname, value.encode())
+        else:
+            function = "dose_set"
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                raise TypeError("%s: value %r is neither a number nor a label" % (name, value)) from None
+            rc = self._cdll.dose_set(self._handle, cname, number)
+        if self._cb.pending is not None:
+            self._raise_pending(rc)
+        if rc < 0:
+            cls = InvalidParameterError if rc in (EINVAL, ERANGE) else None
+            err = self._error(rc, function, cls)
+            err.parameter = name
+            raise err
+
+    def __getitem__(self, name):
+        value = ctypes.c_double()
+        rc = self._cdll.dose_get(self._handle, name.encode(), ctypes.byref(value))
+        if rc < 0:
+            err = self._error(rc, "dose_get")
+            err.parameter = name
+            raise err
+        return _typed(_param_infos()[1][name], value.value)
+
+    def get(self, name, default=None):
+        """m[name], or default for an unknown name."""
+        try:
+            return self[name]
+        except UnknownParameterError:
+            return default
+
+    def update(self, params=None, **kwargs):
+        """Set several parameters: a mapping of dotted names, and/or keywords with ``__`` for
+        ``.``. The values are checked one by one, the rules across parameters when a run starts
+        (or by :meth:`validate`)."""
+        if params:
+            for name, value in dict(params).items():
+                self[name] = value
+        for key, value in kwargs.items():
+            self[key.replace("__", ".")] = value
+
+    @property
+    def params(self):
+        """A read-only mapping view of the parameters of this model's drive:
+        name -> :class:`Parameter` (value, unit, doc, default, bounds, labels)."""
+        return ParamsView(self)
+
+    def as_dict(self):
+        """{name: value} of every parameter of the drive (enumerations as labels): a design that
+        ``Model(drive, params=...)`` rebuilds."""
+        return {p.name: self[p.name] for p in parameters(self.drive)}
+
+    def validate(self):
+        """Check the rules across parameters; raises InconsistentParametersError naming every
+        parameter involved."""
+        self._check(self._cdll.dose_validate(self._handle), "dose_validate")
+
+    # -- state --
+
+    def reset(self):
+        """Back to the default initial state (t = 0, integrals 0); parameters and hooks kept."""
+        self._check(self._cdll.dose_reset(self._handle), "dose_reset")
+
+    @property
+    def state(self):
+        """The state as a :class:`State`; assign a State (e.g. ``dataclasses.replace(m.state,
+        x=0.01)``) to set it."""
+        c = _lib.new(_lib.State)
+        self._check(self._cdll.dose_get_state(self._handle, ctypes.byref(c)), "dose_get_state")
+        return State._from_c(c)
+
+    @state.setter
+    def state(self, s):
+        c = s._to_c() if isinstance(s, State) else State(**dict(s))._to_c()
+        self._check(self._cdll.dose_set_state(self._handle, ctypes.byref(c)), "dose_set_state")
+
+    def get_sample(self):
+        """The instantaneous :class:`Sample` (state, flows, torques) of the current state."""
+        # dose_get_sample writes the library's whole dose_sample_t whatever the caller's size
+        # member says; a spare tail keeps a newer, larger struct inside our buffer.
+        buf = (ctypes.c_char * (ctypes.sizeof(_lib.Sample) + 1024))()
+        c = _lib.Sample.from_buffer(buf)
+        c.size = ctypes.sizeof(_lib.Sample)
+        self._check(self._cdll.dose_get_sample(self._handle, ctypes.byref(c)), "dose_get_sample")
+        return Sample._from_c(c)
+
+    @property
+    def stats(self):
+        """Integrator statistics accumulated since creation (dose_get_stats), as a dict."""
+        c = _lib.new(_lib.OdeStats)
+        self._check(self._cdll.dose_get_stats(self._handle, ctypes.byref(c)), "dose_get_stats")
+        return {name: getattr(c, name) for name in _struct_fields(_lib.OdeStats)}
+
+    # -- running --
+
+    def step(self, dt, u=1.0):
+        """Advance exactly dt seconds with the control input u in [0, 1] held (through any
+        events); returns the new :class:`State`. For controller loops."""
+        self._check(self._cdll.dose_step(self._handle, float(dt), float(u)), "dose_step")
+        return self.state
+
+    def run_cycle(self):
+        """One cycle with the built-in controller; returns its :class:`Cycle` figures.
+
+        Raises StallError (with ``.cycle``: the figures so far) if the cycle does not end within
+        cycle.t_max; the model stays usable."""
+        c = _lib.new(_lib.Cycle)
+        rc = self._cdll.dose_run_cycle(self._handle, ctypes.byref(c))
+        if self._cb.pending is not None:
+            self._raise_pending(rc)
+        if rc < 0:
+            err = self._error(rc, "dose_run_cycle")
+            if rc == ESTALL:
+                err.cycle = Cycle._from_c(c)
+            raise err
+        return Cycle._from_c(c)
+
+    def run(self, cycles=1):
+        """``cycles`` cycles in a row, each starting where the last ended; a list of
+        :class:`Cycle`. A stall raises StallError with ``.cycle`` (the partial figures) and
+        ``.cycles`` (the cycles completed before it)."""
+        done = []
+        for _ in range(int(cycles)):
+            try:
+                done.append(self.run_cycle())
+            except StallError as err:
+                err.cycles = list(done)
+                raise
+        return done
+
+    def simulate(self, cycles=1, sample=5e-4, *, duration=None, u=1.0):
+        """Simulate and record the time series; returns a :class:`Trajectory` of numpy arrays
+        with the columns of dosesim's CSV.
+
+        ``cycles`` cycles with the built-in controller (their figures in ``.cycles``), or, with
+        ``duration``, that many seconds with the control input ``u`` held (dose_step).
+        ``sample``: the sampling interval in seconds of model time (dense output), plus every
+        event and the start of every run; 0 or None records every accepted integrator step.
+
+        A stall raises StallError with ``.trajectory`` (what was recorded), ``.cycle`` and
+        ``.cycles``. A Python observer set with set_observer is suspended meanwhile.
+        """
+        interval = 0.0 if sample is None else float(sample)
+        observer, finish = _recorder(self._cb)
+        self._install_observer(observer, interval)
+        figures = []
+        try:
+            if duration is None:
+                figures = self.run(cycles)
+            else:
+                self.step(duration, u)
+        except StallError as err:
+            err.trajectory = Trajectory(finish(), list(err.cycles) + [err.cycle], self.drive)
+            raise
+        finally:
+            self._install_observer(self._observer_fn, self._observer_interval)
+        return Trajectory(finish(), figures, self.drive)
+
+    # -- hooks --
+
+    def set_motor(self, f):
+        """Replace the motor's characteristic: ``f(omega_motor) -> torque`` (rad/s -> N*m at
+        the motor shaft). None restores the built-in Kloss law.
+
+        An exception raised inside f stops the run and is re-raised from the call that ran the
+        model (run_cycle, step, ...). A non-finite result stops it with CallbackError."""
+        if f is None:
+            self._check(self._cdll.dose_set_motor(self._handle, None, None), "dose_set_motor")
+            self._motor = self._motor_fn = None
+            return
+        if not callable(f):
+            raise TypeError("set_motor: %r is not callable" % (f,))
+        callbacks = self._cb
+        nan = math.nan
+
+        def motor(omega_motor, user):
+            if callbacks.pending is not None:
+                return nan
+            try:
+                return float(f(omega_motor))
+            except BaseException as e:  # noqa: B902 - re-raised after the C call
+                callbacks.pending = e
+                return nan
+
+        fn = _lib.MOTOR_FN(motor)
+        self._check(self._cdll.dose_set_motor(self._handle, fn, None), "dose_set_motor")
+        self._motor, self._motor_fn = f, fn
+
+    def set_cam(self, f):
+        """Replace the cam law (cam drive only): ``f(phi) -> (s, ds/dphi, d2s/dphi2)`` for phi
+        in [0, 2*pi), s in m. Sets cam.law to "user"; None removes the hook and restores the law
+        that was set before.
+
+        Exceptions inside f are re-raised as for set_motor."""
+        if self._drive != _lib.DRIVE_CAM:
+            raise ValueError("set_cam: a cam hook needs drive='cam' (this model is %s)" % self.drive)
+        if f is None:
+            self._check(self._cdll.dose_set_cam(self._handle, None, None), "dose_set_cam")
+            self._cam = self._cam_fn = None
+            if self["cam.law"] == "user":
+                self["cam.law"] = self._law_before_cam_hook or "poly7"
+            self._law_before_cam_hook = None
+            return
+        if not callable(f):
+            raise TypeError("set_cam: %r is not callable" % (f,))
+        callbacks = self._cb
+
+        def cam(phi, s, user):
+            if callbacks.pending is not None:
+                return 1
+            try:
+                s0, s1, s2 = f(phi)
+                s[0] = float(s0)
+                s[1] = float(s1)
+                s[2] = float(s2)
+                return 0
+            except BaseException as e:  # noqa: B902 - re-raised after the C call
+                callbacks.pending = e
+                return 1
+
+        fn = _lib.CAM_FN(cam)
+        self._check(self._cdll.dose_set_cam(self._handle, fn, None), "dose_set_cam")
+        self._cam, self._cam_fn = f, fn
+        law = self["cam.law"]
+        if law != "user":
+            self._law_before_cam_hook = law
+            self["cam.law"] = "user"
+
+    def set_observer(self, f, interval=0.0):
+        """Call ``f(sample)`` (a :class:`Sample`) every ``interval`` seconds of model time (0:
+        every accepted step), at every event and at the start of every run. A true return value
+        stops the run (CallbackError); an exception stops it and is re-raised. None removes it.
+        For recording, :meth:`simulate` is much faster."""
+        if f is None:
+            self._observer = self._observer_fn = None
+            self._observer_interval = 0.0
+            self._install_observer(None, 0.0)
+            return
+        if not callable(f):
+            raise TypeError("set_observer: %r is not callable" % (f,))
+        callbacks = self._cb
+        from_address = _lib.Sample.from_address
+        make = Sample._from_c
+
+        def observer(address, user):
+            if callbacks.pending is not None:
+                return 1
+            try:
+                return 1 if f(make(from_address(address))) else 0
+            except BaseException as e:  # noqa: B902 - re-raised after the C call
+                callbacks.pending = e
+                return 1
+
+        fn = _lib.OBSERVER_FN(observer)
+        self._install_observer(fn, float(interval))
+        self._observer, self._observer_fn, self._observer_interval = f, fn, float(interval)
+
+    def _install_observer(self, fn, interval):
+        self._check(self._cdll.dose_set_observer(self._handle, fn, None, interval), "dose_set_observer")
+        self._installed_observer = fn  # keep whatever the library holds alive
+
+
+class ParamsView(Mapping):
+    """``m.params``: name -> :class:`Parameter` for the parameters of the model's drive, in the
+    library's table order; values read live from the model."""
+
+    def __init__(self, model):
+        self._model = model
+        self._infos = parameters(model.drive)
+        self._names = {p.name: p for p in self._infos}
+
+    def __getitem__(self, name):
+        info = self._names.get(name)
+        if info is None:
+            if name in _param_infos()[1]:
+                raise KeyError("%s is not a parameter of the %s drive" % (name, self._model.drive))
+            raise KeyError(name)
+        raw = ctypes.c_double()
+        m = self._model
+        rc = m._cdll.dose_get(m._handle, name.encode(), ctypes.byref(raw))
+        if rc < 0:
+            raise m._error(rc, "dose_get")
+        return Parameter(name=name, value=_typed(info, raw.value), raw=raw.value,
+                         default=info.default(m.drive), unit=info.unit, doc=info.doc,
+                         kind=info.kind, labels=info.labels, min=info.min, max=info.max,
+                         min_open=info.min_open, max_open=info.max_open, drives=info.drives)
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self):
+        return len(self._names)
+
+    def __contains__(self, name):
+        return name in self._names
+
+    def table(self):
+        """The parameters as a text table: name, value, unit, default, bounds, description."""
+        rows = [("name", "value", "unit", "default", "bounds", "description")]
+        for name in self._names:
+            p = self[name]
+            rows.append((name, "%g" % p.value if not isinstance(p.value, str) else p.value,
+                         p.unit, "%g" % p.default if not isinstance(p.default, str) else p.default,
+                         " | ".join(p.labels) if p.labels else p.bounds, p.doc))
+        widths = [max(len(r[i]) for r in rows) for i in range(5)]
+        return "\n".join("  ".join(c.ljust(w) for c, w in zip(r[:5], widths)) + "  " + r[5]
+                         for r in rows)
+
+    def __repr__(self):
+        return "<params of a %s model: %d parameters; .table() lists them>" % (self._model.drive, len(self))

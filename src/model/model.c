@@ -1,0 +1,297 @@
+/* The model object: creation in its own or the caller's memory, parameters, hooks, state. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/model_internal.h"
+
+#define ALIGN_UP(n) (((n) + 15u) & ~(size_t)15u)
+
+int model_fail(const dose_model_t *m, int code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(m->error, MODEL_ERROR_SIZE, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+static void clear_error(const dose_model_t *m) { m->error[0] = '\0'; }
+
+size_t dose_model_size(void)
+{
+    size_t ode_bytes = dose_ode_size(MODEL_MAX_STATES);
+    return ode_bytes == 0 ? 0 : ALIGN_UP(sizeof(dose_model_t)) + ode_bytes;
+}
+
+dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
+{
+    if (mem == NULL || (drive != DOSE_DRIVE_CAM && drive != DOSE_DRIVE_HYDRAULIC)) return NULL;
+    if (((uintptr_t)mem & (sizeof(double) - 1)) != 0 || size < dose_model_size()) return NULL;
+    dose_model_t *m = mem;
+    memset(m, 0, sizeof *m);
+    m->drive = drive;
+    m->ops = drive == DOSE_DRIVE_CAM ? &cam_drive : &hydraulic_drive;
+    m->error = m->error_storage;
+    params_set_defaults(&m->params, drive);
+    model_derive(m);
+    void *ode_mem = (char *)mem + ALIGN_UP(sizeof(dose_model_t));
+    m->ode = dose_ode_init_in(ode_mem, size - ALIGN_UP(sizeof(dose_model_t)), m->ops->n_states,
+                              m->ops->rhs, m);
+    if (m->ode == NULL) return NULL;
+    if (dose_ode_set_roots(m->ode, m->ops->n_roots, m->ops->roots, m->ops->root_directions) != DOSE_OK)
+        return NULL;
+    m->stats_total.size = sizeof m->stats_total;
+    dose_reset(m);
+    return m;
+}
+
+dose_model_t *dose_model_new(int drive)
+{
+    if (drive != DOSE_DRIVE_CAM && drive != DOSE_DRIVE_HYDRAULIC) return NULL;
+    size_t size = dose_model_size();
+    void *mem = malloc(size);
+    if (mem == NULL) return NULL;
+    dose_model_t *m = dose_model_init_in(mem, size, drive);
+    if (m == NULL) {
+        free(mem);
+        return NULL;
+    }
+    m->owns_memory = 1;
+    return m;
+}
+
+void dose_model_free(dose_model_t *m)
+{
+    if (m != NULL && m->owns_memory) free(m);
+}
+
+int dose_model_drive(const dose_model_t *m) { return m == NULL ? DOSE_EINVAL : m->drive; }
+
+const char *dose_last_error(const dose_model_t *m)
+{
+    return m == NULL ? "no model (NULL)" : m->error;
+}
+
+/* ---- parameters ---------------------------------------------------------------------------- */
+
+static int lookup(const dose_model_t *m, const char *name)
+{
+    if (name == NULL) return model_fail(m, DOSE_EINVAL, "parameter name is NULL");
+    int index = params_find(name);
+    if (index < 0) return model_fail(m, DOSE_EUNKNOWN, "unknown parameter '%s'", name);
+    return index;
+}
+
+int dose_set(dose_model_t *m, const char *name, double value)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    int index = lookup(m, name);
+    if (index < 0) return index;
+    int rc = params_check_value(index, value, m->error, MODEL_ERROR_SIZE);
+    if (rc != DOSE_OK) return rc;
+    *params_slot(&m->params, index) = value;
+    model_derive(m);
+    if (m->pristine) m->ops->initial_state(m);
+    clear_error(m);
+    return DOSE_OK;
+}
+
+int dose_set_string(dose_model_t *m, const char *name, const char *text)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    int index = lookup(m, name);
+    if (index < 0) return index;
+    if (text == NULL) return model_fail(m, DOSE_EINVAL, "%s: value is NULL", name);
+    double value;
+    if (params_label_value(index, text, &value) == DOSE_OK) return dose_set(m, name, value);
+    char *end;
+    value = strtod(text, &end);
+    while (end != text && (*end == ' ' || *end == '\t')) end++;
+    if (end == text || *end != '\0') {
+        dose_param_info_t info = {sizeof info, 0, 0, 0, NULL, NULL, NULL, NULL, 0, 0, 0, 0};
+        dose_param_info(index, &info);
+        if (info.nlabels > 0) {
+            int n = snprintf(m->error, MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
+            for (int k = 0; k < info.nlabels && n > 0 && n < MODEL_ERROR_SIZE; k++)
+                n += snprintf(m->error + n, MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
+                              info.labels[k]);
+            return DOSE_EUNKNOWN;
+        }
+        return model_fail(m, DOSE_EINVAL, "%s = '%s': not a number", name, text);
+    }
+    return dose_set(m, name, value);
+}
+
+int dose_get(const dose_model_t *m, const char *name, double *value)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    int index = lookup(m, name);
+    if (index < 0) return index;
+    if (value == NULL) return model_fail(m, DOSE_EINVAL, "dose_get(%s): value pointer is NULL", name);
+    *value = params_value(&m->params, index);
+    return DOSE_OK;
+}
+
+int dose_validate(dose_model_t *m)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    int rc = model_validate(m);
+    if (rc == DOSE_OK) clear_error(m);
+    return rc;
+}
+
+/* ---- hooks and observer -------------------------------------------------------------------- */
+
+int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    m->motor_hook = f;
+    m->motor_user = f ? user : NULL;
+    return DOSE_OK;
+}
+
+int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    m->cam_hook = f;
+    m->cam_user = f ? user : NULL;
+    return DOSE_OK;
+}
+
+int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double interval)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    if (!(interval >= 0.0) || !isfinite(interval))
+        return model_fail(m, DOSE_EINVAL, "observer interval = %g: must be a finite number >= 0", interval);
+    m->observer = f;
+    m->observer_user = f ? user : NULL;
+    m->observer_interval = f ? interval : 0.0;
+    return DOSE_OK;
+}
+
+/* ---- state --------------------------------------------------------------------------------- */
+
+int dose_reset(dose_model_t *m)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    m->t = 0.0;
+    m->u = 0.0;
+    m->pristine = 1;
+    m->ops->initial_state(m);
+    clear_error(m);
+    return DOSE_OK;
+}
+
+int dose_get_state(const dose_model_t *m, dose_state_t *s)
+{
+    if (m == NULL || s == NULL) return DOSE_EINVAL;
+    if (s->size < sizeof(uint32_t))
+        return model_fail(m, DOSE_EINVAL, "dose_get_state: state.size is not set (use sizeof(dose_state_t))");
+    dose_state_t full;
+    memset(&full, 0, sizeof full);
+    full.size = s->size < sizeof full ? s->size : (uint32_t)sizeof full;
+    full.mode = m->mode;
+    full.t = m->t;
+    full.phi = m->x.phi;
+    full.omega = m->x.omega;
+    full.x = m->x.x;
+    full.v = m->x.v;
+    full.p_pow = m->x.p_pow;
+    full.p_disp = m->x.p_disp;
+    full.p7 = m->drive == DOSE_DRIVE_HYDRAULIC ? m->params.power_overflow_pressure : 0.0;
+    full.p8 = m->params.dispenser_overflow_pressure;
+    full.v_out = m->x.v_out;
+    full.v_in = m->x.v_in;
+    full.e_motor = m->x.e_motor;
+    full.u = m->u;
+    memcpy(s, &full, full.size);
+    return DOSE_OK;
+}
+
+static int check_state(const dose_model_t *m, const dose_state_t *s)
+{
+    const double values[] = {s->t, s->phi, s->omega, s->x, s->v, s->p_pow, s->p_disp,
+                             s->v_out, s->v_in, s->e_motor, s->u};
+    static const char *const names[] = {"t", "phi", "omega", "x", "v", "p_pow", "p_disp",
+                                        "v_out", "v_in", "e_motor", "u"};
+    for (size_t i = 0; i < sizeof values / sizeof values[0]; i++)
+        if (!isfinite(values[i]))
+            return model_fail(m, DOSE_EINVAL, "dose_set_state: %s = %g: must be finite", names[i], values[i]);
+    if (s->u < 0.0 || s->u > 1.0)
+        return model_fail(m, DOSE_ERANGE, "dose_set_state: u = %g: must be in [0, 1]", s->u);
+    if (m->drive == DOSE_DRIVE_CAM) return DOSE_OK; /* x, v, mode follow from phi and omega */
+    double L = m->params.plunger_stroke;
+    if (s->x < 0.0 || s->x > L)
+        return model_fail(m, DOSE_ERANGE, "dose_set_state: x = %g: must be in [0, plunger.stroke = %g]", s->x, L);
+    switch (s->mode) {
+    case DOSE_MODE_SLIDE_FWD:
+        if (s->v < 0.0) return model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_FWD needs v >= 0");
+        return DOSE_OK;
+    case DOSE_MODE_SLIDE_BWD:
+        if (s->v > 0.0) return model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_BWD needs v <= 0");
+        return DOSE_OK;
+    case DOSE_MODE_STUCK:
+    case DOSE_MODE_AT_BOTTOM:
+    case DOSE_MODE_AT_TOP:
+        if (s->v != 0.0) return model_fail(m, DOSE_EINVAL, "dose_set_state: a resting mode needs v = 0");
+        if (s->mode == DOSE_MODE_AT_BOTTOM && s->x != 0.0)
+            return model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_BOTTOM needs x = 0");
+        if (s->mode == DOSE_MODE_AT_TOP && s->x != L)
+            return model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_TOP needs x = plunger.stroke");
+        return DOSE_OK;
+    default:
+        return model_fail(m, DOSE_EINVAL, "dose_set_state: mode = %d: not a DOSE_MODE_* value", s->mode);
+    }
+}
+
+int dose_set_state(dose_model_t *m, const dose_state_t *s)
+{
+    if (m == NULL || s == NULL) return DOSE_EINVAL;
+    if (s->size < sizeof(dose_state_t))
+        return model_fail(m, DOSE_EINVAL, "dose_set_state: state.size = %u: must be sizeof(dose_state_t) = %u",
+                          (unsigned)s->size, (unsigned)sizeof(dose_state_t));
+    int rc = check_state(m, s);
+    if (rc != DOSE_OK) return rc;
+    m->t = s->t;
+    m->u = s->u;
+    m->x.phi = s->phi;
+    m->x.omega = s->omega;
+    m->x.p_disp = s->p_disp;
+    m->x.v_out = s->v_out;
+    m->x.v_in = s->v_in;
+    m->x.e_motor = s->e_motor;
+    if (m->drive == DOSE_DRIVE_HYDRAULIC) {
+        m->x.x = s->x;
+        m->x.v = s->v;
+        m->x.p_pow = s->p_pow;
+        m->mode = s->mode;
+    } else {
+        /* x, v and the mode follow from phi and omega through the cam law */
+        cam_locate_phase(m, s->phi, s->omega >= 0.0 ? 1 : -1);
+        m->ops->begin_segment(m);
+    }
+    m->pristine = 0;
+    clear_error(m);
+    return DOSE_OK;
+}
+
+int dose_get_sample(const dose_model_t *m, dose_sample_t *s)
+{
+    if (m == NULL || s == NULL) return DOSE_EINVAL;
+    double y[MODEL_MAX_STATES];
+    m->ops->pack(m, y);
+    m->ops->sample(m, y, s);
+    return DOSE_OK;
+}
+
+int dose_get_stats(const dose_model_t *m, dose_ode_stats_t *stats)
+{
+    if (m == NULL || stats == NULL || stats->size < sizeof(uint32_t)) return DOSE_EINVAL;
+    dose_ode_stats_t full = m->stats_total;
+    full.size = stats->size < sizeof full ? stats->size : (uint32_t)sizeof full;
+    memcpy(stats, &full, full.size);
+    return DOSE_OK;
+}

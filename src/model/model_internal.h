@@ -1,0 +1,120 @@
+/* The model object and the interface between the generic run loop and the two drives. */
+#ifndef DOSE_MODEL_INTERNAL_H
+#define DOSE_MODEL_INTERNAL_H
+
+#include "dose.h"
+#include "model/params.h"
+
+#define MODEL_MAX_STATES 9
+#define MODEL_ERROR_SIZE 512
+
+/* Constants derived from the parameters once per change (docs/model.md, "Derived constants"). */
+typedef struct model_derived {
+    double A1, A2, A3, A4;          /* piston areas, m^2 */
+    double B4, B5, B6, B7, B8;      /* friction coefficients */
+    double K1, K2;                  /* effective compressibilities, 1/Pa */
+    double g1, g2;                  /* pump torque and delivery per radian, m^3/rad */
+    double inertia;                 /* I = I_motor*i^2 + I_shaft */
+    double v_geometric;             /* A2*L */
+    double cam_s0;                  /* sqrt(R0^2 - e^2) */
+    double phase_start[4], phase_length[4]; /* cam phases within one revolution */
+} model_derived_t;
+
+/* The physical state in named form; the drives pack it into the integrator's vector. */
+typedef struct plant_state {
+    double phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor;
+} plant_state_t;
+
+/* What the built-in cycle controller of a run is doing. */
+typedef enum { CONTROL_HELD = 0, CONTROL_CYCLE = 1 } control_kind_t;
+
+typedef struct run_context {
+    control_kind_t control;
+    int reached_top;        /* hydraulic cycle: x reached L, u switched to 0 */
+    int cycle_done;
+    double t_forward_end;   /* when the delivery stroke ended (NAN until then) */
+    double phi_cycle_end;   /* cam cycle: the angle that ends the revolution */
+    int in_rise;            /* cam: the current segment is the rise */
+    double t_rise_start;    /* cam: when the current rise began */
+    double rise_time;       /* cam: time spent in rises this cycle */
+    uint64_t nevents;
+    int flags;              /* DOSE_FLAG_* seen during the run */
+} run_context_t;
+
+struct model_drive;
+
+struct dose_model {
+    int drive;
+    int owns_memory;
+    const struct model_drive *ops;
+    model_params_t params;
+    model_derived_t derived;
+
+    /* state */
+    double t, u;
+    int mode;
+    int pristine;           /* still the default initial state: follows parameter changes */
+    plant_state_t x;
+    /* cam drive: the phase frozen for the current segment */
+    int cam_phase;
+    double cam_phase_start; /* absolute angle at which the current phase began */
+    int cam_direction;      /* sign of omega frozen for the segment */
+    int cam_motion_sign;    /* sign of v frozen for the segment (friction) */
+
+    /* hooks */
+    dose_motor_fn motor_hook;
+    void *motor_user;
+    dose_cam_fn cam_hook;
+    void *cam_user;
+    dose_observer_fn observer;
+    void *observer_user;
+    double observer_interval;
+
+    run_context_t run;
+    dose_ode_stats_t stats_total; /* finished runs */
+    char *error;                 /* -> error_storage: writable from const-model calls too */
+    char error_storage[MODEL_ERROR_SIZE];
+    dose_ode_t *ode;             /* lives in the same block, after the struct */
+};
+
+/* What each drive provides to the generic run loop (hydraulic.c, cam_drive.c). */
+typedef struct model_drive {
+    size_t n_states;
+    size_t n_roots;
+    void (*pack)(const dose_model_t *m, double *y);
+    void (*unpack)(dose_model_t *m, const double *y);
+    dose_rhs_fn rhs;             /* user pointer: the model */
+    dose_root_fn roots;
+    const int *root_directions;
+    /* Freeze what the coming segment's equations depend on (mode, phase, signs). */
+    void (*begin_segment)(dose_model_t *m);
+    /* Apply the roots that fired (which[] from dose_ode_root_info): mode changes, impacts,
+     * controller actions. Returns 1 when the integrator must restart, 0 when it may go on. */
+    int (*on_roots)(dose_model_t *m, const int *which);
+    void (*sample)(const dose_model_t *m, const double *y, dose_sample_t *s);
+    void (*initial_state)(dose_model_t *m);
+    /* Atol scales per integrator state. */
+    void (*state_scales)(const dose_model_t *m, double *scale);
+} model_drive_t;
+
+extern const model_drive_t hydraulic_drive;
+extern const model_drive_t cam_drive;
+
+void model_derive(dose_model_t *m);
+int model_fail(const dose_model_t *m, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+double model_motor_torque(const dose_model_t *m, double omega_m);
+/* Breakaway force F_fric(0) and driving force P of the hydraulic plunger for a state. */
+double plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp);
+double plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp);
+double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp);
+/* Cam profile s, s', s'' at absolute angle phi within the frozen phase; nonzero on hook failure. */
+int cam_profile(const dose_model_t *m, double phi, double s[3]);
+/* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */
+void cam_locate_phase(dose_model_t *m, double phi, int dir);
+int model_validate(dose_model_t *m);
+
+#endif

@@ -1,0 +1,38 @@
+/* Forces on the plunger and the motor torque, shared by both drives (docs/model.md, "Elements"). */
+#include <math.h>
+
+#include "model/elements.h"
+#include "model/model_internal.h"
+
+double model_motor_torque(const dose_model_t *m, double omega_m)
+{
+    const model_params_t *p = &m->params;
+    if (m->motor_hook != NULL) return m->motor_hook(omega_m, m->motor_user);
+    return motor_kloss(omega_m, p->motor_sync_speed, p->motor_breakdown_torque, p->motor_critical_slip);
+}
+
+/* F_fric(0): the force the plunger must exceed to break away from rest. */
+double plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp)
+{
+    const model_derived_t *d = &m->derived;
+    const model_params_t *p = &m->params;
+    return p->friction_static + d->B5 * fabs(p_pow) + d->B6 * fabs(p_disp) +
+           d->B7 * fabs(p->power_overflow_pressure) + /* B7 = 0 for the cam drive */
+           d->B8 * fabs(p->dispenser_overflow_pressure);
+}
+
+double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp)
+{
+    return plunger_breakaway(m, p_pow, p_disp) + m->derived.B4 * fabs(v);
+}
+
+/* P: the pressures' and the spring's net force in the delivery direction. */
+double plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp)
+{
+    const model_derived_t *d = &m->derived;
+    const model_params_t *p = &m->params;
+    /* A1 = A3 = 0 for the cam drive */
+    return d->A1 * p_pow - d->A2 * p_disp - d->A3 * p->power_overflow_pressure +
+           d->A4 * p->dispenser_overflow_pressure -
+           p->spring_rate * (p->spring_preload + x);
+}

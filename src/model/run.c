@@ -1,0 +1,258 @@
+/* The run loop shared by dose_step and dose_run_cycle: integrate segment by segment, stop at
+ * every root, let the drive apply mode changes and the controller, restart, and keep the cycle
+ * figures and the observer up to date. */
+#include <math.h>
+#include <string.h>
+
+#include "model/model_internal.h"
+
+typedef struct cycle_tracker {
+    double t_start, v_out0, v_in0, e0;
+    double p_disp_max, p_disp_min, p_pow_max, omega_min, omega_max, torque_max, alpha_max;
+} cycle_tracker_t;
+
+static void track(const dose_model_t *m, cycle_tracker_t *c)
+{
+    const plant_state_t *s = &m->x;
+    const model_params_t *p = &m->params;
+    c->p_disp_max = fmax(c->p_disp_max, s->p_disp);
+    c->p_disp_min = fmin(c->p_disp_min, s->p_disp);
+    c->p_pow_max = fmax(c->p_pow_max, s->p_pow);
+    c->omega_min = fmin(c->omega_min, s->omega);
+    c->omega_max = fmax(c->omega_max, s->omega);
+    c->torque_max = fmax(c->torque_max, m->u * model_motor_torque(m, p->gear_ratio * s->omega));
+    if (m->drive == DOSE_DRIVE_CAM) {
+        double lift[3];
+        if (cam_profile(m, s->phi, lift) == 0)
+            c->alpha_max = fmax(c->alpha_max, fabs(atan((lift[1] - p->cam_eccentricity) /
+                                                         (lift[0] + m->derived.cam_s0))));
+    }
+}
+
+static void tracker_start(const dose_model_t *m, cycle_tracker_t *c)
+{
+    c->t_start = m->t;
+    c->v_out0 = m->x.v_out, c->v_in0 = m->x.v_in, c->e0 = m->x.e_motor;
+    c->p_disp_max = c->p_pow_max = c->omega_max = c->torque_max = c->alpha_max = -HUGE_VAL;
+    c->p_disp_min = c->omega_min = HUGE_VAL;
+    track(m, c);
+}
+
+static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
+                       dose_cycle_t *out)
+{
+    if (out == NULL) return;
+    dose_cycle_t full;
+    memset(&full, 0, sizeof full);
+    full.size = out->size < sizeof full ? out->size : (uint32_t)sizeof full;
+    const run_context_t *run = &m->run;
+    full.flags = run->flags;
+    if (st->stiff) full.flags |= DOSE_FLAG_STIFF;
+    full.t_start = c->t_start;
+    full.duration = m->t - c->t_start;
+    if (m->drive == DOSE_DRIVE_CAM)
+        full.forward_duration = run->rise_time + (run->in_rise ? m->t - run->t_rise_start : 0.0);
+    else
+        full.forward_duration = run->reached_top ? run->t_forward_end - c->t_start : 0.0;
+    full.v_delivered = m->x.v_out - c->v_out0;
+    full.v_intake = m->x.v_in - c->v_in0;
+    full.v_geometric = m->derived.v_geometric;
+    full.volumetric_efficiency = full.v_delivered / full.v_geometric;
+    full.p_disp_max = c->p_disp_max, full.p_disp_min = c->p_disp_min;
+    full.p_pow_max = m->drive == DOSE_DRIVE_HYDRAULIC ? c->p_pow_max : 0.0;
+    full.omega_min = c->omega_min, full.omega_max = c->omega_max;
+    full.motor_torque_max = c->torque_max;
+    full.e_motor = m->x.e_motor - c->e0;
+    full.mean_power = full.duration > 0.0 ? full.e_motor / full.duration : 0.0;
+    full.pressure_angle_max = m->drive == DOSE_DRIVE_CAM ? c->alpha_max : 0.0;
+    full.nsteps = st->naccept, full.nrejected = st->nreject, full.nfev = st->nfev;
+    full.nevents = run->nevents, full.njac = st->njac, full.ndecomp = st->ndecomp;
+    memcpy(out, &full, full.size);
+}
+
+static void accumulate_stats(dose_model_t *m, const dose_ode_stats_t *st)
+{
+    dose_ode_stats_t *total = &m->stats_total;
+    total->nfev += st->nfev, total->nsteps += st->nsteps, total->naccept += st->naccept;
+    total->nreject += st->nreject, total->nroots += st->nroots;
+    total->njac += st->njac, total->ndecomp += st->ndecomp;
+    total->stiff |= st->stiff;
+    if (st->naccept > 0) total->h_last = st->h_last;
+}
+
+static int configure_solver(dose_model_t *m)
+{
+    const model_params_t *p = &m->params;
+    double scale[MODEL_MAX_STATES], atol[MODEL_MAX_STATES];
+    m->ops->state_scales(m, scale);
+    for (size_t i = 0; i < m->ops->n_states; i++) atol[i] = p->solver_rtol * scale[i];
+    int rc = dose_ode_set_method(m->ode, (int)p->solver_method);
+    if (rc == DOSE_OK) rc = dose_ode_set_tolerances_v(m->ode, p->solver_rtol, atol);
+    if (rc == DOSE_OK)
+        rc = dose_ode_set_initial_step(m->ode, (int)p->solver_method == DOSE_METHOD_RK4 ? p->solver_fixed_step : 0.0);
+    if (rc == DOSE_OK) rc = dose_ode_set_max_steps(m->ode, 0);
+    if (rc != DOSE_OK)
+        return model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
+    return dose_ode_reset_stats(m->ode);
+}
+
+/* The observer sees every accepted step (interval 0) or the multiples of the interval. */
+static int observe(dose_model_t *m, const double *y)
+{
+    dose_sample_t sample;
+    m->ops->sample(m, y, &sample);
+    if (m->observer(&sample, m->observer_user) != 0)
+        return model_fail(m, DOSE_ECALLBACK, "the observer stopped the run at t = %.9g s", sample.t);
+    return DOSE_OK;
+}
+
+static int observe_now(dose_model_t *m)
+{
+    if (m->observer == NULL) return DOSE_OK;
+    double y[MODEL_MAX_STATES];
+    m->ops->pack(m, y);
+    return observe(m, y);
+}
+
+/* Grid samples inside the step (t_prev, t]; *next_grid advances past them. */
+static int observe_grid(dose_model_t *m, double t, double *next_grid)
+{
+    if (m->observer == NULL || m->observer_interval <= 0.0) return DOSE_OK;
+    double y[MODEL_MAX_STATES], t_model = m->t;
+    int rc = DOSE_OK;
+    while (*next_grid <= t && rc == DOSE_OK) {
+        if (dose_ode_dense(m->ode, *next_grid, y) == DOSE_OK) {
+            m->t = *next_grid;
+            rc = observe(m, y);
+        }
+        *next_grid = m->observer_interval * (floor(*next_grid / m->observer_interval + 0.5) + 1.0);
+    }
+    m->t = t_model;
+    return rc;
+}
+
+static int restart(dose_model_t *m)
+{
+    double y[MODEL_MAX_STATES];
+    m->ops->pack(m, y);
+    return dose_ode_init(m->ode, m->t, y);
+}
+
+/* Restart after a mode change, going on with the step size the solution allowed before it rather
+ * than a fresh initial-step estimate, which costs evaluations and rejected steps. */
+static int restart_after_event(dose_model_t *m)
+{
+    dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    dose_ode_get_stats(m->ode, &st);
+    /* (configure_solver sets the automatic estimate back for the next run) */
+    if ((int)m->params.solver_method != DOSE_METHOD_RK4 && st.h_last > 0.0)
+        dose_ode_set_initial_step(m->ode, st.h_last);
+    return restart(m);
+}
+
+static int integration_failed(dose_model_t *m, int rc, double t)
+{
+    if (m->error[0] != '\0' && rc == DOSE_ECALLBACK) return rc; /* the hook said what failed */
+    return model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
+}
+
+static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle_t *out)
+{
+    int rc = model_validate(m);
+    if (rc != DOSE_OK) return rc;
+    if (m->pristine) m->ops->initial_state(m);
+    m->pristine = 0;
+    if ((rc = configure_solver(m)) != DOSE_OK) return rc;
+    m->error[0] = '\0';
+
+    run_context_t *run = &m->run;
+    memset(run, 0, sizeof *run);
+    run->control = control;
+    if (control == CONTROL_CYCLE) {
+        m->u = 1.0;
+        run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
+    }
+    m->ops->begin_segment(m);
+    if ((rc = restart(m)) != DOSE_OK) return model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+
+    cycle_tracker_t tracker;
+    tracker_start(m, &tracker);
+    double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(m->t / m->observer_interval) : 0.0;
+    if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
+    if (m->observer_interval > 0.0 && next_grid <= m->t) next_grid += m->observer_interval;
+
+    uint64_t max_steps = (uint64_t)m->params.solver_max_steps;
+    double y[MODEL_MAX_STATES];
+    while (m->t < t_end && !run->cycle_done) {
+        double t;
+        int step_rc = dose_ode_step(m->ode, t_end, &t, y);
+        if (step_rc < 0) {
+            m->t = t;
+            m->ops->unpack(m, y);
+            rc = integration_failed(m, step_rc, t);
+            break;
+        }
+        if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
+        m->t = t;
+        m->ops->unpack(m, y);
+        track(m, &tracker);
+        if (step_rc == DOSE_ROOT) {
+            int which[DOSE_ODE_MAX_ROOTS];
+            dose_ode_root_info(m->ode, which);
+            run->nevents++;
+            if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) break;
+            if (m->ops->on_roots(m, which)) {
+                if ((rc = restart_after_event(m)) != DOSE_OK) {
+                    rc = integration_failed(m, rc, t);
+                    break;
+                }
+                track(m, &tracker);
+                if ((rc = observe_now(m)) != DOSE_OK) break;
+            }
+        } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
+            break;
+        }
+        rc = DOSE_OK;
+        dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+        dose_ode_get_stats(m->ode, &st);
+        if (st.nsteps >= max_steps) {
+            rc = model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s",
+                            m->params.solver_max_steps, m->t);
+            break;
+        }
+    }
+done:
+    if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
+        run->flags |= DOSE_FLAG_STALLED;
+        rc = model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (x = %g m, mode %d)",
+                        m->params.cycle_t_max, m->x.x, m->mode);
+    }
+    if (tracker.p_disp_min < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
+    dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    dose_ode_get_stats(m->ode, &st);
+    accumulate_stats(m, &st);
+    fill_cycle(m, &tracker, &st, out);
+    return rc;
+}
+
+int dose_step(dose_model_t *m, double dt, double u)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    if (!(dt > 0.0) || !isfinite(dt)) return model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
+    if (!(u >= 0.0 && u <= 1.0)) return model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
+    double t_end = m->t + dt;
+    if (!(t_end > m->t)) return model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
+    double u_before = m->u;
+    m->u = u;
+    int rc = run(m, t_end, CONTROL_HELD, NULL);
+    if (rc == DOSE_EINCONSISTENT || rc == DOSE_EINVAL) m->u = u_before; /* refused before starting */
+    return rc;
+}
+
+int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    if (out != NULL && out->size < sizeof(uint32_t))
+        return model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
+    return run(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, out);
+}

@@ -1,0 +1,39 @@
+/*
+ * callbacks.c - the user-callback contract (SUNDIALS'), applied in one place:
+ * 0 success, > 0 recoverable (the driver retries with a smaller step), < 0 fatal.
+ * A derivative with NaN or infinity is treated as recoverable by the driver too (a step that was
+ * too large often leaves the domain of f), up to a limit.
+ */
+#include <math.h>
+
+#include "ode/ode_internal.h"
+
+static int all_finite(const double *v, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+int ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt)
+{
+    int rc;
+    ode->stats.nfev++;
+    rc = ode->rhs(t, y, dydt, ode->user);
+    if (rc < 0)
+        return DOSE_ECALLBACK;
+    if (rc > 0)
+        return ODE_RECOVER;
+    return all_finite(dydt, ode->n) ? 0 : ODE_NONFINITE;
+}
+
+/* Root functions are evaluated on the interpolant, never to take a step: a smaller step would
+ * not help, so any nonzero return is fatal, and a non-finite g is an error of its own. */
+int ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g)
+{
+    if (ode->g(t, y, g, ode->user) != 0)
+        return DOSE_ECALLBACK;
+    return all_finite(g, ode->ng) ? 0 : DOSE_ENONFINITE;
+}

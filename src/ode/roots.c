@@ -1,0 +1,345 @@
+/*
+ * roots.c - roots of g(t, y(t)) on the interpolant of the last accepted step.
+ *
+ * A searched interval [ta, tb] is cut into root_samples + 1 equal pieces. On each piece, in
+ * order, every active g_i is checked for
+ *   - a sign change between the piece's ends, or
+ *   - a dip: no sign change, but |g_i| decreasing at the left end and increasing at the right
+ *     end (signs of one-sided differences), i.e. a local minimum of |g_i| inside; a minimizer
+ *     (Brent's localmin) looks for a point where g_i has changed sign, which catches two
+ *     crossings far closer together than the sample spacing.
+ * The first piece with a crossing in an allowed direction holds the earliest root: every such
+ * crossing there is located (Illinois, safeguarded by bisection) to a few ulps of
+ * max(|t|, |h|); the earliest wins, and all located within that tolerance of it are reported
+ * together. The reported time is on the far side of every reported crossing (g_i has already
+ * changed sign or is exactly 0 there), so restarting there does not find them again.
+ *
+ * A g_i exactly 0 at the left end (the start, a restart, a root) is inactive until a sample
+ * shows it nonzero; that sample sets its reference sign without a root.
+ */
+#include <float.h>
+#include <math.h>
+
+#include "ode/ode_internal.h"
+
+#define PROBE_FRACTION 1e-8     /* one-sided difference step, relative to the sample spacing */
+#define LOCATE_MAX_ITER 300
+#define LOCALMIN_MAX_ITER 100
+
+static int sgn(double x) { return (x > 0.0) - (x < 0.0); }
+
+static int allowed(const struct dose_ode *ode, size_t i, int dir)
+{
+    return ode->rootdir[i] == 0 || ode->rootdir[i] == dir;
+}
+
+/* The location tolerance: a few ulps of max(|t|, |h|). */
+static double time_tol(const struct dose_ode *ode, double t)
+{
+    return 4.0 * DBL_EPSILON * fmax(fabs(t), fabs(ode->h_done));
+}
+
+static int eval_g(struct dose_ode *ode, double t, double *g)
+{
+    ode_state_at(ode, t, ode->yroot);
+    return ode_call_roots(ode, t, ode->yroot, g);
+}
+
+int ode_roots_baseline(struct dose_ode *ode)
+{
+    struct ode_roots *r = &ode->roots;
+    size_t i;
+    int rc = eval_g(ode, ode->t_user, r->g_left);
+    if (rc != 0)
+        return rc;
+    for (i = 0; i < ode->ng; i++)
+        r->s_left[i] = (signed char)sgn(r->g_left[i]);
+    r->dg_left_known = 0;
+    r->need_baseline = 0;
+    return 0;
+}
+
+/* Signs of dg_i/dt (in the integration direction) at t, where g(t) = g_t, by a difference over
+ * a step delta (signed: the integration direction) forward, or backward when backward != 0. */
+static int probe(struct dose_ode *ode, double t, double delta, int backward, const double *g_t,
+                 signed char *dg)
+{
+    struct ode_roots *r = &ode->roots;
+    const double tp = backward ? t - delta : t + delta;
+    size_t i;
+    int rc;
+    if (tp == t) { /* the piece is too short to tell: assume no dip */
+        for (i = 0; i < ode->ng; i++)
+            dg[i] = 0;
+        return 0;
+    }
+    if ((rc = eval_g(ode, tp, r->g_probe)) != 0)
+        return rc;
+    for (i = 0; i < ode->ng; i++)
+        dg[i] = (signed char)sgn(backward ? g_t[i] - r->g_probe[i] : r->g_probe[i] - g_t[i]);
+    return 0;
+}
+
+/*
+ * Brent's localmin (Algorithms for Minimization without Derivatives, 1973) for
+ * phi(u) = sg * g_i(a + u (b - a)) on u in (0, 1), stopped as soon as phi <= 0.
+ * *found = 1 and *tneg, *gneg (g_i there) when such a point exists.
+ */
+static int dip_search(struct dose_ode *ode, size_t i, int sg, double ta, double tb, int *found,
+                      double *tneg, double *gneg)
+{
+    double *g = ode->roots.g_work;
+    const double c = 0.5 * (3.0 - sqrt(5.0));
+    const double eps = sqrt(DBL_EPSILON), tabs = 4.0 * DBL_EPSILON;
+    double a = 0.0, b = 1.0, d = 0.0, e = 0.0;
+    double x, w, v, fx, fw, fv, u, fu, tt;
+    int iter, rc;
+
+    *found = 0;
+    x = w = v = c;
+    tt = ta + x * (tb - ta);
+    if ((rc = eval_g(ode, tt, g)) != 0)
+        return rc;
+    fx = fw = fv = sg * g[i];
+    if (fx <= 0.0) {
+        *found = 1, *tneg = tt, *gneg = g[i];
+        return 0;
+    }
+    for (iter = 0; iter < LOCALMIN_MAX_ITER; iter++) {
+        const double m = 0.5 * (a + b), tol = eps * fabs(x) + tabs, t2 = 2.0 * tol;
+        double p = 0.0, q = 0.0, rr = 0.0;
+        if (fabs(x - m) <= t2 - 0.5 * (b - a))
+            break;
+        if (fabs(e) > tol) { /* try a parabola through x, w, v */
+            rr = (x - w) * (fx - fv);
+            q = (x - v) * (fx - fw);
+            p = (x - v) * q - (x - w) * rr;
+            q = 2.0 * (q - rr);
+            if (q > 0.0)
+                p = -p;
+            else
+                q = -q;
+            rr = e;
+            e = d;
+        }
+        if (fabs(p) < fabs(0.5 * q * rr) && p > q * (a - x) && p < q * (b - x)) {
+            d = p / q;
+            u = x + d;
+            if (u - a < t2 || b - u < t2)
+                d = x < m ? tol : -tol;
+        } else { /* golden section */
+            e = x < m ? b - x : a - x;
+            d = c * e;
+        }
+        u = x + (fabs(d) >= tol ? d : (d > 0.0 ? tol : -tol));
+        tt = ta + u * (tb - ta);
+        if ((rc = eval_g(ode, tt, g)) != 0)
+            return rc;
+        fu = sg * g[i];
+        if (fu <= 0.0) {
+            *found = 1, *tneg = tt, *gneg = g[i];
+            return 0;
+        }
+        if (fu <= fx) {
+            if (u < x)
+                b = x;
+            else
+                a = x;
+            v = w, fv = fw;
+            w = x, fw = fx;
+            x = u, fx = fu;
+        } else {
+            if (u < x)
+                a = u;
+            else
+                b = u;
+            if (fu <= fw || w == x) {
+                v = w, fv = fw;
+                w = u, fw = fu;
+            } else if (fu <= fv || v == x || v == w) {
+                v = u, fv = fu;
+            }
+        }
+    }
+    return 0;
+}
+
+/* Illinois on c(t) = sg * g_i(t) over [lo, hi] with c(lo) > 0 >= c(hi). Each trial point keeps
+ * at least tol/2 from both ends; a bisection step follows when three trials have not halved the
+ * bracket. The result is the final hi: the crossing has happened there. */
+static int locate(struct dose_ode *ode, struct ode_root_candidate *k)
+{
+    double *g = ode->roots.g_work;
+    double lo = k->lo, hi = k->hi, clo = k->clo, chi = k->chi;
+    const double tol = time_tol(ode, hi);
+    double width_mark = fabs(hi - lo);
+    int side = 0, bisect = 0, iter, rc;
+
+    for (iter = 0; iter < LOCATE_MAX_ITER && fabs(hi - lo) > tol; iter++) {
+        const double half = hi > lo ? 0.5 * tol : -0.5 * tol;
+        double x, cx;
+        if (bisect)
+            x = lo + 0.5 * (hi - lo);
+        else
+            x = lo + (hi - lo) * (clo / (clo - chi));
+        if ((x - (lo + half)) * half < 0.0)
+            x = lo + half;
+        if ((x - (hi - half)) * half > 0.0)
+            x = hi - half;
+        if ((rc = eval_g(ode, x, g)) != 0)
+            return rc;
+        cx = k->sg * g[k->i];
+        if (cx <= 0.0) {
+            hi = x, chi = cx;
+            if (side == -1)
+                clo *= 0.5; /* Illinois: the end kept twice gets half its weight */
+            side = -1;
+        } else {
+            lo = x, clo = cx;
+            if (side == 1)
+                chi *= 0.5;
+            side = 1;
+        }
+        bisect = 0;
+        if (iter % 3 == 2) {
+            bisect = fabs(hi - lo) > 0.5 * width_mark;
+            width_mark = fabs(hi - lo);
+        }
+    }
+    k->root = hi;
+    return 0;
+}
+
+/* Candidates of the piece [a, b]: sign changes and dips of the active g_i. */
+static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_end, double delta,
+                            size_t *ncand)
+{
+    struct ode_roots *r = &ode->roots;
+    int dg_right_known = 0, rc;
+    size_t i;
+
+    *ncand = 0;
+    for (i = 0; i < ode->ng; i++) {
+        const int s = r->s_left[i];
+        const double gb = r->g_right[i];
+        struct ode_root_candidate *k = &r->cand[*ncand];
+        int found;
+        double tneg, gneg;
+
+        if (s == 0)
+            continue; /* inactive: wakes up at the first nonzero sample */
+        if (sgn(gb) != s) { /* crossed (or landed on 0) */
+            if (allowed(ode, i, -s)) {
+                k->i = i, k->lo = a, k->hi = b, k->clo = s * r->g_left[i], k->chi = s * gb;
+                k->sg = s, k->dir = -s;
+                ++*ncand;
+            }
+            continue;
+        }
+        if (!allowed(ode, i, -s) && !allowed(ode, i, s))
+            continue;
+        /* same sign at both ends: a dip between them? */
+        if (!r->dg_left_known) {
+            if ((rc = probe(ode, a, delta, 0, r->g_left, r->dg_left)) != 0)
+                return rc;
+            r->dg_left_known = 1;
+        }
+        if (s * r->dg_left[i] >= 0)
+            continue;
+        if (!dg_right_known) {
+            if ((rc = probe(ode, b, delta, b_is_end, r->g_right, r->dg_right)) != 0)
+                return rc;
+            dg_right_known = 1;
+        }
+        if (s * r->dg_right[i] <= 0)
+            continue;
+        if ((rc = dip_search(ode, i, s, a, b, &found, &tneg, &gneg)) != 0)
+            return rc;
+        if (!found)
+            continue;
+        if (allowed(ode, i, -s)) { /* the first crossing, away from the sign s */
+            k->i = i, k->lo = a, k->hi = tneg, k->clo = s * r->g_left[i], k->chi = s * gneg;
+            k->sg = s, k->dir = -s;
+            ++*ncand;
+        } else if (gneg != 0.0) { /* only the way back is wanted */
+            k->i = i, k->lo = tneg, k->hi = b, k->clo = -s * gneg, k->chi = -s * gb;
+            k->sg = -s, k->dir = s;
+            ++*ncand;
+        }
+    }
+    /* the right end's derivative signs serve as the next piece's left ones */
+    if (dg_right_known) {
+        for (i = 0; i < ode->ng; i++)
+            r->dg_left[i] = r->dg_right[i];
+    }
+    r->dg_left_known = dg_right_known;
+    return 0;
+}
+
+/* Locate every candidate, report the earliest root and those at the same time. */
+static int report(struct dose_ode *ode, size_t ncand, double *troot)
+{
+    struct ode_roots *r = &ode->roots;
+    const double dir = ode->dir;
+    double first, last, tol;
+    size_t j, i;
+    int rc;
+
+    for (j = 0; j < ncand; j++)
+        if ((rc = locate(ode, &r->cand[j])) != 0)
+            return rc;
+    first = r->cand[0].root;
+    for (j = 1; j < ncand; j++)
+        if ((r->cand[j].root - first) * dir < 0.0)
+            first = r->cand[j].root;
+    tol = time_tol(ode, first);
+    last = first;
+    for (j = 0; j < ncand; j++)
+        if ((r->cand[j].root - first) * dir <= tol && (r->cand[j].root - last) * dir > 0.0)
+            last = r->cand[j].root;
+
+    /* the new reference signs: g at the reported time */
+    if ((rc = eval_g(ode, last, r->g_left)) != 0)
+        return rc;
+    for (i = 0; i < ode->ng; i++) {
+        r->info[i] = 0;
+        r->s_left[i] = (signed char)sgn(r->g_left[i]);
+    }
+    for (j = 0; j < ncand; j++)
+        if ((r->cand[j].root - first) * dir <= tol)
+            r->info[r->cand[j].i] = r->cand[j].dir;
+    r->dg_left_known = 0;
+    *troot = last;
+    return DOSE_ROOT;
+}
+
+int ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot)
+{
+    struct ode_roots *r = &ode->roots;
+    const unsigned pieces = ode->root_samples + 1u;
+    const double delta = PROBE_FRACTION * (tb - ta) / pieces;
+    double a = ta;
+    unsigned j;
+    size_t i, ncand;
+    int rc;
+
+    if (ta == tb)
+        return 0;
+    for (j = 1; j <= pieces; j++) {
+        const double b = j == pieces ? tb : ta + (tb - ta) * ((double)j / (double)pieces);
+        if ((rc = eval_g(ode, b, r->g_right)) != 0)
+            return rc;
+        if ((rc = piece_candidates(ode, a, b, j == pieces, delta, &ncand)) != 0)
+            return rc;
+        if (ncand > 0)
+            return report(ode, ncand, troot);
+        /* no root here: b becomes the left end; new signs (crossings not asked for, zeros,
+         * functions waking up) are taken as they are */
+        for (i = 0; i < ode->ng; i++) {
+            r->g_left[i] = r->g_right[i];
+            r->s_left[i] = (signed char)sgn(r->g_right[i]);
+        }
+        a = b;
+    }
+    return 0;
+}

@@ -1,0 +1,296 @@
+/* The plunger's hybrid modes, stalls, cavitation, and the stepping API. */
+#include <string.h>
+
+#include "model_fixtures.h"
+#include "test_util.h"
+
+#define PI 3.14159265358979323846
+
+/* A hydraulic model held mid-stroke with a driving force P = fraction * breakaway force. The shaft
+ * is made so heavy that the pump does not move in the test's time, and unloading is off, so the
+ * pressures stay where they were put. */
+static dose_model_t *held_mid_stroke(double fraction)
+{
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    set_or_fail(m, "shaft.inertia", 1e9);
+    set_or_fail(m, "pump.unload_conductance", 0.0);
+    double d_pow = get_or_fail(m, "power.bore"), r_pow = get_or_fail(m, "power.rod");
+    double d = get_or_fail(m, "dispenser.bore"), r = get_or_fail(m, "dispenser.rod");
+    double a1 = PI * d_pow * d_pow / 4, a2 = PI * d * d / 4, a3 = PI * (d_pow * d_pow - r_pow * r_pow) / 4;
+    double a4 = PI * (d * d - r * r) / 4;
+    double p_disp = 3e6, x = 0.01, p7 = 1e5, p8 = 1e5;
+    double spring = get_or_fail(m, "spring.rate") * (get_or_fail(m, "spring.preload") + x);
+    double fp = get_or_fail(m, "power.seal_friction") * get_or_fail(m, "power.seal_height");
+    double fd = get_or_fail(m, "dispenser.seal_friction") * get_or_fail(m, "dispenser.seal_height");
+    /* breakaway = F0 + B5 p_pow + B6 p_disp + B7 p7 + B8 p8; P = a1 p_pow - rest; solve P = k*F(p_pow) */
+    double b5 = PI * fp * d_pow / 2, b6 = PI * fd * d / 2, b7 = PI * fp * (d_pow + r_pow) / 2, b8 = PI * fd * (d + r) / 2;
+    double rest = a2 * p_disp + a3 * p7 - a4 * p8 + spring;
+    double base = 20.0 + b6 * p_disp + b7 * p7 + b8 * p8;
+    double p_pow = (rest + fraction * base) / (a1 - fraction * b5);
+    /* delivery valve shut (p_disp below p_press), supply valve shut (above p_supply) */
+    dose_state_t s = new_state();
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    s.x = x, s.v = 0.0, s.mode = DOSE_MODE_STUCK, s.p_pow = p_pow, s.p_disp = p_disp, s.omega = 0.0;
+    assert_int_equal(dose_set_state(m, &s), DOSE_OK);
+    return m;
+}
+
+static void test_plunger_stays_stuck_below_breakaway(void **state)
+{
+    (void)state;
+    dose_model_t *m = held_mid_stroke(0.9);
+    assert_int_equal(dose_step(m, 0.05, 0.0), DOSE_OK);
+    dose_state_t s = new_state();
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    assert_int_equal(s.mode, DOSE_MODE_STUCK);
+    assert_true(s.x == 0.01 && s.v == 0.0);
+    dose_model_free(m);
+
+    m = held_mid_stroke(1.1);
+    assert_int_equal(dose_step(m, 0.001, 0.0), DOSE_OK);
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    assert_true(s.x > 0.01);
+    assert_true(s.mode == DOSE_MODE_SLIDE_FWD || s.mode == DOSE_MODE_STUCK);
+    dose_model_free(m);
+
+    m = held_mid_stroke(-1.1); /* pulled back harder than friction holds */
+    assert_int_equal(dose_step(m, 0.001, 0.0), DOSE_OK);
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    assert_true(s.x < 0.01);
+    dose_model_free(m);
+}
+
+static void test_stall_returns_partial_figures_and_keeps_model_usable(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    set_or_fail(m, "line.delivery_pressure", 1.5e8); /* beyond what the drive's pressure can push */
+    set_or_fail(m, "cycle.t_max", 0.3);
+    dose_cycle_t c = new_cycle();
+    assert_int_equal(dose_run_cycle(m, &c), DOSE_ESTALL);
+    assert_true(c.flags & DOSE_FLAG_STALLED);
+    assert_non_null(strstr(dose_last_error(m), "cycle.t_max"));
+    assert_close(c.duration, 0.3, 1e-12);
+    assert_true(c.nsteps > 0 && c.p_pow_max > 1e6);
+    dose_state_t s = new_state();
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    assert_close(s.t, 0.3, 1e-12);
+    /* the model goes on: with a reachable pressure the next cycle completes */
+    set_or_fail(m, "line.delivery_pressure", 6e6);
+    set_or_fail(m, "cycle.t_max", 10.0);
+    c = new_cycle();
+    assert_int_equal(dose_run_cycle(m, &c), DOSE_OK);
+    assert_true(c.v_delivered > 5e-6);
+    dose_model_free(m);
+}
+
+static void test_cavitation_is_flagged_with_a_small_supply_valve(void **state)
+{
+    (void)state;
+    for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
+        dose_model_t *m = dose_model_new(drive);
+        dose_cycle_t c;
+        run_cycles(m, 1, &c);
+        assert_int_equal(c.flags & DOSE_FLAG_CAVITATION, 0);
+        set_or_fail(m, "valve.supply_conductance", 2e-10);
+        c = new_cycle();
+        int rc = dose_run_cycle(m, &c);
+        assert_true(rc == DOSE_OK || rc == DOSE_ESTALL);
+        assert_true(c.flags & DOSE_FLAG_CAVITATION);
+        assert_true(c.p_disp_min < get_or_fail(m, "liquid.vapor_pressure"));
+        dose_model_free(m);
+    }
+}
+
+/* A controller ticking dose_step every millisecond with the built-in controller's schedule. */
+static void test_step_reproduces_run_cycle(void **state)
+{
+    (void)state;
+    dose_model_t *reference = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    dose_cycle_t c = new_cycle();
+    assert_int_equal(dose_run_cycle(reference, &c), DOSE_OK);
+
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    dose_state_t s = new_state();
+    double u = 1.0, tick = 1e-3;
+    int reached_top = 0, ticks = 0;
+    for (; ticks < 5000; ticks++) {
+        assert_int_equal(dose_step(m, tick, u), DOSE_OK);
+        assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+        if (!reached_top && s.mode == DOSE_MODE_AT_TOP) reached_top = 1, u = 0.0;
+        if (reached_top && s.mode == DOSE_MODE_AT_BOTTOM) break;
+    }
+    assert_true(reached_top);
+    assert_close(s.t, (ticks + 1) * tick, 1e-9);
+    assert_true(fabs(s.t - c.duration) <= 2 * tick);
+    assert_close(s.v_out, c.v_delivered, 2e-3);
+    assert_close(s.v_in, c.v_intake, 2e-3);
+    dose_model_free(m);
+    dose_model_free(reference);
+}
+
+static void test_state_round_trip_and_validation(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    assert_int_equal(dose_step(m, 0.2, 1.0), DOSE_OK);
+    dose_state_t a = new_state(), b = new_state();
+    assert_int_equal(dose_get_state(m, &a), DOSE_OK);
+    assert_int_equal(dose_set_state(m, &a), DOSE_OK);
+    assert_int_equal(dose_get_state(m, &b), DOSE_OK);
+    assert_memory_equal(&a, &b, sizeof a);
+
+    dose_state_t bad = a;
+    bad.x = 1.0;
+    assert_int_equal(dose_set_state(m, &bad), DOSE_ERANGE);
+    assert_non_null(strstr(dose_last_error(m), "plunger.stroke"));
+    bad = a, bad.p_disp = NAN;
+    assert_int_equal(dose_set_state(m, &bad), DOSE_EINVAL);
+    assert_non_null(strstr(dose_last_error(m), "p_disp"));
+    bad = a, bad.mode = 42;
+    assert_int_equal(dose_set_state(m, &bad), DOSE_EINVAL);
+    bad = a, bad.mode = DOSE_MODE_AT_TOP;
+    assert_int_equal(dose_set_state(m, &bad), DOSE_EINVAL);
+    bad = a, bad.size = 4;
+    assert_int_equal(dose_set_state(m, &bad), DOSE_EINVAL);
+    assert_int_equal(dose_get_state(m, &b), DOSE_OK);
+    assert_memory_equal(&a, &b, sizeof a);
+
+    assert_int_equal(dose_step(m, -1.0, 1.0), DOSE_EINVAL);
+    assert_int_equal(dose_step(m, NAN, 1.0), DOSE_EINVAL);
+    assert_int_equal(dose_step(m, 1e-3, 1.5), DOSE_ERANGE);
+    assert_non_null(strstr(dose_last_error(m), "u = 1.5"));
+    assert_int_equal(dose_get_state(m, &b), DOSE_OK);
+    assert_memory_equal(&a, &b, sizeof a);
+
+    assert_int_equal(dose_reset(m), DOSE_OK);
+    assert_int_equal(dose_get_state(m, &b), DOSE_OK);
+    assert_true(b.t == 0.0 && b.x == 0.0 && b.v_out == 0.0 && b.mode == DOSE_MODE_AT_BOTTOM);
+    assert_close(b.omega, 157.08, 1e-15);
+    /* the default initial state follows the parameters until the model runs */
+    set_or_fail(m, "line.supply_pressure", 2e5);
+    assert_int_equal(dose_get_state(m, &b), DOSE_OK);
+    assert_close(b.p_disp, 2e5, 0);
+    dose_model_free(m);
+
+    dose_model_t *cam = dose_model_new(DOSE_DRIVE_CAM);
+    assert_int_equal(dose_get_state(cam, &a), DOSE_OK);
+    a.phi = PI / 2; /* mid-rise: x follows the cam law */
+    assert_int_equal(dose_set_state(cam, &a), DOSE_OK);
+    assert_int_equal(dose_get_state(cam, &b), DOSE_OK);
+    assert_close(b.x, 0.01, 1e-12);
+    assert_int_equal(b.mode, DOSE_MODE_SLIDE_FWD);
+    dose_model_free(cam);
+}
+
+static double kloss(double omega_m, void *user)
+{
+    (void)user;
+    double s = (157.08 - omega_m) / 157.08;
+    return 2 * 5.7 * s * 0.36 / (s * s + 0.36 * 0.36);
+}
+
+static int poly7_cam(double phi, double s[3], void *user)
+{
+    (void)user;
+    double L = 0.02;
+    int rise = phi < PI;
+    double tau = rise ? phi / PI : (phi - PI) / PI;
+    double t2 = tau * tau, t3 = t2 * tau;
+    double f = t3 * tau * (35 - 84 * tau + 70 * t2 - 20 * t3);
+    double f1 = t3 * (140 - 420 * tau + 420 * t2 - 140 * t3);
+    double f2 = t2 * (420 - 1680 * tau + 2100 * t2 - 840 * t3);
+    s[0] = rise ? L * f : L * (1 - f);
+    s[1] = (rise ? 1 : -1) * L * f1 / PI;
+    s[2] = (rise ? 1 : -1) * L * f2 / (PI * PI);
+    return 0;
+}
+
+static int failing_cam(double phi, double s[3], void *user)
+{
+    (void)user;
+    s[0] = s[1] = s[2] = 0.0;
+    return phi > 1.0;
+}
+
+static void test_hooks_equal_to_builtins_give_the_same_results(void **state)
+{
+    (void)state;
+    for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
+        dose_model_t *builtin = dose_model_new(drive), *hooked = dose_model_new(drive);
+        assert_int_equal(dose_set_motor(hooked, kloss, NULL), DOSE_OK);
+        dose_cycle_t a, b;
+        run_cycles(builtin, 1, &a);
+        run_cycles(hooked, 1, &b);
+        assert_close(b.duration, a.duration, 1e-12);
+        assert_close(b.v_delivered, a.v_delivered, 1e-12);
+        assert_close(b.e_motor, a.e_motor, 1e-12);
+        assert_true(b.nsteps == a.nsteps);
+        dose_model_free(builtin);
+        dose_model_free(hooked);
+    }
+    dose_model_t *builtin = dose_model_new(DOSE_DRIVE_CAM), *hooked = dose_model_new(DOSE_DRIVE_CAM);
+    assert_int_equal(dose_set_cam(hooked, poly7_cam, NULL), DOSE_OK);
+    assert_int_equal(dose_set_string(hooked, "cam.law", "user"), DOSE_OK);
+    dose_cycle_t a, b;
+    run_cycles(builtin, 1, &a);
+    run_cycles(hooked, 1, &b);
+    assert_close(b.duration, a.duration, 1e-9);
+    assert_close(b.v_delivered, a.v_delivered, 1e-9);
+    assert_close(b.p_disp_max, a.p_disp_max, 1e-9);
+    assert_close(b.motor_torque_max, a.motor_torque_max, 1e-9);
+
+    /* a failing hook stops the run with a message, and the model stays usable */
+    assert_int_equal(dose_set_cam(hooked, failing_cam, NULL), DOSE_OK);
+    b = new_cycle();
+    assert_int_equal(dose_run_cycle(hooked, &b), DOSE_ECALLBACK);
+    assert_non_null(strstr(dose_last_error(hooked), "cam hook"));
+    assert_true(b.duration > 0.0);
+    assert_int_equal(dose_set_cam(hooked, poly7_cam, NULL), DOSE_OK);
+    b = new_cycle();
+    assert_int_equal(dose_run_cycle(hooked, &b), DOSE_OK);
+    dose_model_free(builtin);
+    dose_model_free(hooked);
+}
+
+static int count_samples(const dose_sample_t *s, void *user)
+{
+    int *n = user;
+    assert_true(s->size == sizeof *s);
+    (*n)++;
+    return *n >= 100; /* stop after 100 samples */
+}
+
+static void test_observer_grid_and_stop(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    int n = 0;
+    assert_int_equal(dose_set_observer(m, count_samples, &n, -1.0), DOSE_EINVAL);
+    assert_int_equal(dose_set_observer(m, count_samples, &n, 1e-3), DOSE_OK);
+    dose_cycle_t c = new_cycle();
+    assert_int_equal(dose_run_cycle(m, &c), DOSE_ECALLBACK);
+    assert_int_equal(n, 100);
+    assert_non_null(strstr(dose_last_error(m), "observer"));
+    dose_state_t s = new_state();
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    assert_true(s.t > 0.09 && s.t < 0.11);
+    assert_int_equal(dose_set_observer(m, NULL, NULL, 0.0), DOSE_OK);
+    c = new_cycle();
+    assert_int_equal(dose_run_cycle(m, &c), DOSE_OK);
+    dose_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plunger_stays_stuck_below_breakaway),
+        cmocka_unit_test(test_stall_returns_partial_figures_and_keeps_model_usable),
+        cmocka_unit_test(test_cavitation_is_flagged_with_a_small_supply_valve),
+        cmocka_unit_test(test_step_reproduces_run_cycle),
+        cmocka_unit_test(test_state_round_trip_and_validation),
+        cmocka_unit_test(test_hooks_equal_to_builtins_give_the_same_results),
+        cmocka_unit_test(test_observer_grid_and_stop),
+    };
+    return cmocka_run_group_tests_name("model_modes", tests, NULL, NULL);
+}

@@ -1,0 +1,24 @@
+#!/bin/sh
+# Make sure the packages the tests need are there: install them through apt-get when running
+# as root, otherwise stop with a one-line message naming what is missing.
+set -u
+PYTHON=${PYTHON:-python3}
+missing=""
+have_header() { printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <%s>\n' "$1" |
+    ${CC:-cc} -E -x c - >/dev/null 2>&1; }
+have_header cmocka.h || missing="$missing libcmocka-dev"
+command -v "$PYTHON" >/dev/null 2>&1 || missing="$missing python3"
+if command -v "$PYTHON" >/dev/null 2>&1; then
+    "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
+fi
+command -v nm >/dev/null 2>&1 || missing="$missing binutils"
+[ -z "$missing" ] && exit 0
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "check-deps: installing$missing"
+    export DEBIAN_FRONTEND=noninteractive
+    { apt-get update -qq && apt-get install -y -qq --no-install-recommends $missing; } >/dev/null 2>&1 ||
+        { echo "check-deps: apt-get could not install$missing"; exit 1; }
+    exit 0
+fi
+echo "check-deps: the tests need$missing; install with: sudo apt-get install$missing"
+exit 1
