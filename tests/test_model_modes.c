@@ -92,7 +92,7 @@ static void test_cavitation_is_flagged_with_a_small_supply_valve(void **state)
         dose_cycle_t c;
         run_cycles(m, 1, &c);
         assert_int_equal(c.flags & DOSE_FLAG_CAVITATION, 0);
-        set_or_fail(m, "valve.supply_conductance", 2e-10);
+        set_or_fail(m, "valve.supply_conductance", 2e-8);
         c = new_cycle();
         int rc = dose_run_cycle(m, &c);
         assert_true(rc == DOSE_OK || rc == DOSE_ESTALL);

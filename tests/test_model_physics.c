@@ -66,31 +66,34 @@ static void test_mass_balance_of_compressible_liquid(void **state)
         double dp = get_or_fail(m, "line.delivery_pressure") - get_or_fail(m, "line.supply_pressure");
         double expected = expm1(k2 * dp);
         double measured = c.v_intake / c.v_delivered - 1.0;
-        assert_close(measured, expected, 0.05);
+        /* the cam pushes faster at mid-stroke: its delivery valve's own pressure drop (p_disp_max
+         * is 0.5 MPa over the consumer's) adds to the compression, hence the wider margin */
+        assert_close(measured, expected, drive == DOSE_DRIVE_CAM ? 0.08 : 0.03);
         dose_model_free(m);
     }
 }
 
-/* Stiff liquid and walls and wide-open valves: the dose tends to the geometric volume. */
+/* Stiffer liquid and walls: the dose tends to the geometric volume. Nearly all of the default
+ * gap (0.37 %) is the liquid's compression at full chamber, K2*dp*(dV + A2*L)/(A2*L) = 0.36 %,
+ * so stiffening k-fold must shrink the gap about k-fold. (The explicit method's cost grows with
+ * the stiffness: the factors stay small here.) */
 static void test_dose_tends_to_geometric_volume(void **state)
 {
     (void)state;
-    double previous_gap = 1.0;
+    double gaps[3];
     for (int k = 0; k < 3; k++) {
-        double stiff = pow(30.0, k), open = pow(10.0, k);
-        static const char *const names[] = {"dispenser.liquid_modulus", "dispenser.wall_modulus",
-                                            "valve.delivery_conductance", "valve.supply_conductance", NULL};
-        const double values[] = {2.2e9 * stiff, 2e11 * stiff, 6e-8 * open, 2e-7 * open};
+        double stiff = pow(2.0, k);
+        static const char *const names[] = {"dispenser.liquid_modulus", "dispenser.wall_modulus", NULL};
+        const double values[] = {2.2e9 * stiff, 2e11 * stiff};
         dose_model_t *m = model_with(DOSE_DRIVE_HYDRAULIC, names, values);
         dose_cycle_t c;
         run_cycles(m, 1, &c);
-        double gap = 1.0 - c.volumetric_efficiency;
-        assert_true(gap > 0.0);
-        assert_true(gap < previous_gap);
-        previous_gap = gap;
+        gaps[k] = 1.0 - c.volumetric_efficiency;
+        assert_true(gaps[k] > 0.0);
+        if (k > 0) assert_close(gaps[k] / gaps[k - 1], 0.5, 0.1);
         dose_model_free(m);
     }
-    assert_true(previous_gap < 2e-4);
+    assert_close(gaps[0], 0.0037, 0.05);
 }
 
 static double delivered_with(int drive, const char *name, double value)

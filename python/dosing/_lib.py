@@ -77,7 +77,6 @@ class OdeStats(Structure):
         ("h_last", c_double),
         ("njac", c_uint64),
         ("ndecomp", c_uint64),
-        ("nfail", c_uint64),
     ]
 
 

@@ -72,10 +72,15 @@ class InvalidArgumentError(DoseError, ValueError):
     """DOSE_EINVAL: a NaN, a bad step size, a state that does not fit, ..."""
 
 
-class InvalidParameterError(InvalidArgumentError):
-    """A parameter value the library refused by itself (DOSE_ERANGE; DOSE_EINVAL from dose_set).
+class OutOfRangeError(InvalidArgumentError):
+    """DOSE_ERANGE: a value outside its documented bounds (a control input u outside [0, 1], a
+    plunger position outside the stroke, ...)."""
 
-    ``parameter`` names the parameter."""
+
+class InvalidParameterError(InvalidArgumentError):
+    """A parameter value that dose_set refused by itself: not finite (DOSE_EINVAL), outside its
+    bounds, not whole, not a valid index (DOSE_ERANGE). ``parameter`` names the parameter; the
+    message says which rule was broken."""
 
     parameter = None
 
@@ -129,7 +134,7 @@ _BY_CODE = {
     ECALLBACK: CallbackError,
     ENONFINITE: IntegrationError,
     EUNKNOWN: UnknownParameterError,
-    ERANGE: InvalidParameterError,
+    ERANGE: OutOfRangeError,
     EINCONSISTENT: InconsistentParametersError,
     ESTALL: StallError,
     ESTATE: StateError,

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from . import _lib
-from .errors import (ECALLBACK, EINVAL, ERANGE, ESTALL, EUNKNOWN, DoseError,
+from .errors import (EINVAL, ERANGE, ESTALL, EUNKNOWN, DoseError,
                      InvalidParameterError, StallError, UnknownParameterError, error_class)
 
 __all__ = ["Model", "Mode", "ParamInfo", "Parameter", "Cycle", "State", "Sample", "Trajectory",
@@ -704,7 +704,7 @@ class Model:
         An exception raised inside f stops the run and is re-raised from the call that ran the
         model (run_cycle, step, ...). A non-finite result stops it with CallbackError."""
         if f is None:
-            self._check(self._cdll.dose_set_motor(self._handle, None, None), "dose_set_motor")
+            self._check(self._cdll.dose_set_motor(self._handle, _lib.MOTOR_FN(), None), "dose_set_motor")
             self._motor = self._motor_fn = None
             return
         if not callable(f):
@@ -734,7 +734,7 @@ class Model:
         if self._drive != _lib.DRIVE_CAM:
             raise ValueError("set_cam: a cam hook needs drive='cam' (this model is %s)" % self.drive)
         if f is None:
-            self._check(self._cdll.dose_set_cam(self._handle, None, None), "dose_set_cam")
+            self._check(self._cdll.dose_set_cam(self._handle, _lib.CAM_FN(), None), "dose_set_cam")
             self._cam = self._cam_fn = None
             if self["cam.law"] == "user":
                 self["cam.law"] = self._law_before_cam_hook or "poly7"
@@ -795,6 +795,8 @@ class Model:
         self._observer, self._observer_fn, self._observer_interval = f, fn, float(interval)
 
     def _install_observer(self, fn, interval):
+        if fn is None:
+            fn = _lib.OBSERVER_FN()  # NULL: no observer
         self._check(self._cdll.dose_set_observer(self._handle, fn, None, interval), "dose_set_observer")
         self._installed_observer = fn  # keep whatever the library holds alive
 

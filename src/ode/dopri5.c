@@ -57,8 +57,8 @@
 #define BETA 0.04  /* Lund stabilization */
 #define FACOLD0 1.0e-4
 
-/* Stiffness test: every NSTIFF accepted steps (and at each step while positives accumulate). */
-#define NSTIFF 1000u
+/* Stiffness test: every ode->stiff_interval accepted steps (Hairer's NSTIFF), and at each step
+ * while positive results accumulate. */
 #define STIFF_HLAMB 3.25
 #define STIFF_COUNT 15
 #define NONSTIFF_RESET 6
@@ -213,7 +213,7 @@ static void dopri5_stiffness(struct dose_ode *ode, double h)
     double stnum = 0.0, stden = 0.0;
     size_t i;
 
-    if (ode->stats.naccept % NSTIFF != 0 && s->iasti <= 0)
+    if (ode->stats.naccept % ode->stiff_interval != 0 && s->iasti <= 0)
         return;
     for (i = 0; i < ode->n; i++) {
         stnum = stnum + sq(k7[i] - k6[i]);

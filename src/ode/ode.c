@@ -20,6 +20,7 @@
 #define DEFAULT_MAX_STEPS 100000u
 #define DEFAULT_ROOT_SAMPLES 4u
 #define MAX_ROOT_SAMPLES 1000u
+#define DEFAULT_STIFF_INTERVAL 1000u /* Hairer's NSTIFF */
 
 /* Vectors of length n: y, ynew, f, fnew, atol, yroot, the stages, the dense coefficients. */
 #define NVEC (6 + ODE_NSTAGE + ODE_NCONT)
@@ -78,6 +79,7 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
     ode->hmax = INFINITY;
     ode->max_steps = DEFAULT_MAX_STEPS;
     ode->root_samples = DEFAULT_ROOT_SAMPLES;
+    ode->stiff_interval = DEFAULT_STIFF_INTERVAL;
     ode->stats.size = (uint32_t)sizeof(dose_ode_stats_t);
 
     p = (double *)(void *)((char *)mem + header_size());

@@ -112,6 +112,8 @@ struct dose_ode {
     double h0;
     uint64_t max_steps;
     unsigned root_samples;
+    uint64_t stiff_interval;    /* DOPRI5's stiffness test every this many accepted steps
+                                   (Hairer's NSTIFF, 1000; no public setter yet) */
 
     /* where the object lives */
     int owned;                  /* allocated by dose_ode_new: dose_ode_free releases it */

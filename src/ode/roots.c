@@ -14,8 +14,10 @@
  * together. The reported time is on the far side of every reported crossing (g_i has already
  * changed sign or is exactly 0 there), so restarting there does not find them again.
  *
- * A g_i exactly 0 at the left end (the start, a restart, a root) is inactive until a sample
- * shows it nonzero; that sample sets its reference sign without a root.
+ * A g_i exactly 0 where the search starts afresh (dose_ode_init, dose_ode_set_roots) is inactive
+ * until a sample shows it nonzero; that sample sets its reference sign without a root. A g_i
+ * that lands exactly on 0 during the run (at its root, or at a sample in an unwatched direction)
+ * counts as crossed: its reference sign becomes the one it was heading for.
  */
 #include <float.h>
 #include <math.h>
@@ -82,11 +84,11 @@ static int probe(struct dose_ode *ode, double t, double delta, int backward, con
 
 /*
  * Brent's localmin (Algorithms for Minimization without Derivatives, 1973) for
- * phi(u) = sg * g_i(a + u (b - a)) on u in (0, 1), stopped as soon as phi <= 0.
- * *found = 1 and *tneg, *gneg (g_i there) when such a point exists.
+ * phi(u) = sg * g_i(ta + u (tb - ta)) on u in (0, 1), stopped as soon as phi <= 0 (phi < 0 when
+ * strict). *found = 1 and *tneg, *gneg (g_i there) when such a point exists.
  */
-static int dip_search(struct dose_ode *ode, size_t i, int sg, double ta, double tb, int *found,
-                      double *tneg, double *gneg)
+static int seek_sign(struct dose_ode *ode, size_t i, int sg, double ta, double tb, int strict,
+                     int *found, double *tneg, double *gneg)
 {
     double *g = ode->roots.g_work;
     const double c = 0.5 * (3.0 - sqrt(5.0));
@@ -101,7 +103,7 @@ static int dip_search(struct dose_ode *ode, size_t i, int sg, double ta, double 
     if ((rc = eval_g(ode, tt, g)) != 0)
         return rc;
     fx = fw = fv = sg * g[i];
-    if (fx <= 0.0) {
+    if (fx < 0.0 || (fx == 0.0 && !strict)) {
         *found = 1, *tneg = tt, *gneg = g[i];
         return 0;
     }
@@ -136,7 +138,7 @@ static int dip_search(struct dose_ode *ode, size_t i, int sg, double ta, double 
         if ((rc = eval_g(ode, tt, g)) != 0)
             return rc;
         fu = sg * g[i];
-        if (fu <= 0.0) {
+        if (fu < 0.0 || (fu == 0.0 && !strict)) {
             *found = 1, *tneg = tt, *gneg = g[i];
             return 0;
         }
@@ -172,8 +174,24 @@ static int locate(struct dose_ode *ode, struct ode_root_candidate *k)
     double *g = ode->roots.g_work;
     double lo = k->lo, hi = k->hi, clo = k->clo, chi = k->chi;
     const double tol = time_tol(ode, hi);
-    double width_mark = fabs(hi - lo);
+    double width_mark;
     int side = 0, bisect = 0, iter, rc;
+
+    if (!(clo > 0.0)) {
+        /* g_i sat exactly on 0 at lo (it landed there at its last root): the way back starts
+         * where it is strictly on the sign c > 0; if it never got there it only touched 0 */
+        int found;
+        double tpos, gpos;
+        if ((rc = seek_sign(ode, k->i, -k->sg, lo, hi, 1, &found, &tpos, &gpos)) != 0)
+            return rc;
+        if (!found) {
+            k->root = lo + (hi > lo ? tol : -tol);
+            return 0;
+        }
+        lo = tpos;
+        clo = k->sg * gpos;
+    }
+    width_mark = fabs(hi - lo);
 
     for (iter = 0; iter < LOCATE_MAX_ITER && fabs(hi - lo) > tol; iter++) {
         const double half = hi > lo ? 0.5 * tol : -0.5 * tol;
@@ -253,7 +271,7 @@ static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_e
         }
         if (s * r->dg_right[i] <= 0)
             continue;
-        if ((rc = dip_search(ode, i, s, a, b, &found, &tneg, &gneg)) != 0)
+        if ((rc = seek_sign(ode, i, s, a, b, 0, &found, &tneg, &gneg)) != 0)
             return rc;
         if (!found)
             continue;
@@ -306,8 +324,11 @@ static int report(struct dose_ode *ode, size_t ncand, double *troot)
         r->s_left[i] = (signed char)sgn(r->g_left[i]);
     }
     for (j = 0; j < ncand; j++)
-        if ((r->cand[j].root - first) * dir <= tol)
+        if ((r->cand[j].root - first) * dir <= tol) {
             r->info[r->cand[j].i] = r->cand[j].dir;
+            /* exactly 0 at its root: it is on its way to the sign it crossed to */
+            r->s_left[r->cand[j].i] = (signed char)r->cand[j].dir;
+        }
     r->dg_left_known = 0;
     *troot = last;
     return DOSE_ROOT;
@@ -337,7 +358,10 @@ int ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot)
          * functions waking up) are taken as they are */
         for (i = 0; i < ode->ng; i++) {
             r->g_left[i] = r->g_right[i];
-            r->s_left[i] = (signed char)sgn(r->g_right[i]);
+            if (r->g_right[i] != 0.0)
+                r->s_left[i] = (signed char)sgn(r->g_right[i]);
+            else if (r->s_left[i] != 0) /* landed on 0 going the unwatched way: crossed */
+                r->s_left[i] = (signed char)-r->s_left[i];
         }
         a = b;
     }

@@ -1,0 +1,13 @@
+/* Configuration files: INI-style, sections and keys are the parameter names. */
+#ifndef DOSESIM_CONFIG_H
+#define DOSESIM_CONFIG_H
+
+#include "settings.h"
+
+/* Read path: every "key = value" becomes a setting (where = "PATH:LINE"); a top-level
+ * "drive = cam|hydraulic" sets *drive (left alone when absent). Values are not checked here:
+ * the library checks them when they are applied. Returns EXIT_DONE, or EXIT_USAGE after a
+ * one-line message "PATH:LINE: what is wrong" on stderr. */
+int config_read(const char *path, settings_t *out, int *drive);
+
+#endif

@@ -1,0 +1,26 @@
+/* A design: one model with its parameters applied from a config file and the command line. */
+#ifndef DOSESIM_DESIGN_H
+#define DOSESIM_DESIGN_H
+
+#include "args.h"
+#include "dose.h"
+#include "settings.h"
+
+typedef struct design {
+    char label[64];         /* "hydraulic", "cam", or the config file's name without .ini */
+    const char *config;     /* the config file, or NULL */
+    int drive;              /* DOSE_DRIVE_* */
+    dose_model_t *model;
+    settings_t settings;    /* every assignment applied, in order, with where it came from */
+} design_t;
+
+/* Build a design: drive = drive_option if >= 0, else the config file's, else hydraulic; then the
+ * file's settings and the overrides, in order; then the rules across parameters. Returns
+ * EXIT_DONE, or EXIT_USAGE after a message naming the file and line (or option) at fault. */
+int design_build(design_t *d, const char *config, int drive_option, const override_t *overrides,
+                 size_t noverrides);
+/* Where a parameter's value came from ("pump.ini:12", "--set"), or NULL for its default. */
+const char *design_origin(const design_t *d, const char *name);
+void design_free(design_t *d);
+
+#endif

@@ -1,0 +1,113 @@
+/* The cycle loop on dose_run_cycle, with an observer that turns the library's samples into
+ * series points. The library calls the observer on its grid, at every event that changes the
+ * state or mode, and at the start of each run; consecutive samples that are the very same point
+ * (an event right at a cycle's end is also the next cycle's start) are passed on once. */
+#include "simulate.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "diag.h"
+
+typedef struct observer_context {
+    const sim_hooks_t *hooks;
+    series_point_t last;
+    int have_last;
+    char why[512]; /* shorter than run_result_t.error, which prefixes the cycle */
+} observer_context_t;
+
+static int same_point(const series_point_t *a, const series_point_t *b)
+{
+    return a->t == b->t && a->mode == b->mode && a->u == b->u && a->x == b->x && a->v == b->v &&
+           a->omega == b->omega && a->p_disp == b->p_disp && a->p_pow == b->p_pow;
+}
+
+static int observe(const dose_sample_t *sample, void *user)
+{
+    observer_context_t *ctx = user;
+    series_point_t p;
+    series_point_from_sample(sample, &p);
+    if (ctx->have_last && same_point(&p, &ctx->last)) return 0;
+    ctx->last = p;
+    ctx->have_last = 1;
+    return ctx->hooks->on_sample(&p, ctx->hooks->user, ctx->why, sizeof ctx->why);
+}
+
+static int keep_cycle(run_result_t *r, const dose_cycle_t *c)
+{
+    if (r->ncycles == r->capacity) {
+        size_t capacity = r->capacity ? 2 * r->capacity : 16;
+        dose_cycle_t *cycles = realloc(r->cycles, capacity * sizeof *cycles);
+        if (cycles == NULL) return -1;
+        r->cycles = cycles, r->capacity = capacity;
+    }
+    r->cycles[r->ncycles++] = *c;
+    return 0;
+}
+
+/* On a terminal only: a line that rewrites itself, erased when the run ends. */
+static void progress(int on, const design_t *d, size_t index, long ncycles)
+{
+    if (!on) return;
+    if (index == (size_t)ncycles)
+        fputs("\r\033[K", stderr);
+    else
+        fprintf(stderr, "\rdosesim: %s: cycle %zu of %ld ", d->label, index + 1, ncycles);
+    fflush(stderr);
+}
+
+int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_t *hooks, run_result_t *r)
+{
+    memset(r, 0, sizeof *r);
+    observer_context_t ctx;
+    memset(&ctx, 0, sizeof ctx);
+    ctx.hooks = hooks;
+    if (hooks->on_sample != NULL && dose_set_observer(d->model, observe, &ctx, sample_interval) != DOSE_OK) {
+        r->status = DOSE_EINVAL;
+        snprintf(r->error, sizeof r->error, "%s", dose_last_error(d->model));
+        return EXIT_SIMULATION;
+    }
+    int show_progress = isatty(STDERR_FILENO);
+    for (size_t i = 0; i < (size_t)ncycles; i++) {
+        if (hooks->on_cycle_start != NULL) hooks->on_cycle_start(i, hooks->user);
+        progress(show_progress, d, i, ncycles);
+        dose_cycle_t c;
+        memset(&c, 0, sizeof c);
+        c.size = sizeof c;
+        int rc = dose_run_cycle(d->model, &c);
+        if (keep_cycle(r, &c) != 0) {
+            rc = DOSE_ENOMEM;
+            snprintf(ctx.why, sizeof ctx.why, "out of memory keeping the figures of %zu cycles", i + 1);
+        }
+        if (rc < 0) {
+            r->status = rc;
+            /* The observer's own reason is the better one when it stopped the run. */
+            const char *why = ctx.why[0] != '\0' ? ctx.why : dose_last_error(d->model);
+            snprintf(r->error, sizeof r->error, "cycle %zu: %s", i + 1, why[0] ? why : dose_strerror(rc));
+        }
+        if (hooks->on_cycle_end != NULL && r->ncycles > i) hooks->on_cycle_end(i, &c, rc < 0, hooks->user);
+        if (rc < 0) break;
+    }
+    progress(show_progress, d, (size_t)ncycles, ncycles);
+    dose_set_observer(d->model, NULL, NULL, 0.0);
+    return r->status == DOSE_OK ? EXIT_DONE : EXIT_SIMULATION;
+}
+
+const dose_cycle_t *run_result_last(const run_result_t *r)
+{
+    return r->ncycles > 0 ? &r->cycles[r->ncycles - 1] : NULL;
+}
+
+int run_result_failed_at(const run_result_t *r, size_t index)
+{
+    return r->status != DOSE_OK && index + 1 == r->ncycles;
+}
+
+void run_result_free(run_result_t *r)
+{
+    free(r->cycles);
+    r->cycles = NULL;
+    r->ncycles = r->capacity = 0;
+}

@@ -1,0 +1,49 @@
+/* Heckbert's "nice numbers for graph labels" (Graphics Gems, 1990). */
+#include "ticks.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static double nice_number(double x, int round_it)
+{
+    double exponent = floor(log10(x));
+    double fraction = x / pow(10.0, exponent);
+    double nice;
+    if (round_it)
+        nice = fraction < 1.5 ? 1.0 : fraction < 3.0 ? 2.0 : fraction < 7.0 ? 5.0 : 10.0;
+    else
+        nice = fraction <= 1.0 ? 1.0 : fraction <= 2.0 ? 2.0 : fraction <= 5.0 ? 5.0 : 10.0;
+    return nice * pow(10.0, exponent);
+}
+
+void axis_nice(double min, double max, int target, int widen, axis_t *a)
+{
+    if (!isfinite(min) || !isfinite(max) || min > max) min = 0.0, max = 1.0;
+    double magnitude = fmax(fabs(min), fabs(max));
+    if (max - min <= 1e-9 * magnitude || max - min < 1e-300) {
+        double half = magnitude > 0.0 ? 0.1 * magnitude : 1.0;
+        min -= half, max += half;
+    }
+    if (target < 2) target = 2;
+    double range = nice_number(max - min, 0);
+    double step = nice_number(range / (target - 1), 1);
+    a->step = step;
+    a->lo = widen ? floor(min / step) * step : min;
+    a->hi = widen ? ceil(max / step) * step : max;
+    int decimals = (int)-floor(log10(step) + 1e-9);
+    a->decimals = decimals > 0 ? decimals : 0;
+}
+
+double axis_first_tick(const axis_t *a)
+{
+    double first = ceil(a->lo / a->step - 1e-9) * a->step;
+    return first;
+}
+
+void axis_format(const axis_t *a, double value, char *out, size_t size)
+{
+    if (fabs(value) < 1e-9 * a->step) value = 0.0; /* 3e-17 from accumulated steps is 0 */
+    snprintf(out, size, "%.*f", a->decimals, value);
+    if (out[0] == '-' && strspn(out + 1, "0.") == strlen(out + 1)) memmove(out, out + 1, strlen(out));
+}

@@ -1,0 +1,22 @@
+/* Axis ranges and ticks with nice numbers (1, 2, 5 times a power of ten). */
+#ifndef DOSESIM_TICKS_H
+#define DOSESIM_TICKS_H
+
+#include <stddef.h>
+
+typedef struct axis {
+    double lo, hi;  /* the axis range */
+    double step;    /* distance between ticks */
+    int decimals;   /* decimals that show a tick value exactly */
+} axis_t;
+
+/* An axis for data in [min, max] with about target ticks. widen != 0 rounds the range out to
+ * whole ticks (value axes); widen == 0 keeps [min, max] as it is (the time axis). A range of
+ * zero width is opened around its value. */
+void axis_nice(double min, double max, int target, int widen, axis_t *a);
+/* The first tick at or above a->lo. */
+double axis_first_tick(const axis_t *a);
+/* A tick value as text ("0.25", "150", never "-0"). */
+void axis_format(const axis_t *a, double value, char *out, size_t size);
+
+#endif

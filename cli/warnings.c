@@ -1,0 +1,110 @@
+/* Warnings name the cycles they concern ("cycle 2", "cycles 1-3", "4 cycles from 2 to 9") and
+ * say what to do about them where there is an obvious remedy. */
+#include "warnings.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+static void describe_cycles(const warning_t *w, char *out, size_t size)
+{
+    size_t first = w->cycles[0], last = w->cycles[w->ncycles - 1];
+    if (w->ncycles == 1)
+        snprintf(out, size, "cycle %zu", first);
+    else if (w->ncycles == last - first + 1)
+        snprintf(out, size, "cycles %zu-%zu", first, last);
+    else
+        snprintf(out, size, "%zu cycles from %zu to %zu", w->ncycles, first, last);
+}
+
+/* Which cycles meet a condition; the item is counted only if some do. */
+static warning_t *start(warnings_t *w, size_t *storage, const char *key)
+{
+    warning_t *item = &w->items[w->count];
+    memset(item, 0, sizeof *item);
+    item->key = key;
+    item->cycles = storage;
+    return item;
+}
+
+static int stiff_applies(const design_t *d)
+{
+    double method = 0.0;
+    dose_get(d->model, "solver.method", &method);
+    return (int)method == DOSE_METHOD_DOPRI5;
+}
+
+int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
+{
+    memset(w, 0, sizeof *w);
+    size_t n = r->ncycles;
+    w->storage = malloc((n ? n : 1) * WARNING_KINDS * sizeof *w->storage);
+    if (w->storage == NULL) return -1;
+    char cycles[96];
+    int failed = r->status != DOSE_OK;
+
+    if (failed) {
+        warning_t *item = start(w, w->storage + w->count * n, r->status == DOSE_ESTALL ? "stalled" : "failed");
+        if (n > 0) item->cycles[item->ncycles++] = n;
+        if (r->status == DOSE_ESTALL)
+            snprintf(item->message, sizeof item->message, "Stalled: %s. The drive cannot finish the cycle "
+                     "(e.g. a consumer pressure it cannot overcome); the run stopped there.", r->error);
+        else
+            snprintf(item->message, sizeof item->message, "Simulation failed: %s.", r->error);
+        w->count++;
+    }
+
+    double p_min = 1e300, alpha_max = 0.0;
+    warning_t *cav = start(w, w->storage + w->count * n, "cavitation");
+    for (size_t i = 0; i < n; i++)
+        if (r->cycles[i].flags & DOSE_FLAG_CAVITATION) {
+            cav->cycles[cav->ncycles++] = i + 1;
+            if (r->cycles[i].p_disp_min < p_min) p_min = r->cycles[i].p_disp_min;
+        }
+    if (cav->ncycles > 0) {
+        double p_vap = 0.0;
+        dose_get(d->model, "liquid.vapor_pressure", &p_vap);
+        describe_cycles(cav, cycles, sizeof cycles);
+        snprintf(cav->message, sizeof cav->message, "Cavitation in %s: the dispenser pressure fell to %.4g kPa, "
+                 "below liquid.vapor_pressure (%.4g kPa); the chamber does not fill with liquid.",
+                 cycles, p_min * 1e-3, p_vap * 1e-3);
+        w->count++;
+    }
+
+    warning_t *stiff = start(w, w->storage + w->count * n, "stiff");
+    for (size_t i = 0; i < n; i++)
+        if (r->cycles[i].flags & DOSE_FLAG_STIFF) stiff->cycles[stiff->ncycles++] = i + 1;
+    if (stiff->ncycles > 0) {
+        describe_cycles(stiff, cycles, sizeof cycles);
+        snprintf(stiff->message, sizeof stiff->message, "Stiffness in %s: the DOPRI5 stiffness test fired, "
+                 "so the step size was held by stability, not accuracy.%s", cycles,
+                 stiff_applies(d) ? " The stiff method (--method rodas4) takes far fewer steps." : "");
+        w->count++;
+    }
+
+    warning_t *angle = start(w, w->storage + w->count * n, "pressure_angle");
+    for (size_t i = 0; d->drive == DOSE_DRIVE_CAM && i < n; i++) {
+        double deg = r->cycles[i].pressure_angle_max * 180.0 / PI;
+        if (deg > WARN_PRESSURE_ANGLE_DEG) {
+            angle->cycles[angle->ncycles++] = i + 1;
+            if (deg > alpha_max) alpha_max = deg;
+        }
+    }
+    if (angle->ncycles > 0) {
+        describe_cycles(angle, cycles, sizeof cycles);
+        snprintf(angle->message, sizeof angle->message, "Pressure angle in %s: max |\xce\xb1| = %.1f\xc2\xb0 is over "
+                 "%.0f\xc2\xb0, where the follower risks jamming; a larger cam.base_radius or a longer cam.rise "
+                 "lowers it.", cycles, alpha_max, WARN_PRESSURE_ANGLE_DEG);
+        w->count++;
+    }
+    return 0;
+}
+
+void warnings_free(warnings_t *w)
+{
+    free(w->storage);
+    w->storage = NULL;
+    w->count = 0;
+}

@@ -1,0 +1,431 @@
+/* Root finding on the dense output: impact times, direction filters, two crossings inside one
+ * step, roots at the start and restart point, simultaneous roots, going on after a root. */
+#include <float.h>
+#include <string.h>
+
+#include "test_util.h"
+
+#include "dose.h"
+
+#define PI 3.14159265358979323846
+#define GRAVITY 9.81
+
+static dose_ode_stats_t stats_of(const dose_ode_t *ode)
+{
+    dose_ode_stats_t s;
+    memset(&s, 0, sizeof s);
+    s.size = sizeof s;
+    assert_int_equal(dose_ode_get_stats(ode, &s), DOSE_OK);
+    return s;
+}
+
+/* ---- bouncing ball ----------------------------------------------------------------------- */
+
+static int ball(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    f[0] = y[1];
+    f[1] = -GRAVITY;
+    return 0;
+}
+
+static int height(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0];
+    return 0;
+}
+
+/* Drop from 1 m, restitution 0.8: impact k at t_k = t_1 + sum 2 u_j / g, u_j = 0.8^j v_1.
+ * zero_height: the jump puts the ball exactly on the floor (g = 0 at the restart: inactive until
+ * it leaves zero), with both directions watched; otherwise the interpolated height is kept and
+ * only falling crossings are watched. */
+static void bounce(int zero_height)
+{
+    const double e = 0.8, h0 = 1.0;
+    const int dir_falling = -1;
+    dose_ode_t *ode = dose_ode_new(2, ball, NULL);
+    double y[2] = {h0, 0.0}, t;
+    int which[1];
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-12), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, height, zero_height ? NULL : &dir_falling), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    double t_exact = sqrt(2.0 * h0 / GRAVITY), v = GRAVITY * t_exact;
+    for (int k = 1; k <= 10; k++) {
+        assert_int_equal(dose_ode_advance(ode, 100.0, &t, y), DOSE_ROOT);
+        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+        assert_int_equal(which[0], -1);
+        if (!(fabs(t - t_exact) < 1e-10))
+            fail_msg("impact %d at %.15g, exact %.15g", k, t, t_exact);
+        assert_true(y[0] <= 0.0 && y[0] > -1e-12); /* the crossing has happened */
+        assert_true(fabs(y[1] + v) < 1e-9);
+        if (zero_height)
+            y[0] = 0.0;
+        y[1] = -e * y[1];
+        assert_int_equal(dose_ode_init(ode, t, y), DOSE_OK);
+        v *= e;
+        t_exact += 2.0 * v / GRAVITY;
+    }
+    assert_int_equal(stats_of(ode).nroots, 10);
+    dose_ode_free(ode);
+}
+
+static void test_bouncing_ball_impact_times(void **state)
+{
+    (void)state;
+    bounce(0);
+    bounce(1);
+}
+
+/* ---- sin t: roots at k pi, direction filters --------------------------------------------- */
+
+static int oscillator(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    f[0] = y[1];
+    f[1] = -y[0];
+    return 0;
+}
+
+static int first_component(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0];
+    return 0;
+}
+
+/* y = (sin t, cos t) from t0 = 0, where g = sin t is exactly 0: not a root there. */
+static void sin_roots(int direction, double t0, double tend)
+{
+    dose_ode_t *ode = dose_ode_new(2, oscillator, NULL);
+    double y[2] = {sin(t0), cos(t0)}, t;
+    int which[1], found = 0;
+    const int dir = tend > t0 ? 1 : -1;
+    if (t0 == 0.0)
+        y[0] = 0.0;
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-11, 1e-11), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, first_component, &direction), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, t0, y), DOSE_OK);
+    int rc;
+    while ((rc = dose_ode_advance(ode, tend, &t, y)) == DOSE_ROOT) {
+        double k = round(t / PI);
+        /* along the integration direction, sin rises through k pi when cos(k pi) * dir > 0 */
+        int expected = (((long)k % 2 == 0) ? 1 : -1) * dir;
+        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+        assert_int_equal(which[0], expected);
+        assert_true(direction == 0 || direction == expected);
+        if (!(fabs(t - k * PI) < 1e-9))
+            fail_msg("root at %.15g, expected %.15g", t, k * PI);
+        assert_true(k != 0.0);
+        found++;
+    }
+    assert_int_equal(rc, DOSE_OK);
+    assert_true(t == tend);
+    /* 0 < t <= 10.5 pi holds 10 roots; a filter keeps every other one */
+    int total = (int)floor(fabs(tend - t0) / PI + (t0 == 0.0 ? 0.0 : 0.5));
+    if (direction == 0)
+        assert_int_equal(found, total);
+    else
+        assert_true(found == total / 2 || found == (total + 1) / 2);
+    assert_int_equal(stats_of(ode).nroots, found);
+    dose_ode_free(ode);
+}
+
+static void test_sin_roots_each_direction(void **state)
+{
+    (void)state;
+    sin_roots(0, 0.0, 10.5 * PI);
+    sin_roots(1, 0.0, 10.5 * PI);
+    sin_roots(-1, 0.0, 10.5 * PI);
+}
+
+/* Backward: "rising" is along the integration direction (as CVODE's rootdir). */
+static void test_sin_roots_backward(void **state)
+{
+    (void)state;
+    sin_roots(0, 10.0, 0.5);
+    sin_roots(1, 10.0, 0.5);
+}
+
+/* ---- two crossings inside one step ------------------------------------------------------- */
+
+static int unit_speed(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)y, (void)u;
+    f[0] = 1.0;
+    return 0;
+}
+
+struct pair {
+    double a, b;
+};
+
+static int parabola(double t, const double *y, double *g, void *u)
+{
+    const struct pair *p = u;
+    (void)t;
+    g[0] = (y[0] - p->a) * (y[0] - p->b);
+    return 0;
+}
+
+/* y = t in a single step [0, 1]; g = (t - a)(t - b) with b - a = 1e-6 is positive at every
+ * sample: only the search for a minimum of |g| between samples finds the two roots. */
+static void double_crossing(unsigned samples, double a, double b, int expect_roots)
+{
+    struct pair p = {a, b};
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, &p);
+    if (a > b) { /* the same function; the roots come in time order */
+        double swap = a;
+        a = b, b = swap;
+    }
+    double y = 0.0, t;
+    int which[1];
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_root_samples(ode, samples), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, parabola, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    if (expect_roots) {
+        assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
+        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+        assert_int_equal(which[0], -1);
+        if (!(fabs(t - a) < 1e-14))
+            fail_msg("first root at %.17g, expected %.17g", t, a);
+        assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
+        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+        assert_int_equal(which[0], 1);
+        if (!(fabs(t - b) < 1e-14))
+            fail_msg("second root at %.17g, expected %.17g", t, b);
+    }
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_true(t == 1.0);
+    assert_int_equal(stats_of(ode).naccept, 1); /* all inside one step */
+    dose_ode_free(ode);
+}
+
+static void test_double_crossing_inside_one_step(void **state)
+{
+    (void)state;
+    double_crossing(4, 0.5, 0.5 + 1e-6, 1);
+    double_crossing(4, 0.3, 0.3 + 1e-6, 1);    /* next to a sample */
+    double_crossing(0, 0.5, 0.5 + 1e-6, 1);    /* only the step's ends are sampled */
+    double_crossing(7, 0.123, 0.123 + 1e-7, 1);
+    double_crossing(4, 0.5 + 1e-6, 0.5, 1);    /* same function */
+}
+
+struct dip {
+    double c, depth;
+};
+
+static int near_miss(double t, const double *y, double *g, void *u)
+{
+    const struct dip *d = u;
+    (void)t;
+    g[0] = (y[0] - d->c) * (y[0] - d->c) + d->depth;
+    return 0;
+}
+
+/* A dip that stays above zero is not a root. */
+static void test_dip_without_crossing_not_reported(void **state)
+{
+    (void)state;
+    struct dip d = {0.5, 1e-14};
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, &d);
+    double y = 0.0, t;
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, near_miss, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).nroots, 0);
+    dose_ode_free(ode);
+}
+
+static int sin_near_top(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0] - (1.0 - 1e-10);
+    return 0;
+}
+
+/* sin t touches 1 - 1e-10 twice, 2.8e-5 apart, inside one of the steps of an ordinary run. */
+static void test_near_tangent_crossings_in_a_run(void **state)
+{
+    (void)state;
+    dose_ode_t *ode = dose_ode_new(2, oscillator, NULL);
+    double y[2] = {0.0, 1.0}, t;
+    int which[1];
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-13, 1e-13), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, sin_near_top, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    const double t1 = asin(1.0 - 1e-10), t2 = PI - t1;
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, y), DOSE_ROOT);
+    if (!(stats_of(ode).h_last > 100 * (t2 - t1))) /* far below the step */
+        fail_msg("step %g, crossings %g apart", stats_of(ode).h_last, t2 - t1);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], 1);
+    assert_true(fabs(t - t1) < 1e-6);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, y), DOSE_ROOT);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], -1);
+    if (!(fabs(t - t2) < 1e-6))
+        fail_msg("second root at %.15g, expected %.15g (first %.15g)", t, t2, t1);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, y), DOSE_OK);
+    dose_ode_free(ode);
+}
+
+/* ---- roots at the start, at tout, simultaneous, precision -------------------------------- */
+
+static int time_minus_half(double t, const double *y, double *g, void *u)
+{
+    (void)y, (void)u;
+    g[0] = t;        /* zero at t0 = 0 */
+    g[1] = t - 0.5;  /* zero exactly at a tout */
+    return 0;
+}
+
+static void test_root_at_t0_and_at_tout(void **state)
+{
+    (void)state;
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, NULL);
+    double y = 0.0, t;
+    int which[2];
+    assert_int_equal(dose_ode_set_roots(ode, 2, time_minus_half, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    /* g0 = 0 at t0: inactive, then positive: never a root */
+    assert_int_equal(dose_ode_advance(ode, 0.25, &t, &y), DOSE_OK);
+    /* a root exactly at tout is reported as a root, at tout */
+    assert_int_equal(dose_ode_advance(ode, 0.5, &t, &y), DOSE_ROOT);
+    assert_true(t == 0.5);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], 0);
+    assert_int_equal(which[1], 1);
+    /* then tout is reached at once, and g1 = 0 there does not fire again */
+    assert_int_equal(dose_ode_advance(ode, 0.5, &t, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 2.0, &t, &y), DOSE_OK);
+    assert_true(t == 2.0);
+    /* a restart where g0 = t is zero again */
+    y = 0.0;
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 0.4, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).nroots, 1);
+    dose_ode_free(ode);
+}
+
+static int several(double t, const double *y, double *g, void *u)
+{
+    (void)u;
+    g[0] = t - 1.0;
+    g[1] = y[0] - 1.0;
+    g[2] = 1.0 - y[0];
+    g[3] = y[0] - 2.0;
+    g[4] = y[0] - 1.0; /* watched falling only: it rises */
+    return 0;
+}
+
+static void test_simultaneous_roots(void **state)
+{
+    (void)state;
+    const int dirs[5] = {0, 1, 0, 0, -1};
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, NULL);
+    double y = 0.0, t;
+    int which[5];
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-8, 1e-8), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 5, several, dirs), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, &y), DOSE_ROOT);
+    assert_true(fabs(t - 1.0) < 1e-14);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], 1);
+    assert_int_equal(which[1], 1);
+    assert_int_equal(which[2], -1);
+    assert_int_equal(which[3], 0);
+    assert_int_equal(which[4], 0);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, &y), DOSE_ROOT);
+    assert_true(fabs(t - 2.0) < 1e-14);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], 0);
+    assert_int_equal(which[1], 0);
+    assert_int_equal(which[2], 0);
+    assert_int_equal(which[3], 1);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).nroots, 2);
+    dose_ode_free(ode);
+}
+
+static int linear_root(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0] - 0.3;
+    return 0;
+}
+
+/* Located to a few ulps, on the side where the crossing has happened. */
+static void test_root_precision(void **state)
+{
+    (void)state;
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, NULL);
+    double y = 0.0, t, yd;
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, linear_root, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
+    assert_true(fabs(t - 0.3) <= 8 * DBL_EPSILON);
+    assert_true(y >= 0.3);
+    assert_int_equal(dose_ode_dense(ode, t - 8 * DBL_EPSILON, &yd), DOSE_OK);
+    assert_true(yd < 0.3);
+    dose_ode_free(ode);
+}
+
+/* After a root, a tout inside the rest of the step is answered from the interpolant, and
+ * dose_ode_step finishes that step before taking another. */
+static void test_going_on_after_a_root(void **state)
+{
+    (void)state;
+    dose_ode_t *ode = dose_ode_new(2, oscillator, NULL);
+    double y[2] = {0.0, 1.0}, t;
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-10), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, first_component, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 10.0, &t, y), DOSE_ROOT);
+    assert_true(fabs(t - PI) < 1e-8);
+    dose_ode_stats_t s = stats_of(ode);
+    double step_end = t, tin;
+    /* the last step ends after the root; find a tout inside it via dose_ode_dense's range */
+    double probe[2];
+    tin = t + 0.25 * s.h_last;
+    while (dose_ode_dense(ode, tin, probe) != DOSE_OK)
+        tin = t + 0.5 * (tin - t);
+    assert_int_equal(dose_ode_advance(ode, tin, &t, y), DOSE_OK);
+    assert_true(t == tin);
+    assert_true(fabs(y[0] - sin(tin)) < 1e-8);
+    assert_int_equal(stats_of(ode).nsteps, s.nsteps); /* no new step */
+    assert_int_equal(dose_ode_step(ode, 10.0, &t, y), DOSE_OK);
+    assert_true(t > step_end);
+    assert_int_equal(stats_of(ode).nsteps, s.nsteps); /* finished the step that was taken */
+    assert_int_equal(dose_ode_advance(ode, 10.0, &t, y), DOSE_ROOT);
+    assert_true(fabs(t - 2 * PI) < 1e-8);
+    /* tout behind the caller's point (the root) is refused, even inside the step */
+    assert_int_equal(dose_ode_advance(ode, t - 1e-3, &t, y), DOSE_EINVAL);
+    /* removing the root functions: straight to tout */
+    assert_int_equal(dose_ode_set_roots(ode, 0, NULL, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 10.0, &t, y), DOSE_OK);
+    assert_true(t == 10.0);
+    assert_true(fabs(y[0] - sin(10.0)) < 1e-8);
+    dose_ode_free(ode);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bouncing_ball_impact_times),
+        cmocka_unit_test(test_sin_roots_each_direction),
+        cmocka_unit_test(test_sin_roots_backward),
+        cmocka_unit_test(test_double_crossing_inside_one_step),
+        cmocka_unit_test(test_dip_without_crossing_not_reported),
+        cmocka_unit_test(test_near_tangent_crossings_in_a_run),
+        cmocka_unit_test(test_root_at_t0_and_at_tout),
+        cmocka_unit_test(test_simultaneous_roots),
+        cmocka_unit_test(test_root_precision),
+        cmocka_unit_test(test_going_on_after_a_root),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
