@@ -118,7 +118,7 @@ $(BUILD)/tests/test_abi: tests/test_abi.c $(BUILD)/libdose.so include/dose.h
 
 $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tests/support/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support $(LDFLAGS) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
+	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
 
 check-deps:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh

@@ -47,14 +47,19 @@ static int keep_cycle(run_result_t *r, const dose_cycle_t *c)
     return 0;
 }
 
-/* On a terminal only: a line that rewrites itself, erased when the run ends. */
-static void progress(int on, const design_t *d, size_t index, long ncycles)
+/* On a terminal only: a line that says which cycle runs, erased before the cycle's row of the
+ * table is printed (stdout may be the same terminal). */
+static void progress_show(int on, const design_t *d, size_t index, long ncycles)
 {
     if (!on) return;
-    if (index == (size_t)ncycles)
-        fputs("\r\033[K", stderr);
-    else
-        fprintf(stderr, "\rdosesim: %s: cycle %zu of %ld ", d->label, index + 1, ncycles);
+    fprintf(stderr, "\rdosesim: %s: cycle %zu of %ld ", d->label, index + 1, ncycles);
+    fflush(stderr);
+}
+
+static void progress_erase(int on)
+{
+    if (!on) return;
+    fputs("\r\033[K", stderr);
     fflush(stderr);
 }
 
@@ -72,11 +77,12 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
     int show_progress = isatty(STDERR_FILENO);
     for (size_t i = 0; i < (size_t)ncycles; i++) {
         if (hooks->on_cycle_start != NULL) hooks->on_cycle_start(i, hooks->user);
-        progress(show_progress, d, i, ncycles);
+        progress_show(show_progress, d, i, ncycles);
         dose_cycle_t c;
         memset(&c, 0, sizeof c);
         c.size = sizeof c;
         int rc = dose_run_cycle(d->model, &c);
+        progress_erase(show_progress);
         if (keep_cycle(r, &c) != 0) {
             rc = DOSE_ENOMEM;
             snprintf(ctx.why, sizeof ctx.why, "out of memory keeping the figures of %zu cycles", i + 1);
@@ -90,7 +96,6 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         if (hooks->on_cycle_end != NULL && r->ncycles > i) hooks->on_cycle_end(i, &c, rc < 0, hooks->user);
         if (rc < 0) break;
     }
-    progress(show_progress, d, (size_t)ncycles, ncycles);
     dose_set_observer(d->model, NULL, NULL, 0.0);
     return r->status == DOSE_OK ? EXIT_DONE : EXIT_SIMULATION;
 }

@@ -12,6 +12,11 @@ if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
 fi
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
+if command -v "$PYTHON" >/dev/null 2>&1; then
+    "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
+fi
+# the command-line tests render the report and the figure in a headless browser
+command -v chromium >/dev/null 2>&1 || missing="$missing chromium"
 [ -z "$missing" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
     echo "check-deps: installing$missing"

@@ -95,8 +95,13 @@ class ParamInfo:
     @property
     def bounds(self):
         """The bounds as interval text, e.g. "(0, inf)" or "[1e-12, 0.1]"."""
-        return "%s%g, %g%s" % ("(" if self.min_open else "[", self.min, self.max,
-                               ")" if self.max_open else "]")
+        return _bounds_text(self)
+
+
+def _bounds_text(p):
+    low = "(" if p.min_open or math.isinf(p.min) else "["
+    high = ")" if p.max_open or math.isinf(p.max) else "]"
+    return "%s%g, %g%s" % (low, p.min, p.max, high)
 
 
 _info_lock = threading.Lock()
@@ -327,8 +332,8 @@ class Parameter:
 
     @property
     def bounds(self):
-        return "%s%g, %g%s" % ("(" if self.min_open else "[", self.min, self.max,
-                               ")" if self.max_open else "]")
+        """The bounds as interval text, e.g. "(0, inf)" or "[1e-12, 0.1]"."""
+        return _bounds_text(self)
 
 
 #: The columns of a simulation (the same as dosesim's CSV), with their units.

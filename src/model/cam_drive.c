@@ -151,9 +151,10 @@ static int roots(double t, const double *y, double *g, void *user)
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
     double phase_end = m->cam_phase_start + m->derived.phase_length[m->cam_phase];
-    g[R_VALVE_OUT] = y[Y_P_DISP] - p->delivery_pressure;
-    g[R_VALVE_IN] = p->supply_pressure - y[Y_P_DISP];
-    g[R_CAVITATION] = y[Y_P_DISP] - p->vapor_pressure;
+    unsigned quiet = m->quiet_roots;
+    g[R_VALVE_OUT] = quiet & (1u << R_VALVE_OUT) ? 1.0 : y[Y_P_DISP] - p->delivery_pressure;
+    g[R_VALVE_IN] = quiet & (1u << R_VALVE_IN) ? 1.0 : p->supply_pressure - y[Y_P_DISP];
+    g[R_CAVITATION] = quiet & (1u << R_CAVITATION) ? 1.0 : y[Y_P_DISP] - p->vapor_pressure;
     g[R_PHASE_END] = m->cam_direction > 0 ? y[Y_PHI] - phase_end : -1.0;
     g[R_PHASE_BEGIN] = m->cam_direction < 0 ? y[Y_PHI] - m->cam_phase_start : 1.0;
     g[R_CYCLE_END] = m->run.control == CONTROL_CYCLE ? y[Y_PHI] - m->run.phi_cycle_end : -1.0;
@@ -188,6 +189,7 @@ static void track_rise(dose_model_t *m)
 
 static void begin_segment(dose_model_t *m)
 {
+    m->quiet_roots = 0;
     m->cam_direction = m->x.omega >= 0.0 ? 1 : -1;
     m->cam_motion_sign = motion_sign(m) * m->cam_direction;
     double y[N_STATES];
@@ -200,9 +202,12 @@ static void begin_segment(dose_model_t *m)
 static int on_roots(dose_model_t *m, const int *which)
 {
     /* Valve switches are located (the observer sees the exact instant) but need no restart: the
-     * right-hand side is continuous there. Restarting made DOPRI5 spin on the numerical chatter
-     * around a closing valve (docs/model.md, "Events"). */
+     * right-hand side is continuous there. Each reports its first crossing in a segment only:
+     * the explicit method's chatter around a closing valve is not a switch (docs/model.md). */
     int restart = which[R_OMEGA];
+    static const int quiet_after_firing[] = {R_VALVE_OUT, R_VALVE_IN, R_CAVITATION};
+    for (size_t k = 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
+        if (which[quiet_after_firing[k]]) m->quiet_roots |= 1u << quiet_after_firing[k];
     if (which[R_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
     if (which[R_PHASE_END] && m->cam_direction > 0) {
         m->cam_phase_start += m->derived.phase_length[m->cam_phase];

@@ -101,10 +101,11 @@ static int roots(double t, const double *y, double *g, void *user)
     double breakaway = plunger_breakaway(m, y[Y_P_POW], y[Y_P_DISP]);
     int unloading = m->u < 1.0 && p->pump_unload_conductance > 0.0;
 
-    g[R_VALVE_OUT] = y[Y_P_DISP] - p->delivery_pressure;
-    g[R_VALVE_IN] = p->supply_pressure - y[Y_P_DISP];
-    g[R_UNLOAD] = unloading ? y[Y_P_POW] - p->pump_inlet_pressure : 1.0;
-    g[R_CAVITATION] = y[Y_P_DISP] - p->vapor_pressure;
+    unsigned quiet = m->quiet_roots;
+    g[R_VALVE_OUT] = quiet & (1u << R_VALVE_OUT) ? 1.0 : y[Y_P_DISP] - p->delivery_pressure;
+    g[R_VALVE_IN] = quiet & (1u << R_VALVE_IN) ? 1.0 : p->supply_pressure - y[Y_P_DISP];
+    g[R_UNLOAD] = unloading && !(quiet & (1u << R_UNLOAD)) ? y[Y_P_POW] - p->pump_inlet_pressure : 1.0;
+    g[R_CAVITATION] = quiet & (1u << R_CAVITATION) ? 1.0 : y[Y_P_DISP] - p->vapor_pressure;
     g[R_TOP] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_X] - p->plunger_stroke : -1.0;
     g[R_BOTTOM] = mode == DOSE_MODE_SLIDE_BWD ? y[Y_X] : 1.0;
     g[R_HALT_FWD] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_V] : 1.0;
@@ -127,6 +128,7 @@ static int settle(const dose_model_t *m, int rest_mode)
 
 static void begin_segment(dose_model_t *m)
 {
+    m->quiet_roots = 0;
     if (!is_sliding(m->mode)) m->x.v = 0.0;
     if (m->mode == DOSE_MODE_STUCK || m->mode == DOSE_MODE_AT_BOTTOM || m->mode == DOSE_MODE_AT_TOP)
         m->mode = settle(m, m->mode);
@@ -137,8 +139,12 @@ static int on_roots(dose_model_t *m, const int *which)
     run_context_t *run = &m->run;
     plant_state_t *s = &m->x;
     /* Valve and unloading switches are located but need no restart: the right-hand side is
-     * continuous there (docs/model.md, "Events"). */
+     * continuous there. Each reports its first crossing in a segment only: the explicit method's
+     * chatter around a closing valve is not a switch (docs/model.md, "Events"). */
     int restart = 0;
+    static const int quiet_after_firing[] = {R_VALVE_OUT, R_VALVE_IN, R_UNLOAD, R_CAVITATION};
+    for (size_t k = 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
+        if (which[quiet_after_firing[k]]) m->quiet_roots |= 1u << quiet_after_firing[k];
     if (which[R_CAVITATION]) run->flags |= DOSE_FLAG_CAVITATION;
 
     if (which[R_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {

@@ -60,6 +60,7 @@ struct dose_model {
     double cam_phase_start; /* absolute angle at which the current phase began */
     int cam_direction;      /* sign of omega frozen for the segment */
     int cam_motion_sign;    /* sign of v frozen for the segment (friction) */
+    unsigned quiet_roots;   /* bit k: root function k fired this segment, silent until restart */
 
     /* hooks */
     dose_motor_fn motor_hook;

@@ -178,7 +178,8 @@ int dose_ode_set_method(dose_ode_t *ode, int method)
     switch (method) {
     case DOSE_METHOD_DOPRI5: m = &ode_method_dopri5; break;
     case DOSE_METHOD_RK4: m = &ode_method_rk4; break;
-    default: return DOSE_EINVAL; /* DOSE_METHOD_RODAS4: not implemented yet */
+    case DOSE_METHOD_RODAS4: m = &ode_method_rodas4; break;
+    default: return DOSE_EINVAL;
     }
     if (m == ode->method)
         return DOSE_OK;

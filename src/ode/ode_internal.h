@@ -39,6 +39,14 @@ struct ode_rk4_state {
     double h;       /* the fixed step (magnitude), chosen on the first advance after init */
 };
 
+struct ode_rodas4_state {
+    int jac_valid;  /* jacobian and df/dt (stage[6]) hold those of (t, y) */
+    int nsing;      /* singular iteration matrices in a row */
+    uint64_t naccpt; /* accepted steps since the reset (predictive controller) */
+    double hacc;    /* last accepted step and its error (Gustafsson) */
+    double erracc;
+};
+
 struct dose_ode;
 
 /*
@@ -67,6 +75,7 @@ typedef struct ode_method {
 
 extern const ode_method_t ode_method_dopri5;
 extern const ode_method_t ode_method_rk4;
+extern const ode_method_t ode_method_rodas4;
 
 /* A sign change of one g_i between lo and hi, in the direction the caller asked for. */
 struct ode_root_candidate {
@@ -151,6 +160,7 @@ struct dose_ode {
     union {
         struct ode_dopri5_state dopri5;
         struct ode_rk4_state rk4;
+        struct ode_rodas4_state rodas4;
     } ms;
 };
 

@@ -1,0 +1,16 @@
+/* dosesim params: the parameter table, the one source every other interface reads. */
+#include <stdio.h>
+
+#include "commands.h"
+#include "diag.h"
+#include "json.h"
+#include "table.h"
+
+int command_params(const options_t *o)
+{
+    if (o->json)
+        json_params(stdout, o->drive);
+    else
+        table_params(stdout, o->drive);
+    return fflush(stdout) == 0 && !ferror(stdout) ? EXIT_DONE : EXIT_IO;
+}

@@ -1,0 +1,113 @@
+/* dosesim run: one design, N cycles. The table is printed a row per cycle as they end; the CSV
+ * is written while the run goes (its rows are not kept in memory); the samples are kept only
+ * when a figure is wanted. Whatever happens in the run, the outputs get what was computed. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "csv.h"
+#include "design.h"
+#include "diag.h"
+#include "drive.h"
+#include "json.h"
+#include "outputs.h"
+#include "simulate.h"
+#include "table.h"
+#include "warnings.h"
+
+typedef struct run_sink {
+    FILE *csv;          /* NULL: no CSV */
+    const char *csv_path;
+    series_t *series;   /* NULL: no figure */
+    FILE *table;        /* NULL: --json, no rows as we go */
+    int drive;
+} run_sink_t;
+
+static int on_sample(const series_point_t *p, void *user, char *why, size_t why_size)
+{
+    run_sink_t *s = user;
+    if (s->csv != NULL) {
+        csv_write_point(s->csv, p);
+        if (ferror(s->csv)) {
+            snprintf(why, why_size, "cannot write '%s' (disk full?)", s->csv_path);
+            return 1;
+        }
+    }
+    if (s->series != NULL && series_append(s->series, p) != 0) {
+        snprintf(why, why_size, "out of memory keeping the time series for the figure (%zu samples, %.0f MiB); "
+                 "use fewer --cycles or a larger --sample", s->series->count,
+                 (double)(s->series->count * series_point_size()) / 1048576.0);
+        return 1;
+    }
+    return 0;
+}
+
+static void on_cycle_end(size_t index, const dose_cycle_t *c, int failed, void *user)
+{
+    run_sink_t *s = user;
+    if (s->table != NULL) table_cycles_row(s->table, s->drive, index, c, failed);
+}
+
+/* "dosesim 1.0.0 · hydraulic drive · 3 cycles · examples/hydraulic.ini" above the table. */
+static void print_title(const design_t *d, long cycles)
+{
+    printf("dosesim %s \xc2\xb7 %s drive \xc2\xb7 %ld cycle%s \xc2\xb7 %s\n\n", dose_version_string(), drive_name(d->drive),
+           cycles, cycles == 1 ? "" : "s", d->config ? d->config : "built-in defaults");
+}
+
+int command_run(const options_t *o)
+{
+    design_t design;
+    int rc = design_build(&design, o->nconfigs ? o->configs[0] : NULL, o->drive, o->overrides, o->noverrides);
+    if (rc != EXIT_DONE) {
+        design_free(&design);
+        return rc;
+    }
+    outputs_t out;
+    if ((rc = outputs_open(&out, o)) != EXIT_DONE) {
+        design_free(&design);
+        return rc;
+    }
+    series_t series = {NULL, 0, 0};
+    run_sink_t sink = {out.want_csv ? out.csv.f : NULL, o->csv_path, outputs_need_series(&out) ? &series : NULL,
+                       o->json ? NULL : stdout, design.drive};
+    if (sink.csv != NULL) csv_write_header(sink.csv);
+    if (!o->json) {
+        print_title(&design, o->cycles);
+        table_cycles_header(stdout, design.drive);
+    }
+    sim_hooks_t hooks = {sink.csv != NULL || sink.series != NULL ? on_sample : NULL, NULL, on_cycle_end, &sink};
+    run_result_t result;
+    int sim_rc = simulate(&design, o->cycles, o->sample_interval, &hooks, &result);
+
+    warnings_t warnings;
+    if (warnings_collect(&design, &result, &warnings) != 0) diag_error("out of memory collecting the warnings");
+    if (o->json) {
+        json_run(stdout, &design, o->cycles, &result, &warnings);
+    } else if (warnings.count > 0) {
+        putchar('\n');
+        table_warnings(stdout, &warnings, NULL);
+    }
+    fflush(stdout);
+
+    double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);
+    for (size_t i = 0; starts != NULL && i < result.ncycles; i++) starts[i] = result.cycles[i].t_start;
+    char title[160];
+    snprintf(title, sizeof title, "%s drive%s%s: %zu cycle%s", drive_name(design.drive), design.config ? ", " : "",
+             design.config ? design.label : "", result.ncycles, result.ncycles == 1 ? "" : "s");
+    plot_trace_t trace = {design.label, &series, 0, series.count, 0.0, design.drive};
+    plot_t plot = {title, "time t, s", &trace, 1, starts, starts ? result.ncycles : 0};
+    report_t report = {&design, &result, &warnings, 1, 0, o->cycles, &plot};
+    int io_rc = outputs_finish(&out, &plot, &report);
+
+    if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
+    free(starts);
+    warnings_free(&warnings);
+    run_result_free(&result);
+    series_free(&series);
+    design_free(&design);
+    if (sim_rc != EXIT_DONE) return sim_rc;
+    if (ferror(stdout)) return EXIT_IO;
+    return io_rc;
+}

@@ -1,0 +1,11 @@
+/* The commands of dosesim; each returns the program's exit code. */
+#ifndef DOSESIM_COMMANDS_H
+#define DOSESIM_COMMANDS_H
+
+#include "args.h"
+
+int command_run(const options_t *o);
+int command_compare(const options_t *o);
+int command_params(const options_t *o);
+
+#endif

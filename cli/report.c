@@ -1,0 +1,265 @@
+/* The report is well-formed XML as well as HTML (every element closed, only XML's entities), so
+ * that it can be checked with any XML parser; it carries its style sheet and its figure inline
+ * and refers to nothing outside itself, so it opens the same on a machine with no network. */
+#include "report.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "drive.h"
+#include "escape.h"
+#include "figures.h"
+#include "units.h"
+
+static const char style[] =
+    "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;color:#1a1a1a;margin:24px auto;max-width:1010px;"
+    "padding:0 16px;line-height:1.4;font-size:14px}\n"
+    "h1{font-size:22px;margin:0 0 4px}\n"
+    "h2{font-size:17px;margin:28px 0 8px;border-bottom:1px solid #ddd;padding-bottom:3px}\n"
+    ".meta{color:#555;margin:0 0 12px}\n"
+    "table{border-collapse:collapse;font-size:12.5px}\n"
+    "th,td{padding:3px 8px;border-bottom:1px solid #e6e6e6;vertical-align:top}\n"
+    "th{background:#f3f5f8;text-align:left;font-weight:600}\n"
+    "td.num,th.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\n"
+    "th .unit{display:block;font-weight:400;color:#666}\n"
+    "tr.changed td{background:#fff8e1}\n"
+    ".scroll{overflow-x:auto}\n"
+    "ul.warnings{padding-left:0;list-style:none}\n"
+    "ul.warnings li{border-left:4px solid #d55e00;background:#fff4ec;padding:6px 10px;margin:6px 0}\n"
+    "ul.warnings li.stiff{border-color:#e69f00;background:#fffaeb}\n"
+    "p.ok{border-left:4px solid #009e73;background:#eefaf5;padding:6px 10px}\n"
+    "figure{margin:0}\n"
+    "figure svg{max-width:100%;height:auto;border:1px solid #e3e3e3}\n"
+    "figcaption{color:#555;font-size:12.5px;margin-top:4px}\n"
+    "footer{margin-top:32px;color:#666;font-size:12px;border-top:1px solid #ddd;padding-top:6px}\n"
+    "code{font-family:'DejaVu Sans Mono',monospace;font-size:12.5px}\n";
+
+static void element(FILE *f, const char *tag, const char *attrs, const char *content)
+{
+    fprintf(f, "<%s%s%s>", tag, attrs ? " " : "", attrs ? attrs : "");
+    escape_xml(f, content);
+    fprintf(f, "</%s>", tag);
+}
+
+static void solver_text(const design_t *d, char *out, size_t size)
+{
+    double method = 0.0, rtol = 0.0;
+    dose_get(d->model, "solver.method", &method);
+    dose_get(d->model, "solver.rtol", &rtol);
+    int index = dose_param_find("solver.method");
+    dose_param_info_t p;
+    memset(&p, 0, sizeof p);
+    p.size = sizeof p;
+    const char *name = "?";
+    if (index >= 0 && dose_param_info(index, &p) == DOSE_OK && (int)method < p.nlabels) name = p.labels[(int)method];
+    snprintf(out, size, "%s, rtol %g", name, rtol);
+}
+
+static void figure_heading(FILE *f, const figure_t *fig)
+{
+    fputs("<th class=\"num\">", f);
+    escape_xml(f, fig->heading);
+    fputs("<span class=\"unit\">", f);
+    escape_xml(f, fig->unit[0] ? fig->unit : "\xc2\xa0");
+    fputs("</span></th>", f);
+}
+
+/* A run: one row per cycle, as the text table. */
+static void cycles_table(FILE *f, const design_t *d, const run_result_t *r)
+{
+    size_t n;
+    const figure_t *list = figures_list(&n);
+    char text[96];
+    fputs("<div class=\"scroll\"><table class=\"figures\">\n<thead><tr><th class=\"num\">cycle<span class=\"unit\">"
+          "\xc2\xa0</span></th>", f);
+    for (size_t k = 0; k < n; k++)
+        if (list[k].in_table && figure_applies(&list[k], d->drive)) figure_heading(f, &list[k]);
+    fputs("<th>flags<span class=\"unit\">\xc2\xa0</span></th></tr></thead>\n<tbody>\n", f);
+    for (size_t i = 0; i < r->ncycles; i++) {
+        fprintf(f, "<tr><td class=\"num\">%zu</td>", i + 1);
+        for (size_t k = 0; k < n; k++) {
+            if (!(list[k].in_table && figure_applies(&list[k], d->drive))) continue;
+            figure_format(&list[k], &r->cycles[i], text, sizeof text);
+            element(f, "td", "class=\"num\"", text);
+        }
+        figure_flags_words(r->cycles[i].flags, run_result_failed_at(r, i), text, sizeof text);
+        element(f, "td", NULL, text[0] ? text : "\xe2\x80\x94");
+        fputs("</tr>\n", f);
+    }
+    fputs("</tbody></table></div>\n", f);
+}
+
+/* A comparison: one row per figure, one column per design (its last cycle). */
+static void compare_table(FILE *f, const report_t *r)
+{
+    size_t n;
+    const figure_t *list = figures_list(&n);
+    char text[96];
+    fputs("<div class=\"scroll\"><table class=\"figures\">\n<thead><tr><th>figure (last cycle)</th><th>unit</th>", f);
+    for (size_t d = 0; d < r->n; d++) element(f, "th", "class=\"num\"", r->designs[d].label);
+    fputs("</tr></thead>\n<tbody>\n", f);
+    for (size_t k = 0; k < n; k++) {
+        if (!list[k].in_table) continue;
+        int any = 0;
+        for (size_t d = 0; d < r->n; d++) any |= figure_applies(&list[k], r->designs[d].drive);
+        if (!any) continue;
+        fputs("<tr>", f);
+        element(f, "td", NULL, list[k].label);
+        element(f, "td", NULL, list[k].unit);
+        for (size_t d = 0; d < r->n; d++) {
+            const dose_cycle_t *c = run_result_last(&r->results[d]);
+            if (c != NULL && figure_applies(&list[k], r->designs[d].drive))
+                figure_format(&list[k], c, text, sizeof text);
+            else
+                snprintf(text, sizeof text, "\xe2\x80\x94");
+            element(f, "td", "class=\"num\"", text);
+        }
+        fputs("</tr>\n", f);
+    }
+    fputs("<tr><td>flags</td><td></td>", f);
+    for (size_t d = 0; d < r->n; d++) {
+        const dose_cycle_t *c = run_result_last(&r->results[d]);
+        if (c != NULL)
+            figure_flags_words(c->flags, r->results[d].status != DOSE_OK, text, sizeof text);
+        else
+            snprintf(text, sizeof text, "not run");
+        element(f, "td", "class=\"num\"", text[0] ? text : "\xe2\x80\x94");
+    }
+    fputs("</tr>\n</tbody></table></div>\n", f);
+}
+
+static void warnings_section(FILE *f, const report_t *r)
+{
+    size_t total = 0;
+    for (size_t d = 0; d < r->n; d++) total += r->warnings[d].count;
+    fputs("<h2 id=\"warnings\">Warnings</h2>\n", f);
+    if (total == 0) {
+        fputs("<p class=\"ok\">No warnings: no stall, no cavitation, no stiffness, no pressure angle over 30\xc2\xb0.</p>\n", f);
+        return;
+    }
+    fputs("<ul class=\"warnings\">\n", f);
+    for (size_t d = 0; d < r->n; d++)
+        for (size_t k = 0; k < r->warnings[d].count; k++) {
+            const warning_t *w = &r->warnings[d].items[k];
+            fprintf(f, "<li class=\"%s\">", w->key);
+            if (r->compare) {
+                fputs("<strong>", f);
+                escape_xml(f, r->designs[d].label);
+                fputs(":</strong> ", f);
+            }
+            escape_xml(f, w->message);
+            fputs("</li>\n", f);
+        }
+    fputs("</ul>\n", f);
+}
+
+static void format_param(const dose_param_info_t *p, double v, char *out, size_t size)
+{
+    if ((p->flags & DOSE_PARAM_KIND_MASK) == DOSE_PARAM_ENUM && v >= 0 && (int)v < p->nlabels)
+        snprintf(out, size, "%s", p->labels[(int)v]);
+    else
+        snprintf(out, size, "%.6g", v);
+}
+
+static void parameters_table(FILE *f, const report_t *r)
+{
+    char text[96], unit[64];
+    fputs("<div class=\"scroll\"><table class=\"parameters\">\n<thead><tr><th>parameter</th><th>unit</th>", f);
+    if (r->compare)
+        for (size_t d = 0; d < r->n; d++) element(f, "th", "class=\"num\"", r->designs[d].label);
+    else
+        fputs("<th class=\"num\">value</th><th class=\"num\">default</th><th>set in</th>", f);
+    fputs("<th>description</th></tr></thead>\n<tbody>\n", f);
+    int count = dose_param_count();
+    for (int i = 0; i < count; i++) {
+        dose_param_info_t p;
+        memset(&p, 0, sizeof p);
+        p.size = sizeof p;
+        if (dose_param_info(i, &p) != DOSE_OK) continue;
+        int used = 0, changed = 0;
+        for (size_t d = 0; d < r->n; d++) {
+            used |= (p.drives & (1 << r->designs[d].drive)) != 0;
+            changed |= design_origin(&r->designs[d], p.name) != NULL;
+        }
+        if (!used) continue;
+        fputs(changed ? "<tr class=\"changed\">" : "<tr>", f);
+        fputs("<td><code>", f);
+        escape_xml(f, p.name);
+        fputs("</code></td>", f);
+        element(f, "td", NULL, units_pretty(p.unit, unit, sizeof unit));
+        for (size_t d = 0; d < r->n; d++) {
+            const design_t *des = &r->designs[d];
+            double v = 0.0;
+            if (p.drives & (1 << des->drive)) {
+                dose_get(des->model, p.name, &v);
+                format_param(&p, v, text, sizeof text);
+            } else {
+                snprintf(text, sizeof text, "\xe2\x80\x94");
+            }
+            element(f, "td", "class=\"num\"", text);
+            if (!r->compare) {
+                format_param(&p, des->drive == DOSE_DRIVE_CAM ? p.default_cam : p.default_hydraulic, text, sizeof text);
+                element(f, "td", "class=\"num\"", text);
+                const char *origin = design_origin(des, p.name);
+                element(f, "td", NULL, origin ? origin : "default");
+            }
+        }
+        element(f, "td", NULL, p.doc);
+        fputs("</tr>\n", f);
+    }
+    fputs("</tbody></table></div>\n", f);
+}
+
+void report_write(FILE *f, const report_t *r)
+{
+    char title[256], solver[96];
+    const design_t *first = &r->designs[0];
+    if (r->compare) {
+        size_t used = (size_t)snprintf(title, sizeof title, "Dosing systems compared:");
+        for (size_t d = 0; d < r->n && used < sizeof title; d++)
+            used += (size_t)snprintf(title + used, sizeof title - used, "%s %s", d ? "," : "", r->designs[d].label);
+    } else {
+        snprintf(title, sizeof title, "Dosing system, %s drive%s%s", drive_name(first->drive),
+                 first->config ? ": " : "", first->config ? first->label : "");
+    }
+    solver_text(first, solver, sizeof solver);
+
+    fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n", f);
+    fputs("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n", f);
+    element(f, "title", NULL, title);
+    fprintf(f, "\n<style>\n%s</style>\n</head>\n<body>\n", style);
+    element(f, "h1", NULL, title);
+    fputs("\n<p class=\"meta\">", f);
+    fprintf(f, "%ld cycle%s%s \xc2\xb7 solver ", r->cycles, r->cycles == 1 ? "" : "s",
+            r->compare ? " per design, the last one compared" : "");
+    escape_xml(f, solver);
+    if (!r->compare) {
+        fputs(" \xc2\xb7 configuration: ", f);
+        escape_xml(f, first->config ? first->config : "built-in defaults");
+    }
+    fputs(" \xc2\xb7 libdose ", f);
+    escape_xml(f, dose_version_string());
+    fputs("</p>\n", f);
+
+    warnings_section(f, r);
+    fputs("<h2 id=\"figures\">Cycle figures</h2>\n", f);
+    if (r->compare)
+        compare_table(f, r);
+    else
+        cycles_table(f, first, &r->results[0]);
+
+    fputs("<h2 id=\"time-histories\">Time histories</h2>\n<figure>\n", f);
+    svg_write(f, r->plot, 0);
+    fputs("<figcaption>", f);
+    escape_xml(f, r->compare ? "The last cycle of each design, time from its start (the paper's Figure 7 panels)."
+                             : "Every cycle of the run on one time axis (the paper's Figure 7 panels).");
+    fputs("</figcaption>\n</figure>\n", f);
+
+    fputs("<h2 id=\"parameters\">Parameters</h2>\n", f);
+    fputs("<p>Values in SI units; rows set by the configuration or the command line are highlighted.</p>\n", f);
+    parameters_table(f, r);
+
+    fputs("<footer>Made by dosesim with libdose ", f);
+    escape_xml(f, dose_version_string());
+    fputs(" (the library's version, from dose_version_string).</footer>\n</body>\n</html>\n", f);
+}

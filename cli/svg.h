@@ -1,0 +1,31 @@
+/* The figure: the paper's Figure 7 panels stacked on a shared time axis, as SVG 1.1. */
+#ifndef DOSESIM_SVG_H
+#define DOSESIM_SVG_H
+
+#include <stdio.h>
+
+#include "series.h"
+
+/* One design's curve in every panel. */
+typedef struct plot_trace {
+    const char *label;      /* the design's name (legend of a comparison) */
+    const series_t *series;
+    size_t first, count;    /* the points shown */
+    double t0;              /* subtracted from t: a comparison starts each trace at 0 */
+    int drive;              /* DOSE_DRIVE_*: the power-cylinder panel is hydraulic only */
+} plot_trace_t;
+
+typedef struct plot {
+    const char *title;
+    const char *time_label;      /* label of the time axis */
+    const plot_trace_t *traces;
+    size_t ntraces;              /* 1 for a run; a comparison colours the traces apart */
+    const double *cycle_starts;  /* times of dashed "cycle N" markers (NULL: none) */
+    size_t ncycle_starts;
+} plot_t;
+
+/* Write the figure. standalone != 0: a complete SVG file (XML declaration, namespace);
+ * 0: an <svg> element to place inside HTML. */
+void svg_write(FILE *f, const plot_t *p, int standalone);
+
+#endif
