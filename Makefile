@@ -56,7 +56,7 @@ CMOCKA_LIBS := -lcmocka
 BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
-.PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-sanitize \
+.PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
         check-valgrind abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
@@ -133,6 +133,9 @@ check-c: $(TEST_BINS)
 check-symbols: lib
 	@sh tools/check-symbols.sh $(SHARED) $(MAP) include/dose.h
 
+check-install: all
+	@MAKE=$(MAKE) sh tools/check-install.sh
+
 # Python and command-line tests (tests/python, tests/cli), run with the standard unittest runner.
 SCRIPT_TEST_DIRS := $(wildcard tests/python tests/cli)
 check-scripts: all
@@ -145,6 +148,7 @@ check-scripts: all
 check: check-deps
 	@$(MAKE) --no-print-directory all
 	@$(MAKE) --no-print-directory check-symbols
+	@$(MAKE) --no-print-directory check-install
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
 

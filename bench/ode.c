@@ -159,6 +159,7 @@ static int ark_rhs(realtype t, N_Vector y, N_Vector ydot, void *user)
 static result_t bench_arkode(const problem_t *p, const double *yref)
 {
     result_t r;
+    problem_t user = *p; /* ARKODE's user data is not const */
     SUNContext ctx;
     N_Vector y;
     void *mem;
@@ -176,7 +177,7 @@ static result_t bench_arkode(const problem_t *p, const double *yref)
     ERKStepSetTableNum(mem, ARKODE_DORMAND_PRINCE_7_4_5);
     ERKStepSStolerances(mem, p->rtol, p->atol);
     ERKStepSetMaxNumSteps(mem, -1); /* unlimited */
-    ERKStepSetUserData(mem, (void *)p);
+    ERKStepSetUserData(mem, &user);
     start = now();
     do {
         memcpy(N_VGetArrayPointer(y), p->y0, p->n * sizeof(double));

@@ -86,8 +86,10 @@ int command_compare(const options_t *o)
         }
         if (warnings_collect(&designs[k], &results[k], &warnings[k]) != 0) diag_error("out of memory");
         const dose_cycle_t *last = run_result_last(&results[k]);
+        double ratio = 1.0;
+        dose_get(designs[k].model, "gear.ratio", &ratio);
         traces[k] = (plot_trace_t){designs[k].label, &series[k], 0, series[k].count, last ? last->t_start : 0.0,
-                                   designs[k].drive};
+                                   designs[k].drive, ratio};
     }
 
     if (o->json) {

@@ -96,7 +96,7 @@ int command_run(const options_t *o)
     char title[160];
     snprintf(title, sizeof title, "%s drive%s%s: %zu cycle%s", drive_name(design.drive), design.config ? ", " : "",
              design.config ? design.label : "", result.ncycles, result.ncycles == 1 ? "" : "s");
-    plot_trace_t trace = {design.label, &series, 0, series.count, 0.0, design.drive};
+    plot_trace_t trace = {design.label, &series, 0, series.count, 0.0, design.drive, 1.0};
     plot_t plot = {title, "time t, s", &trace, 1, starts, starts ? result.ncycles : 0};
     report_t report = {&design, &result, &warnings, 1, 0, o->cycles, &plot};
     int io_rc = outputs_finish(&out, &plot, &report);

@@ -3,7 +3,7 @@
  * and refers to nothing outside itself, so it opens the same on a machine with no network. */
 #include "report.h"
 
-#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "drive.h"
@@ -55,77 +55,93 @@ static void solver_text(const design_t *d, char *out, size_t size)
     snprintf(out, size, "%s, rtol %g", name, rtol);
 }
 
-static void figure_heading(FILE *f, const figure_t *fig)
-{
-    fputs("<th class=\"num\">", f);
-    escape_xml(f, fig->heading);
-    fputs("<span class=\"unit\">", f);
-    escape_xml(f, fig->unit[0] ? fig->unit : "\xc2\xa0");
-    fputs("</span></th>", f);
-}
+/* One column of the figures table: a cycle of a run, or a design's last cycle. */
+typedef struct column {
+    char heading[80];
+    int drive;
+    const dose_cycle_t *cycle; /* NULL: not run (an ellipsis column when heading is "...") */
+    int failed;
+} column_t;
 
-/* A run: one row per cycle, as the text table. */
-static void cycles_table(FILE *f, const design_t *d, const run_result_t *r)
+/* Figures as rows and cycles (or designs) as columns: about twenty figures fit the page down,
+ * where twenty columns would not fit it across. A run of many cycles shows its first and last
+ * REPORT_EDGE_CYCLES; the table on stdout and the JSON have them all. */
+enum { REPORT_EDGE_CYCLES = 6 };
+
+static void figures_table(FILE *f, const column_t *cols, size_t ncols, const char *corner)
 {
     size_t n;
     const figure_t *list = figures_list(&n);
     char text[96];
-    fputs("<div class=\"scroll\"><table class=\"figures\">\n<thead><tr><th class=\"num\">cycle<span class=\"unit\">"
-          "\xc2\xa0</span></th>", f);
-    for (size_t k = 0; k < n; k++)
-        if (list[k].in_table && figure_applies(&list[k], d->drive)) figure_heading(f, &list[k]);
-    fputs("<th>flags<span class=\"unit\">\xc2\xa0</span></th></tr></thead>\n<tbody>\n", f);
-    for (size_t i = 0; i < r->ncycles; i++) {
-        fprintf(f, "<tr><td class=\"num\">%zu</td>", i + 1);
-        for (size_t k = 0; k < n; k++) {
-            if (!(list[k].in_table && figure_applies(&list[k], d->drive))) continue;
-            figure_format(&list[k], &r->cycles[i], text, sizeof text);
-            element(f, "td", "class=\"num\"", text);
-        }
-        figure_flags_words(r->cycles[i].flags, run_result_failed_at(r, i), text, sizeof text);
-        element(f, "td", NULL, text[0] ? text : "\xe2\x80\x94");
-        fputs("</tr>\n", f);
-    }
-    fputs("</tbody></table></div>\n", f);
-}
-
-/* A comparison: one row per figure, one column per design (its last cycle). */
-static void compare_table(FILE *f, const report_t *r)
-{
-    size_t n;
-    const figure_t *list = figures_list(&n);
-    char text[96];
-    fputs("<div class=\"scroll\"><table class=\"figures\">\n<thead><tr><th>figure (last cycle)</th><th>unit</th>", f);
-    for (size_t d = 0; d < r->n; d++) element(f, "th", "class=\"num\"", r->designs[d].label);
+    fputs("<div class=\"scroll\"><table class=\"figures\">\n<thead><tr>", f);
+    element(f, "th", NULL, corner);
+    fputs("<th>unit</th>", f);
+    for (size_t c = 0; c < ncols; c++) element(f, "th", "class=\"num\"", cols[c].heading);
     fputs("</tr></thead>\n<tbody>\n", f);
     for (size_t k = 0; k < n; k++) {
         if (!list[k].in_table) continue;
         int any = 0;
-        for (size_t d = 0; d < r->n; d++) any |= figure_applies(&list[k], r->designs[d].drive);
+        for (size_t c = 0; c < ncols; c++) any |= cols[c].cycle != NULL && figure_applies(&list[k], cols[c].drive);
         if (!any) continue;
         fputs("<tr>", f);
         element(f, "td", NULL, list[k].label);
         element(f, "td", NULL, list[k].unit);
-        for (size_t d = 0; d < r->n; d++) {
-            const dose_cycle_t *c = run_result_last(&r->results[d]);
-            if (c != NULL && figure_applies(&list[k], r->designs[d].drive))
-                figure_format(&list[k], c, text, sizeof text);
+        for (size_t c = 0; c < ncols; c++) {
+            if (cols[c].cycle != NULL && figure_applies(&list[k], cols[c].drive))
+                figure_format(&list[k], cols[c].cycle, text, sizeof text);
             else
-                snprintf(text, sizeof text, "\xe2\x80\x94");
+                snprintf(text, sizeof text, "%s", cols[c].cycle == NULL ? "\xe2\x80\xa6" : "\xe2\x80\x94");
             element(f, "td", "class=\"num\"", text);
         }
         fputs("</tr>\n", f);
     }
     fputs("<tr><td>flags</td><td></td>", f);
-    for (size_t d = 0; d < r->n; d++) {
-        const dose_cycle_t *c = run_result_last(&r->results[d]);
-        if (c != NULL)
-            figure_flags_words(c->flags, r->results[d].status != DOSE_OK, text, sizeof text);
+    for (size_t c = 0; c < ncols; c++) {
+        if (cols[c].cycle != NULL)
+            figure_flags_words(cols[c].cycle->flags, cols[c].failed, text, sizeof text);
         else
-            snprintf(text, sizeof text, "not run");
+            snprintf(text, sizeof text, "\xe2\x80\xa6");
         element(f, "td", "class=\"num\"", text[0] ? text : "\xe2\x80\x94");
     }
     fputs("</tr>\n</tbody></table></div>\n", f);
+}
+
+static void run_figures(FILE *f, const design_t *d, const run_result_t *r)
+{
+    column_t cols[2 * REPORT_EDGE_CYCLES + 1];
+    size_t ncols = 0;
+    int elide = r->ncycles > 2 * REPORT_EDGE_CYCLES;
+    for (size_t i = 0; i < r->ncycles; i++) {
+        if (elide && i >= REPORT_EDGE_CYCLES && i < r->ncycles - REPORT_EDGE_CYCLES) {
+            if (i == REPORT_EDGE_CYCLES) {
+                column_t gap = {"\xe2\x80\xa6", d->drive, NULL, 0};
+                cols[ncols++] = gap;
+            }
+            continue;
+        }
+        column_t *c = &cols[ncols++];
+        snprintf(c->heading, sizeof c->heading, "cycle %zu", i + 1);
+        c->drive = d->drive, c->cycle = &r->cycles[i], c->failed = run_result_failed_at(r, i);
+    }
+    if (elide)
+        fprintf(f, "<p>Cycles %d to %zu are left out here; the table dosesim prints and its --json output have "
+                   "every cycle.</p>\n", REPORT_EDGE_CYCLES + 1, r->ncycles - REPORT_EDGE_CYCLES);
+    figures_table(f, cols, ncols, "figure");
+}
+
+static int compare_figures(FILE *f, const report_t *r)
+{
+    column_t *cols = calloc(r->n, sizeof *cols);
+    if (cols == NULL) return -1;
+    for (size_t d = 0; d < r->n; d++) {
+        snprintf(cols[d].heading, sizeof cols[d].heading, "%s", r->designs[d].label);
+        cols[d].drive = r->designs[d].drive;
+        cols[d].cycle = run_result_last(&r->results[d]);
+        cols[d].failed = r->results[d].status != DOSE_OK;
+    }
+    figures_table(f, cols, r->n, "figure (last cycle)");
+    free(cols);
+    return 0;
 }
 
 static void warnings_section(FILE *f, const report_t *r)
@@ -244,9 +260,9 @@ void report_write(FILE *f, const report_t *r)
     warnings_section(f, r);
     fputs("<h2 id=\"figures\">Cycle figures</h2>\n", f);
     if (r->compare)
-        compare_table(f, r);
+        compare_figures(f, r);
     else
-        cycles_table(f, first, &r->results[0]);
+        run_figures(f, first, &r->results[0]);
 
     fputs("<h2 id=\"time-histories\">Time histories</h2>\n<figure>\n", f);
     svg_write(f, r->plot, 0);

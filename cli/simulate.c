@@ -15,7 +15,7 @@ typedef struct observer_context {
     const sim_hooks_t *hooks;
     series_point_t last;
     int have_last;
-    char why[512]; /* shorter than run_result_t.error, which prefixes the cycle */
+    char why[sizeof ((run_result_t *)0)->reason];
 } observer_context_t;
 
 static int same_point(const series_point_t *a, const series_point_t *b)
@@ -91,7 +91,8 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
             r->status = rc;
             /* The observer's own reason is the better one when it stopped the run. */
             const char *why = ctx.why[0] != '\0' ? ctx.why : dose_last_error(d->model);
-            snprintf(r->error, sizeof r->error, "cycle %zu: %s", i + 1, why[0] ? why : dose_strerror(rc));
+            snprintf(r->reason, sizeof r->reason, "%s", why[0] ? why : dose_strerror(rc));
+            snprintf(r->error, sizeof r->error, "cycle %zu: %s", i + 1, r->reason);
         }
         if (hooks->on_cycle_end != NULL && r->ncycles > i) hooks->on_cycle_end(i, &c, rc < 0, hooks->user);
         if (rc < 0) break;

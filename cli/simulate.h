@@ -13,7 +13,8 @@ typedef struct run_result {
                               the failed cycle's figures so far */
     size_t ncycles, capacity;
     int status;            /* DOSE_OK, or the code that stopped the run (DOSE_ESTALL, ...) */
-    char error[640];       /* why the run stopped, when status != DOSE_OK */
+    char error[640];       /* "cycle N: reason", when status != DOSE_OK */
+    char reason[512];      /* the reason alone (dose_last_error, or the observer's) */
 } run_result_t;
 
 typedef struct sim_hooks {

@@ -32,7 +32,7 @@ enum {
 };
 
 typedef struct panel {
-    const char *id;          /* element id and class, for scripts and tests */
+    const char *id;          /* element id, for scripts and tests */
     const char *title;       /* UTF-8 */
     const char *unit;
     size_t channel;          /* offsetof(series_point_t, member) */
@@ -68,6 +68,18 @@ static double channel(const series_point_t *p, size_t offset)
     double v;
     memcpy(&v, (const char *)p + offset, sizeof v);
     return v;
+}
+
+#define MOTOR_SPEED_TITLE "Motor speed i\xc2\xb7\xcf\x89"
+
+static int is_comparison(const plot_t *p) { return p->ntraces > 1; }
+
+/* The factor a trace's channel is plotted with: the unit's scale, times i for the speed of a
+ * comparison. */
+static double trace_scale(const panel_t *panel, const plot_t *p, const plot_trace_t *t)
+{
+    int motor_speed = is_comparison(p) && panel->channel == CH(omega) && t->gear_ratio > 0.0;
+    return panel->scale * (motor_speed ? t->gear_ratio : 1.0);
 }
 
 static int panel_shows(const panel_t *panel, const plot_trace_t *t)
@@ -166,7 +178,7 @@ static void panel_range(const panel_t *panel, const plot_t *p, double *min, doub
             const series_point_t *pt = &t->series->points[t->first + i];
             size_t chans[2] = {panel->channel, panel->channel2};
             for (int c = 0; c < (panel->channel2 ? 2 : 1); c++) {
-                double v = channel(pt, chans[c]) * panel->scale;
+                double v = channel(pt, chans[c]) * trace_scale(panel, p, t);
                 if (!isfinite(v)) continue;
                 if (v < *min) *min = v;
                 if (v > *max) *max = v;
@@ -238,6 +250,10 @@ static void grid_and_axes(FILE *f, const frame_t *fr, int last_panel, const char
         axis_format(&fr->y, v, label, sizeof label);
         text(f, fr->left - 7, y + 4, "end", "font-size=\"11\" fill=\"#444\"", label);
     }
+    /* zero, where the values change sign, a little darker than the grid */
+    if (fr->y.lo < 0.0 && fr->y.hi > 0.0)
+        fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#b5b5b5\" stroke-width=\"1\"/>\n",
+                fr->left, px_y(fr, 0.0), fr->left + fr->width, px_y(fr, 0.0));
     /* vertical grid, time ticks; their labels under the last panel only */
     for (double t = axis_first_tick(&fr->x); t <= fr->x.hi + 1e-9 * fr->x.step; t += fr->x.step) {
         double x = px_x(fr, t);
@@ -258,18 +274,23 @@ static void grid_and_axes(FILE *f, const frame_t *fr, int last_panel, const char
              time_label);
 }
 
-static void cycle_markers(FILE *f, const frame_t *fr, const plot_t *p, int first_panel)
+/* Dashed lines where cycles start. Their "cycle N" labels sit in the first panel's title row,
+ * where no curve runs, each one only if it clears the title and the label before it. */
+static void cycle_markers(FILE *f, const frame_t *fr, const plot_t *p, double label_y, double title_end)
 {
     char label[32];
+    double free_from = title_end;
     for (size_t k = 0; k < p->ncycle_starts; k++) {
         double t = p->cycle_starts[k];
         if (t <= fr->x.lo || t >= fr->x.hi) continue;
         double x = px_x(fr, t);
         fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#777\" stroke-width=\"1\" "
                    "stroke-dasharray=\"4 3\"/>\n", x, fr->top, x, fr->top + fr->height);
-        if (first_panel) {
-            snprintf(label, sizeof label, "cycle %zu", k + 1);
-            text(f, x + 4, fr->top + 12, NULL, "font-size=\"10.5\" fill=\"#555\"", label);
+        snprintf(label, sizeof label, "cycle %zu", k + 1);
+        double width = 6.0 * (double)strlen(label);
+        if (label_y > 0.0 && x - width / 2 > free_from + 8) {
+            text(f, x, label_y, "middle", "font-size=\"10.5\" fill=\"#555\"", label);
+            free_from = x + width / 2;
         }
     }
 }
@@ -355,22 +376,26 @@ void svg_write(FILE *f, const plot_t *p, int standalone)
         int last = index == npanels - 1;
 
         fprintf(f, "<g class=\"panel\" id=\"panel-%s\">\n", panel->id);
+        const char *title = is_comparison(p) && panel->channel == CH(omega) ? MOTOR_SPEED_TITLE : panel->title;
         fprintf(f, "<text x=\"%d\" y=\"%.1f\" font-size=\"12.5\" fill=\"#111\"><tspan font-weight=\"bold\">%c</tspan>"
                    "<tspan dx=\"8\">", MARGIN_LEFT, top + 14, 'a' + index);
-        escape_xml(f, panel->title);
+        escape_xml(f, title);
         fputs("</tspan><tspan fill=\"#555\">, ", f);
         escape_xml(f, panel->unit);
         fputs("</tspan></text>\n", f);
         if (bands) motor_on_bands(f, &fr, &p->traces[0]);
         grid_and_axes(f, &fr, last, p->time_label);
-        cycle_markers(f, &fr, p, index == 0);
+        /* DejaVu Sans at 12.5 px: about 6.9 px per character */
+        double title_end = MARGIN_LEFT + 20 + 6.9 * (double)units_display_width(title) + 6.9 * (double)strlen(panel->unit);
+        cycle_markers(f, &fr, p, index == 0 ? top + 14 : 0.0, title_end);
         for (size_t t = 0; t < p->ntraces; t++) {
             const plot_trace_t *tr = &p->traces[t];
             if (!panel_shows(panel, tr) || tr->count == 0) continue;
             const char *color = p->ntraces > 1 ? palette[t % NCOLORS] : RUN_COLOR;
-            trace_path(f, &fr, tr, panel->channel, panel->scale, color, NULL);
+            double scale = trace_scale(panel, p, tr);
+            trace_path(f, &fr, tr, panel->channel, scale, color, NULL);
             if (panel->channel2)
-                trace_path(f, &fr, tr, panel->channel2, panel->scale, p->ntraces > 1 ? color : SECOND_COLOR, "5 3");
+                trace_path(f, &fr, tr, panel->channel2, scale, is_comparison(p) ? color : SECOND_COLOR, "5 3");
         }
         fputs("</g>\n", f);
         top += PANEL_TITLE + PANEL_HEIGHT + PANEL_GAP;

@@ -13,13 +13,16 @@ typedef struct plot_trace {
     size_t first, count;    /* the points shown */
     double t0;              /* subtracted from t: a comparison starts each trace at 0 */
     int drive;              /* DOSE_DRIVE_*: the power-cylinder panel is hydraulic only */
+    double gear_ratio;      /* i: a comparison plots the motor speed i*omega */
 } plot_trace_t;
 
 typedef struct plot {
     const char *title;
     const char *time_label;      /* label of the time axis */
     const plot_trace_t *traces;
-    size_t ntraces;              /* 1 for a run; a comparison colours the traces apart */
+    size_t ntraces;              /* 1 for a run; a comparison colours the traces apart and shows
+                                    the motor speed i*omega, which both drives share, rather than
+                                    the driven shaft's, which a gearbox divides */
     const double *cycle_starts;  /* times of dashed "cycle N" markers (NULL: none) */
     size_t ncycle_starts;
 } plot_t;

@@ -40,15 +40,17 @@ void table_cycles_header(FILE *f, int drive)
 {
     size_t n;
     const figure_t *list = figures_list(&n);
-    for (int line = 0; line < 2; line++) {
-        pad_right_aligned(f, line == 0 ? "cycle" : "", CYCLE_WIDTH);
-        for (size_t k = 0; k < n; k++) {
-            if (!in_run_table(&list[k], drive)) continue;
-            fputs("  ", f);
-            pad_right_aligned(f, line == 0 ? list[k].heading : list[k].unit, column_width(&list[k]));
-        }
-        fputs(line == 0 ? "  flags\n" : "\n", f);
-    }
+    size_t last_unit = 0; /* the units line ends at the last column that has a unit */
+    for (size_t k = 0; k < n; k++)
+        if (in_run_table(&list[k], drive) && list[k].unit[0] != '\0') last_unit = k;
+    pad_right_aligned(f, "cycle", CYCLE_WIDTH);
+    for (size_t k = 0; k < n; k++)
+        if (in_run_table(&list[k], drive)) fputs("  ", f), pad_right_aligned(f, list[k].heading, column_width(&list[k]));
+    fputs("  flags\n", f);
+    pad_right_aligned(f, "", CYCLE_WIDTH);
+    for (size_t k = 0; k <= last_unit; k++)
+        if (in_run_table(&list[k], drive)) fputs("  ", f), pad_right_aligned(f, list[k].unit, column_width(&list[k]));
+    fputc('\n', f);
 }
 
 void table_cycles_row(FILE *f, int drive, size_t index, const dose_cycle_t *c, int failed)

@@ -48,11 +48,16 @@ int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
     if (failed) {
         warning_t *item = start(w, w->storage + w->count * n, r->status == DOSE_ESTALL ? "stalled" : "failed");
         if (n > 0) item->cycles[item->ncycles++] = n;
-        if (r->status == DOSE_ESTALL)
-            snprintf(item->message, sizeof item->message, "Stalled: %s. The drive cannot finish the cycle "
-                     "(e.g. a consumer pressure it cannot overcome); the run stopped there.", r->error);
-        else
-            snprintf(item->message, sizeof item->message, "Simulation failed: %s.", r->error);
+        if (r->status == DOSE_ESTALL) {
+            /* the library says "cycle stalled: not finished after ..."; the cycle number says which */
+            const char *why = r->reason;
+            if (strncmp(why, "cycle stalled: ", 15) == 0) why += 15;
+            snprintf(item->message, sizeof item->message, "Cycle %zu stalled: %s. The drive could not finish the "
+                     "cycle within cycle.t_max (e.g. against a consumer pressure it cannot overcome); the run "
+                     "stopped there.", n, why);
+        } else {
+            snprintf(item->message, sizeof item->message, "Simulation failed in cycle %zu: %s.", n, r->reason);
+        }
         w->count++;
     }
 

@@ -78,8 +78,6 @@ static void test_setters_validate_and_change_nothing(void **state)
     assert_int_equal(dose_ode_set_root_samples(ode, 1001), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_method(ode, 99), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_method(ode, -1), DOSE_EINVAL);
-    /* not implemented yet: the stiff method */
-    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_method(NULL, DOSE_METHOD_RK4), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_max_steps(NULL, 5), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_jacobian(NULL, some_jacobian), DOSE_EINVAL);

@@ -12,6 +12,7 @@ if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
 fi
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
+command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
 if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
 fi

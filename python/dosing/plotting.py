@@ -66,6 +66,20 @@ def _summary(items, names):
     return "\n".join(lines)
 
 
+def _far_apart(items, column):
+    """Two series whose magnitudes differ more than fivefold."""
+    if len(items) != 2 or not items[0].n or not items[1].n:
+        return False
+    a, b = (float(np.max(np.abs(item[column]))) for item in items)
+    return min(a, b) > 0.0 and max(a, b) / min(a, b) > 5.0
+
+
+def _pad(ax, values):
+    low, high = float(np.min(values)), float(np.max(values))
+    margin = 0.08 * (high - low) if high > low else max(abs(high) * 0.05, 1e-12)
+    ax.set_ylim(low - margin, high + margin)
+
+
 def plot(result, *more, labels=None, title=None, figsize=(12.0, 12.5), dpi=100):
     """The Figure 7 panels of one or more simulations on a shared time axis.
 
@@ -76,35 +90,49 @@ def plot(result, *more, labels=None, title=None, figsize=(12.0, 12.5), dpi=100):
     figures. Returns a ``matplotlib.figure.Figure``.
     """
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
     items, names = _as_series(result, more, labels)
+    colors = [_COLORS[n % len(_COLORS)] for n in range(len(items))]
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     grid = fig.add_gridspec(4, 2)
     axes = []
     for k, (column, scale, unit, panel_title) in enumerate(PANELS):
         ax = fig.add_subplot(grid[k // 2, k % 2], sharex=axes[0] if axes else None)
         axes.append(ax)
-        letter = "abcdefg"[k]
-        ax.set_title("(%s) %s" % (letter, panel_title), loc="left", fontsize=10.5)
+        ax.set_title("(%s) %s" % ("abcdefg"[k], panel_title), loc="left", fontsize=10.5)
         ax.set_ylabel(unit)
         ax.grid(True, color="#d9d9d9", linewidth=0.6)
         ax.tick_params(labelsize=9)
-        for n, (item, name) in enumerate(zip(items, names)):
-            color = _COLORS[n % len(_COLORS)]
-            t = item["t"]
-            if column == "flows":
-                ax.plot(t, item["Q1"] * scale, color=color, linewidth=1.3, label="%s: $Q_1$ delivery" % name)
-                ax.plot(t, item["Q2"] * scale, color=color, linewidth=1.1, linestyle="--",
-                        label="%s: $Q_2$ supply" % name)
-            elif column == "p_pow" and item.drive != "hydraulic":
-                continue  # a cam drive has no power cylinder
-            else:
-                ax.plot(t, item[column] * scale, color=color, linewidth=1.3, label=name)
-        if column == "p_pow" and not any(item.drive == "hydraulic" for item in items):
-            ax.text(0.5, 0.5, "no power cylinder (cam drive)", transform=ax.transAxes,
-                    ha="center", va="center", color="#777777")
         if column == "flows":
-            ax.legend(fontsize=8, loc="upper right", framealpha=0.85)
+            for item, color in zip(items, colors):
+                ax.plot(item["t"], item["Q1"] * scale, color=color, linewidth=1.3)
+                ax.plot(item["t"], item["Q2"] * scale, color=color, linewidth=1.1, linestyle="--")
+            ax.legend([Line2D([], [], color="#444444", linewidth=1.3),
+                       Line2D([], [], color="#444444", linewidth=1.1, linestyle="--")],
+                      ["$Q_1$ delivery line", "$Q_2$ supply line"], fontsize=8.5, loc="upper right",
+                      framealpha=0.9)
+        elif column == "p_pow":
+            shown = [(item, color) for item, color in zip(items, colors) if item.drive == "hydraulic"]
+            for item, color in shown:
+                ax.plot(item["t"], item[column] * scale, color=color, linewidth=1.3)
+            if not shown:
+                ax.text(0.5, 0.5, "no power cylinder (cam drive)", transform=ax.transAxes,
+                        ha="center", va="center", color="#777777")
+        elif column == "omega" and _far_apart(items, column):
+            # e.g. a pump shaft at ~150 rad/s and a cam shaft at ~10 rad/s: each on its own axis
+            ax.plot(items[0]["t"], items[0][column] * scale, color=colors[0], linewidth=1.3)
+            ax.set_ylabel(unit, color=colors[0])
+            ax.tick_params(axis="y", colors=colors[0])
+            twin = ax.twinx()
+            twin.plot(items[1]["t"], items[1][column] * scale, color=colors[1], linewidth=1.3)
+            twin.set_ylabel(unit, color=colors[1])
+            twin.tick_params(axis="y", colors=colors[1], labelsize=9)
+            _pad(ax, items[0][column] * scale)
+            _pad(twin, items[1][column] * scale)
+        else:
+            for item, color in zip(items, colors):
+                ax.plot(item["t"], item[column] * scale, color=color, linewidth=1.3)
     axes[-1].set_xlabel("time t, s")
     axes[-2].set_xlabel("time t, s")
     for ax in axes[:-2]:
@@ -112,14 +140,14 @@ def plot(result, *more, labels=None, title=None, figsize=(12.0, 12.5), dpi=100):
     t_end = max((float(np.max(item["t"])) for item in items if item.n), default=1.0)
     t_start = min((float(np.min(item["t"])) for item in items if item.n), default=0.0)
     axes[0].set_xlim(t_start, t_end)
-    if len(items) > 1:
-        axes[0].legend(fontsize=8.5, loc="lower right", framealpha=0.85)
 
     info = fig.add_subplot(grid[3, 1])
     info.axis("off")
     info.set_title("(h) cycle figures", loc="left", fontsize=10.5)
-    info.text(0.0, 1.0, _summary(items, names), transform=info.transAxes, va="top", ha="left",
+    info.text(0.0, 0.97, _summary(items, names), transform=info.transAxes, va="top", ha="left",
               fontsize=8.5, family="monospace")
+    info.legend([Line2D([], [], color=color, linewidth=2.0) for color in colors], names,
+                loc="lower left", fontsize=9.5, frameon=False, ncol=1)
     fig.suptitle(title or "Dynamic characteristics of the dosing system (after the paper's Figure 7)",
                  fontsize=12.5)
     return fig

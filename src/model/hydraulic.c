@@ -97,8 +97,10 @@ static int roots(double t, const double *y, double *g, void *user)
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
     int mode = m->mode;
-    double force = plunger_driving_force(m, y[Y_X], y[Y_P_POW], y[Y_P_DISP]);
-    double breakaway = plunger_breakaway(m, y[Y_P_POW], y[Y_P_DISP]);
+    int at_rest = !is_sliding(mode);
+    /* the forces matter only at rest, where they decide the breakaway */
+    double force = at_rest ? plunger_driving_force(m, y[Y_X], y[Y_P_POW], y[Y_P_DISP]) : 0.0;
+    double breakaway = at_rest ? plunger_breakaway(m, y[Y_P_POW], y[Y_P_DISP]) : 0.0;
     int unloading = m->u < 1.0 && p->pump_unload_conductance > 0.0;
 
     unsigned quiet = m->quiet_roots;

@@ -91,6 +91,10 @@ static int configure_solver(dose_model_t *m)
     if (rc == DOSE_OK)
         rc = dose_ode_set_initial_step(m->ode, (int)p->solver_method == DOSE_METHOD_RK4 ? p->solver_fixed_step : 0.0);
     if (rc == DOSE_OK) rc = dose_ode_set_max_steps(m->ode, 0);
+    /* The explicit methods' steps are held near 1e-5 s by stability, far below the time between
+     * two events: the step's ends and the integrator's dip test at them suffice, and interior
+     * samples would quadruple the cost of a cycle. The stiff method's long steps get samples. */
+    if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, (int)p->solver_method == DOSE_METHOD_RODAS4 ? 4u : 0u);
     if (rc != DOSE_OK)
         return model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
     return dose_ode_reset_stats(m->ode);

@@ -31,12 +31,13 @@ static void output(const struct dose_ode *ode, double t_now, double *t, double *
         ode_state_at(ode, t_now, y);
 }
 
-/* A step that was shortened to land on tout says little about the size the solution allows:
- * go on with what the controller would have used, unless the short step itself was informative
- * (its proposal did not hit the growth limit). */
+/* A step shortened to land on tout often has so small an error that the controller only
+ * proposes its largest growth (x10 for DOPRI5, x5 for RODAS4): that says nothing about the size
+ * the solution allows, so go on with the size planned before the shortening if it is larger.
+ * A proposal below the growth limits is informed by the short step's error and is kept. */
 static double after_short_step(double hnew, double h_taken, double h_planned)
 {
-    if (fabs(hnew) < 9.99 * fabs(h_taken))
+    if (fabs(hnew) < 4.99 * fabs(h_taken))
         return hnew;
     return fabs(hnew) > fabs(h_planned) ? hnew : h_planned;
 }

@@ -83,6 +83,7 @@
 #define PREDICTIVE 1           /* Gustafsson's controller (rodas' default, IWORK(3) = 1) */
 #define SINGULAR_LIMIT 5       /* singular matrices in a row before DOSE_ESINGULAR */
 #define FD_UROUND 1.0e-16      /* rodas' UROUND in the difference increments */
+#define SQRT_UROUND 1.0e-8
 
 enum { K1 = 0, K2, K3, K4, K5, K6, FX, DY };
 
@@ -171,8 +172,8 @@ static int rodas_jacobian(struct dose_ode *ode)
     } else {
         memcpy(yp, y, n * sizeof *yp);
         for (j = 0; j < n; j++) {
-            double ysafe = y[j];
-            delt = sqrt(FD_UROUND * fmax(1.0e-5, fabs(ysafe)));
+            double ysafe = y[j], scale = fmax(fabs(ysafe), ode->atol[j] / ode->rtol);
+            delt = scale > 0.0 ? SQRT_UROUND * scale : sqrt(FD_UROUND * 1.0e-5);
             yp[j] = ysafe + delt;
             delt = yp[j] - ysafe; /* the increment actually representable */
             if ((rc = ode_call_rhs(ode, t, yp, fp)) != 0)

@@ -1,0 +1,467 @@
+/* The stiff method (DOSE_METHOD_RODAS4): published reference solutions (Robertson, Van der
+ * Pol), order on Prothero-Robinson, events and dense output through the method interface, the
+ * user Jacobian, the singular-matrix path, and its counters. */
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_util.h"
+
+#include "dose.h"
+
+#define PI 3.14159265358979323846
+#define GRAVITY 9.81
+
+static dose_ode_stats_t stats_of(const dose_ode_t *ode)
+{
+    dose_ode_stats_t s;
+    memset(&s, 0, sizeof s);
+    s.size = sizeof s;
+    assert_int_equal(dose_ode_get_stats(ode, &s), DOSE_OK);
+    return s;
+}
+
+static dose_ode_t *new_rodas(size_t n, dose_rhs_fn f, void *u)
+{
+    dose_ode_t *ode = dose_ode_new(n, f, u);
+    assert_non_null(ode);
+    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_OK);
+    return ode;
+}
+
+/* ---- Robertson (Hairer & Wanner II, IV.1; IVP test set "rober") ------------------------ */
+
+static int robertson(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    f[2] = 3e7 * y[1] * y[1];
+    f[1] = -f[0] - f[2];
+    return 0;
+}
+
+static int robertson_jac(double t, const double *y, const double *fy, double *j, void *u)
+{
+    (void)t, (void)fy, (void)u;
+    j[0] = -0.04, j[1] = 1e4 * y[2], j[2] = 1e4 * y[1];
+    j[6] = 0.0, j[7] = 6e7 * y[1], j[8] = 0.0;
+    j[3] = -j[0] - j[6], j[4] = -j[1] - j[7], j[5] = -j[2] - j[8];
+    return 0;
+}
+
+static void run_robertson(dose_jac_fn jac, double tend, double rtol, double *y,
+                          dose_ode_stats_t *st)
+{
+    dose_ode_t *ode = new_rodas(3, robertson, NULL);
+    const double atol[3] = {1e-6 * rtol, 1e-12 * rtol, 1e-6 * rtol};
+    double t;
+    y[0] = 1.0, y[1] = 0.0, y[2] = 0.0;
+    assert_int_equal(dose_ode_set_tolerances_v(ode, rtol, atol), DOSE_OK);
+    assert_int_equal(dose_ode_set_jacobian(ode, jac), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, tend, &t, y), DOSE_OK);
+    assert_true(t == tend);
+    *st = stats_of(ode);
+    dose_ode_free(ode);
+}
+
+static void test_robertson_reference(void **state)
+{
+    (void)state;
+    /* t = 40: Hairer & Wanner II, IV.1 (to the digits given by several independent solvers) */
+    const double r40[3] = {0.7158270687194, 9.1855347645578e-6, 0.28416374574583};
+    /* t = 1e11: the IVP test set (Mazzia & Magherini), problem ROBER */
+    const double r11[3] = {0.2083340149701255e-7, 0.8333360770334713e-13, 0.9999999791665050};
+    double y[3];
+    dose_ode_stats_t st;
+
+    run_robertson(NULL, 40.0, 1e-9, y, &st);
+    for (int i = 0; i < 3; i++)
+        assert_close(y[i], r40[i], 1e-7);
+    assert_true(st.naccept < 3000);
+    assert_true(st.njac > 0 && st.ndecomp >= st.naccept);
+
+    run_robertson(NULL, 1e11, 1e-8, y, &st);
+    assert_close(y[0], r11[0], 1e-5);
+    assert_close(y[1], r11[1], 1e-5);
+    assert_close(y[2], r11[2], 1e-12);
+    assert_true(st.naccept < 2500); /* 11 decades in about 1500 steps */
+}
+
+/* The user Jacobian and forward differences give the same answer (and cost fewer f's). */
+static void test_user_jacobian_matches_differences(void **state)
+{
+    (void)state;
+    double ya[3], yd[3];
+    dose_ode_stats_t sa, sd;
+    run_robertson(robertson_jac, 40.0, 1e-8, ya, &sa);
+    run_robertson(NULL, 40.0, 1e-8, yd, &sd);
+    for (int i = 0; i < 3; i++)
+        assert_close(ya[i], yd[i], 1e-6);
+    /* one Jacobian per accepted step (re-used after rejections), plus at most the failures */
+    assert_true(sa.njac >= sa.naccept && sa.njac <= sa.nsteps - sa.nreject);
+    assert_true(sd.njac >= sd.naccept && sd.njac <= sd.nsteps - sd.nreject);
+    assert_true(sa.ndecomp == sa.nsteps && sd.ndecomp == sd.nsteps);
+    /* differences cost n = 3 evaluations per Jacobian */
+    assert_true(sd.nfev - 3 * sd.njac < sd.nfev);
+    assert_true((double)sa.nfev / (double)sa.nsteps < (double)sd.nfev / (double)sd.nsteps - 2.5);
+}
+
+/* ---- Van der Pol, eps = 1e-6, Hairer's scaling ------------------------------------------ */
+
+static int vdpol(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    f[0] = y[1];
+    f[1] = ((1.0 - y[0] * y[0]) * y[1] - y[0]) / 1e-6;
+    return 0;
+}
+
+static void run_vdpol(double y1, double rtol, double *y, dose_ode_stats_t *st)
+{
+    dose_ode_t *ode = new_rodas(2, vdpol, NULL);
+    double t;
+    y[0] = 2.0, y[1] = y1;
+    assert_int_equal(dose_ode_set_tolerances(ode, rtol, rtol), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 2.0, &t, y), DOSE_OK);
+    assert_true(t == 2.0);
+    *st = stats_of(ode);
+    dose_ode_free(ode);
+}
+
+static void test_van_der_pol_reference(void **state)
+{
+    (void)state;
+    /* IVP test set VDPOL (mu = 1000, y0 = (2, 0), t = 2000) in Hairer's scaling */
+    const double ref[2] = {1.706167732170469, -0.8928097010248125};
+    double y[2];
+    dose_ode_stats_t st;
+    run_vdpol(0.0, 1e-8, y, &st);
+    assert_close(y[0], ref[0], 1e-7);
+    assert_close(y[1], ref[1], 1e-7);
+    assert_true(st.naccept < 7000);
+    /* Hairer's start y0 = (2, -0.66) joins the same slow manifold within O(eps) */
+    run_vdpol(-0.66, 1e-7, y, &st);
+    assert_close(y[0], ref[0], 1e-4);
+    assert_close(y[1], ref[1], 1e-4);
+}
+
+/* ---- Prothero-Robinson: y' = lambda (y - phi) + phi', phi = sin t ----------------------- */
+
+static int prothero(double t, const double *y, double *f, void *u)
+{
+    const double lambda = *(const double *)u;
+    f[0] = lambda * (y[0] - sin(t)) + cos(t);
+    return 0;
+}
+
+/* Error at t = 1 with constant steps h (all accepted: a loose tolerance, hmax = h). */
+static double pr_fixed_step(double lambda, double h)
+{
+    dose_ode_t *ode = new_rodas(1, prothero, &lambda);
+    double y = 0.0, t;
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e3, 1e3), DOSE_OK);
+    assert_int_equal(dose_ode_set_initial_step(ode, h), DOSE_OK);
+    assert_int_equal(dose_ode_set_max_step_size(ode, h), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).nreject, 0);
+    dose_ode_free(ode);
+    return fabs(y - sin(1.0));
+}
+
+static double pr_adaptive(double lambda, double rtol, uint64_t *steps)
+{
+    dose_ode_t *ode = new_rodas(1, prothero, &lambda);
+    double y = 0.0, t;
+    assert_int_equal(dose_ode_set_tolerances(ode, rtol, rtol), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    *steps = stats_of(ode).naccept;
+    dose_ode_free(ode);
+    return fabs(y - sin(1.0));
+}
+
+static void test_prothero_robinson_order(void **state)
+{
+    (void)state;
+    /* nonstiff (lambda = -1): classical order 4, error ratio 2^4 on halving h */
+    double e1 = pr_fixed_step(-1.0, 0.1), e2 = pr_fixed_step(-1.0, 0.05);
+    double p = log2(e1 / e2);
+    if (!(p > 3.7 && p < 4.5))
+        fail_msg("observed order %.3f (errors %.3g, %.3g)", p, e1, e2);
+    /* very stiff (lambda = -1e6, h lambda = -1e5): L-stable and stiffly accurate, the error
+     * stays of the size of the smooth solution's local error over lambda (no blow-up) */
+    e1 = pr_fixed_step(-1e6, 0.1), e2 = pr_fixed_step(-1e6, 0.05);
+    if (!(e1 < 1e-7 && e2 < 1e-7))
+        fail_msg("stiff PR: errors %.3g, %.3g", e1, e2);
+    /* tolerance proportionality, nonstiff: steps grow like rtol^(-1/4) (1e4^(1/4) = 10) */
+    uint64_t s1, s2;
+    double a1 = pr_adaptive(-1.0, 1e-6, &s1), a2 = pr_adaptive(-1.0, 1e-10, &s2);
+    assert_true(a1 < 1e-5 && a2 < 1e-9);
+    double growth = (double)s2 / (double)s1;
+    if (!(growth > 5.0 && growth < 20.0))
+        fail_msg("steps %llu -> %llu", (unsigned long long)s1, (unsigned long long)s2);
+    /* stiff (lambda = -1e4): the global error follows the tolerance. RODAS4's embedded
+     * estimate is pessimistic here (the order reduction of Rosenbrock methods on
+     * Prothero-Robinson, see docs/stiff.md): the error stays well below rtol */
+    a1 = pr_adaptive(-1e4, 1e-6, &s1), a2 = pr_adaptive(-1e4, 1e-9, &s2);
+    if (!(a1 < 1e-5 && a2 < 1e-8 && a2 < 1e-2 * a1))
+        fail_msg("stiff PR errors %.3g (rtol 1e-6), %.3g (rtol 1e-9)", a1, a2);
+}
+
+/* ---- events on the stiff method --------------------------------------------------------- */
+
+static int ball(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    f[0] = y[1];
+    f[1] = -GRAVITY;
+    return 0;
+}
+
+static int height(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0];
+    return 0;
+}
+
+static void test_bouncing_ball(void **state)
+{
+    (void)state;
+    for (int zero_height = 0; zero_height <= 1; zero_height++) {
+        const double e = 0.8;
+        const int falling = -1;
+        dose_ode_t *ode = new_rodas(2, ball, NULL);
+        double y[2] = {1.0, 0.0}, t;
+        int which[1];
+        assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-12), DOSE_OK);
+        assert_int_equal(dose_ode_set_roots(ode, 1, height, zero_height ? NULL : &falling),
+                         DOSE_OK);
+        assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+        double t_exact = sqrt(2.0 / GRAVITY), v = GRAVITY * t_exact;
+        for (int k = 1; k <= 10; k++) {
+            assert_int_equal(dose_ode_advance(ode, 100.0, &t, y), DOSE_ROOT);
+            assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+            assert_int_equal(which[0], -1);
+            if (!(fabs(t - t_exact) < 1e-10))
+                fail_msg("impact %d at %.15g, exact %.15g", k, t, t_exact);
+            assert_true(y[0] <= 0.0 && y[0] > -1e-10);
+            if (zero_height)
+                y[0] = 0.0;
+            y[1] = -e * y[1];
+            assert_int_equal(dose_ode_init(ode, t, y), DOSE_OK);
+            v *= e;
+            t_exact += 2.0 * v / GRAVITY;
+        }
+        assert_int_equal(stats_of(ode).nroots, 10);
+        dose_ode_free(ode);
+    }
+}
+
+static int oscillator(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    f[0] = y[1];
+    f[1] = -y[0];
+    return 0;
+}
+
+static int first_component(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0];
+    return 0;
+}
+
+/* sin t from 0 (a root at t0: inactive until g leaves zero), each direction filter */
+static void test_sin_roots_with_directions(void **state)
+{
+    (void)state;
+    for (int direction = -1; direction <= 1; direction++) {
+        dose_ode_t *ode = new_rodas(2, oscillator, NULL);
+        double y[2] = {0.0, 1.0}, t;
+        int which[1], found = 0, rc;
+        assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-10), DOSE_OK);
+        assert_int_equal(dose_ode_set_roots(ode, 1, first_component, &direction), DOSE_OK);
+        assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+        while ((rc = dose_ode_advance(ode, 10.5 * PI, &t, y)) == DOSE_ROOT) {
+            double k = round(t / PI);
+            int expected = ((long)k % 2 == 0) ? 1 : -1;
+            assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+            assert_int_equal(which[0], expected);
+            assert_true(direction == 0 || direction == expected);
+            if (!(fabs(t - k * PI) < 1e-8))
+                fail_msg("root at %.15g, expected %.15g", t, k * PI);
+            assert_true(k != 0.0);
+            found++;
+        }
+        assert_int_equal(rc, DOSE_OK);
+        assert_true(t == 10.5 * PI);
+        assert_int_equal(found, direction == 0 ? 10 : 5);
+        dose_ode_free(ode);
+    }
+}
+
+static int unit_speed(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)y, (void)u;
+    f[0] = 1.0;
+    return 0;
+}
+
+static int parabola(double t, const double *y, double *g, void *u)
+{
+    const double *ab = u;
+    (void)t;
+    g[0] = (y[0] - ab[0]) * (y[0] - ab[1]);
+    return 0;
+}
+
+/* Two crossings 1e-6 apart inside one step of the stiff method (y = t is exact). */
+static void test_double_crossing_inside_one_step(void **state)
+{
+    (void)state;
+    double ab[2] = {0.5, 0.5 + 1e-6};
+    dose_ode_t *ode = new_rodas(1, unit_speed, ab);
+    double y = 0.0, t;
+    int which[1];
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, parabola, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], -1);
+    assert_true(fabs(t - ab[0]) < 1e-14);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], 1);
+    assert_true(fabs(t - ab[1]) < 1e-14);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_true(t == 1.0);
+    assert_int_equal(stats_of(ode).naccept, 1);
+    dose_ode_free(ode);
+}
+
+/* Dense output: order 3 inside the steps, exact at their ends; switching a running integrator
+ * from DOPRI5 to RODAS4 goes on from the caller's point. */
+static void test_dense_output_and_method_switch(void **state)
+{
+    (void)state;
+    dose_ode_t *ode = dose_ode_new(2, oscillator, NULL);
+    double y[2] = {0.0, 1.0}, t, yd[2], maxerr = 0.0;
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-8, 1e-8), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, y), DOSE_OK);
+    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_OK);
+    while (t < 6.0) {
+        double t0 = t;
+        assert_int_equal(dose_ode_step(ode, 6.0, &t, y), DOSE_OK);
+        for (int k = 1; k < 8; k++) {
+            double ti = t0 + (t - t0) * k / 8.0;
+            assert_int_equal(dose_ode_dense(ode, ti, yd), DOSE_OK);
+            maxerr = fmax(maxerr, fmax(fabs(yd[0] - sin(ti)), fabs(yd[1] - cos(ti))));
+        }
+        assert_int_equal(dose_ode_dense(ode, t, yd), DOSE_OK);
+        assert_true(yd[0] == y[0] && yd[1] == y[1]);
+    }
+    assert_true(t == 6.0);
+    assert_true(fabs(y[0] - sin(6.0)) < 1e-6);
+    if (!(maxerr < 1e-6))
+        fail_msg("dense output error %.3g", maxerr);
+    assert_true(stats_of(ode).njac > 0);
+    dose_ode_free(ode);
+}
+
+/* ---- singular iteration matrix ---------------------------------------------------------- */
+
+#define NSING 8
+static double sing_h0 = 1e-3;
+
+static int decay(double t, const double *y, double *f, void *u)
+{
+    (void)t, (void)u;
+    for (int i = 0; i < NSING; i++)
+        f[i] = -y[i];
+    return 0;
+}
+
+/* A (wrong) Jacobian diag(1 / (gamma h_k)), h_k = h0 / 4^k: I / (gamma h) - J is exactly
+ * singular for the first step and for each of the driver's retries. */
+static int singular_jac(double t, const double *y, const double *fy, double *j, void *u)
+{
+    (void)t, (void)y, (void)fy;
+    const int *how_many = u;
+    memset(j, 0, NSING * NSING * sizeof *j);
+    for (int k = 0; k < *how_many; k++)
+        j[k * NSING + k] = 1.0 / ((sing_h0 * pow(0.25, k)) * 0.25);
+    return 0;
+}
+
+static void test_singular_matrix(void **state)
+{
+    (void)state;
+    double y[NSING], t;
+    for (int how_many = 1; how_many <= NSING; how_many += NSING - 1) {
+        dose_ode_t *ode = new_rodas(NSING, decay, &how_many);
+        for (int i = 0; i < NSING; i++)
+            y[i] = 1.0;
+        assert_int_equal(dose_ode_set_jacobian(ode, singular_jac), DOSE_OK);
+        assert_int_equal(dose_ode_set_initial_step(ode, sing_h0), DOSE_OK);
+        assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+        int rc = dose_ode_advance(ode, 1.0, &t, y);
+        dose_ode_stats_t st = stats_of(ode);
+        if (how_many == 1) {
+            /* one singular matrix: a smaller step, then on (the Jacobian is wrong but the
+             * method still converges with a few more steps) */
+            assert_int_equal(rc, DOSE_OK);
+            assert_true(t == 1.0);
+            assert_true(st.nsteps > st.naccept + st.nreject);
+        } else {
+            assert_int_equal(rc, DOSE_ESINGULAR);
+            assert_true(t == 0.0 && y[0] == 1.0);
+            assert_int_equal(st.naccept, 0);
+            assert_int_equal(st.njac, 1); /* re-used across the retries */
+            assert_true(st.ndecomp >= 5);
+        }
+        dose_ode_free(ode);
+    }
+}
+
+/* ---- no allocation: the stiff method in caller memory ------------------------------------ */
+
+static void test_in_caller_memory(void **state)
+{
+    (void)state;
+    static double block[4096];
+    size_t need = dose_ode_size(3);
+    assert_true(need <= sizeof block);
+    dose_ode_t *ode = dose_ode_init_in(block, sizeof block, 3, robertson, NULL);
+    assert_non_null(ode);
+    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_OK);
+    double y[3] = {1.0, 0.0, 0.0}, t;
+    const double atol[3] = {1e-12, 1e-18, 1e-12};
+    assert_int_equal(dose_ode_set_tolerances_v(ode, 1e-6, atol), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 40.0, &t, y), DOSE_OK);
+    assert_close(y[0], 0.7158270687194, 1e-5);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_robertson_reference),
+        cmocka_unit_test(test_user_jacobian_matches_differences),
+        cmocka_unit_test(test_van_der_pol_reference),
+        cmocka_unit_test(test_prothero_robinson_order),
+        cmocka_unit_test(test_bouncing_ball),
+        cmocka_unit_test(test_sin_roots_with_directions),
+        cmocka_unit_test(test_double_crossing_inside_one_step),
+        cmocka_unit_test(test_dense_output_and_method_switch),
+        cmocka_unit_test(test_singular_matrix),
+        cmocka_unit_test(test_in_caller_memory),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
