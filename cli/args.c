@@ -202,8 +202,8 @@ static int parse_command_options(int argc, char **argv, options_t *o)
         if (spec->takes_value) {
             if (eq != NULL) {
                 value = eq + 1;
-            } else if (i + 1 < argc) {
-                value = argv[++i];
+            } else if (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
+                value = argv[++i]; /* "--config --csv x" is a missing value, not a file "--csv" */
             } else {
                 diag_error("%s needs a value", spec->name);
                 return -1;

@@ -6,7 +6,7 @@
  *     bore = 0.02          # the parameter dispenser.bore, in SI units
  *     [cam]
  *     law = poly7          # enumerations take their labels
- *     cycle.t_max = 5      (a full dotted name is accepted outside a section)
+ *     cycle.t_max = 5      (a key with a dot is a full parameter name, in a section or not)
  *
  * A comment may also follow a value after white space. A parameter given twice in one file is
  * an error: the second line is more likely a slip than an intended override. */
@@ -112,7 +112,7 @@ static int parse_assignment(reader_t *r, char *text, settings_t *out)
     if (r->section[0] == '\0' && strcmp(key, "drive") == 0) return parse_drive(r, value);
 
     char name[2 * NAME_MAX_LEN + 2];
-    if (r->section[0] != '\0')
+    if (r->section[0] != '\0' && strchr(key, '.') == NULL)
         snprintf(name, sizeof name, "%s.%s", r->section, key);
     else
         snprintf(name, sizeof name, "%s", key);

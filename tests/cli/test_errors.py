@@ -77,8 +77,8 @@ class ConfigErrors(TempDirTestCase):
 
 
 class CommandLineErrors(TempDirTestCase):
-    def assert_usage_error(self, args, message):
-        r = self.dosesim(*args, *OUTPUTS)
+    def assert_usage_error(self, args, message, outputs=True):
+        r = self.dosesim(*args, *(OUTPUTS if outputs else ()))
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertEqual(r.stderr, message + "\n")
         self.assertEqual(r.stdout, "")
@@ -109,7 +109,10 @@ class CommandLineErrors(TempDirTestCase):
                                 "dosesim: compare does not take --drive (see 'dosesim compare --help')")
         self.assert_usage_error(["run", "extra"], "dosesim: run: unexpected argument 'extra' (see 'dosesim run --help')")
         self.assert_usage_error(["frobnicate"], "dosesim: unknown command 'frobnicate' (run, compare or params; see 'dosesim --help')")
-        self.assert_usage_error([], "dosesim: no command given (run, compare or params; see 'dosesim --help')")
+        self.assert_usage_error([], "dosesim: no command given (run, compare or params; see 'dosesim --help')",
+                                outputs=False)
+        self.assert_usage_error(["--csv", "x"], "dosesim: unknown command '--csv' (run, compare or params; see "
+                                "'dosesim --help')", outputs=False)
 
     def test_outputs_to_one_file(self):
         r = self.dosesim("run", "--svg", "same", "--report", "same")

@@ -281,6 +281,14 @@ class StepAndStateTest(unittest.TestCase):
                                                       m["motor.critical_slip"]))
         self.assertGreater(s.q_delivery, 0.0)
 
+    def test_step_budget_is_an_integration_error(self):
+        m = dosing.Model("hydraulic", solver__max_steps=50)
+        with self.assertRaises(dosing.IntegrationError) as cm:
+            m.run_cycle()
+        self.assertEqual(cm.exception.code, errors.EMAXSTEPS)
+        self.assertIn("solver.max_steps", str(cm.exception))
+        self.assertGreater(m.state.t, 0.0)  # the last good point is kept
+
     def test_closed_model(self):
         with dosing.Model("cam") as m:
             m.run_cycle
