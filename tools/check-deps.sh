@@ -7,15 +7,14 @@ missing=""
 have_header() { printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <%s>\n' "$1" |
     ${CC:-cc} -E -x c - >/dev/null 2>&1; }
 have_header cmocka.h || missing="$missing libcmocka-dev"
-command -v "$PYTHON" >/dev/null 2>&1 || missing="$missing python3"
 if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
+    "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
+else
+    missing="$missing python3 python3-numpy python3-matplotlib"
 fi
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
-if command -v "$PYTHON" >/dev/null 2>&1; then
-    "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
-fi
 # the command-line tests render the report and the figure in a headless browser
 command -v chromium >/dev/null 2>&1 || missing="$missing chromium"
 [ -z "$missing" ] && exit 0
