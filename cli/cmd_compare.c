@@ -38,6 +38,19 @@ static void on_cycle_start(size_t index, void *user)
     series_clear(s->series);
 }
 
+/* Two files of one name in different directories: "pump" and "pump (2)" tell the columns apart. */
+static void number_equal_labels(design_t *designs, size_t n)
+{
+    for (size_t j = 1; j < n; j++)
+        for (size_t i = 0; i < j; i++)
+            if (strcmp(designs[i].label, designs[j].label) == 0) {
+                char numbered[sizeof designs[j].label];
+                snprintf(numbered, sizeof numbered, "%.40s (%zu)", designs[j].label, j + 1);
+                memcpy(designs[j].label, numbered, sizeof numbered);
+                break;
+            }
+}
+
 int command_compare(const options_t *o)
 {
     size_t n = o->nconfigs ? o->nconfigs : 2;
@@ -58,14 +71,7 @@ int command_compare(const options_t *o)
         int drive = o->nconfigs ? -1 : built == 0 ? DOSE_DRIVE_HYDRAULIC : DOSE_DRIVE_CAM;
         rc = design_build(&designs[built], o->nconfigs ? o->configs[built] : NULL, drive, o->overrides, o->noverrides);
     }
-    /* Two files with the same name in different directories: number the columns apart. */
-    for (size_t i = 0; i < built; i++)
-        for (size_t j = i + 1; j < built; j++)
-            if (strcmp(designs[i].label, designs[j].label) == 0) {
-                size_t len = strlen(designs[j].label);
-                snprintf(designs[j].label + (len < 56 ? len : 56), sizeof designs[j].label - (len < 56 ? len : 56),
-                         " (%zu)", j + 1);
-            }
+    number_equal_labels(designs, built);
     outputs_t out;
     memset(&out, 0, sizeof out);
     if (rc == EXIT_DONE) rc = outputs_open(&out, o);

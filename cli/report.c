@@ -246,8 +246,12 @@ void report_write(FILE *f, const report_t *r)
     fprintf(f, "\n<style>\n%s</style>\n</head>\n<body>\n", style);
     element(f, "h1", NULL, title);
     fputs("\n<p class=\"meta\">", f);
-    fprintf(f, "%ld cycle%s%s \xc2\xb7 solver ", r->cycles, r->cycles == 1 ? "" : "s",
-            r->compare ? " per design, the last one compared" : "");
+    if (!r->compare && r->results[0].status != DOSE_OK)
+        fprintf(f, "%zu of %ld cycle%s (the run stopped) \xc2\xb7 solver ", r->results[0].ncycles, r->cycles,
+                r->cycles == 1 ? "" : "s");
+    else
+        fprintf(f, "%ld cycle%s%s \xc2\xb7 solver ", r->cycles, r->cycles == 1 ? "" : "s",
+                r->compare ? " per design, the last one compared" : "");
     escape_xml(f, solver);
     if (!r->compare) {
         fputs(" \xc2\xb7 configuration: ", f);

@@ -122,17 +122,13 @@ static void path_point(path_writer_t *w, size_t i)
     w->pen_down = w->started = 1;
 }
 
-/* Emit a column's points in time order, each once. */
+/* Emit a column's points in time order (first <= lowest, highest <= last), each once. */
 static void column_flush(path_writer_t *w, column_t *c)
 {
     if (!c->active) return;
     size_t idx[4] = {c->first, c->lo < c->hi ? c->lo : c->hi, c->lo < c->hi ? c->hi : c->lo, c->last};
-    size_t previous = (size_t)-1;
-    for (int k = 0; k < 4; k++) {
-        if (idx[k] == previous || (k > 0 && idx[k] < previous)) continue;
-        path_point(w, idx[k]);
-        previous = idx[k];
-    }
+    for (int k = 0; k < 4; k++)
+        if (k == 0 || idx[k] != idx[k - 1]) path_point(w, idx[k]);
     c->active = 0;
 }
 

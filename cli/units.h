@@ -4,7 +4,7 @@
 
 #include <stddef.h>
 
-/* "N*m" -> "N·m", "m^3" -> "m³", "m^4/(s*N^0.5)" -> "m⁴/(s·N^½)", "1" and "" -> "" (UTF-8).
+/* "N*m" -> "N·m", "m^3" -> "m³", "m^4/(s*N^0.5)" -> "m⁴/(s·√N)", "1" and "" -> "" (UTF-8).
  * Writes at most size bytes including the terminating NUL; returns out. */
 char *units_pretty(const char *ascii, char *out, size_t size);
 /* Columns a UTF-8 string takes on a terminal (one per code point: the units and symbols used

@@ -232,7 +232,7 @@ typedef struct dose_state {
 
 /** What an observer sees: the state plus the flows and torques at that instant. */
 typedef struct dose_sample {
-    uint32_t size;        /* set by the library to sizeof(dose_sample_t) */
+    uint32_t size;        /* observer: set by the library; dose_get_sample: set by the caller */
     int mode;             /* DOSE_MODE_* */
     double t, phi, omega, x, v, p_pow, p_disp, p7, p8, v_out, v_in, e_motor, u;
     double q_delivery;    /* Q1, to the consumer, m^3/s */
@@ -321,7 +321,8 @@ DOSE_API int dose_run_cycle(dose_model_t *m, dose_cycle_t *out);
 /** Call f at every accepted step (interval 0) or every `interval` seconds of model time (on a
  *  grid from the start of each run, by dense output), and at every event. f NULL removes it. */
 DOSE_API int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double interval);
-/** The instantaneous sample (state, flows, torques) of the current state. */
+/** The instantaneous sample (state, flows, torques) of the current state; the caller sets
+ *  s->size (the library fills at most that many bytes). */
 DOSE_API int dose_get_sample(const dose_model_t *m, dose_sample_t *s);
 /** Integrator statistics accumulated since creation or the last reset of them. */
 DOSE_API int dose_get_stats(const dose_model_t *m, dose_ode_stats_t *stats);

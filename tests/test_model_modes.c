@@ -281,6 +281,36 @@ static void test_observer_grid_and_stop(void **state)
     dose_model_free(m);
 }
 
+/* Size-versioned structs: an older caller's smaller struct gets its prefix only, and a newer
+ * caller's larger one is accepted. */
+static void test_struct_sizes_are_respected(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    unsigned char buffer[sizeof(dose_sample_t) + 64];
+    memset(buffer, 0xAB, sizeof buffer);
+    dose_sample_t *sample = (dose_sample_t *)(void *)buffer;
+    size_t prefix = offsetof(dose_sample_t, t) + sizeof(double);
+    sample->size = (uint32_t)prefix;
+    assert_int_equal(dose_get_sample(m, sample), DOSE_OK);
+    assert_int_equal(sample->size, prefix);
+    assert_close(sample->t, 0.0, 0);
+    for (size_t i = prefix; i < sizeof buffer; i++) assert_int_equal(buffer[i], 0xAB);
+    sample->size = 0;
+    assert_int_equal(dose_get_sample(m, sample), DOSE_EINVAL);
+
+    /* a newer caller's larger state: ours is filled and its size written back */
+    unsigned char big[sizeof(dose_state_t) + 32];
+    memset(big, 0, sizeof big);
+    dose_state_t *s = (dose_state_t *)(void *)big;
+    s->size = (uint32_t)sizeof big;
+    assert_int_equal(dose_get_state(m, s), DOSE_OK);
+    assert_int_equal(s->size, sizeof(dose_state_t));
+    s->size = (uint32_t)sizeof big;
+    assert_int_equal(dose_set_state(m, s), DOSE_OK);
+    dose_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -291,6 +321,7 @@ int main(void)
         cmocka_unit_test(test_state_round_trip_and_validation),
         cmocka_unit_test(test_hooks_equal_to_builtins_give_the_same_results),
         cmocka_unit_test(test_observer_grid_and_stop),
+        cmocka_unit_test(test_struct_sizes_are_respected),
     };
     return cmocka_run_group_tests_name("model_modes", tests, NULL, NULL);
 }

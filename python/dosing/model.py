@@ -620,11 +620,7 @@ class Model:
 
     def get_sample(self):
         """The instantaneous :class:`Sample` (state, flows, torques) of the current state."""
-        # dose_get_sample writes the library's whole dose_sample_t whatever the caller's size
-        # member says; a spare tail keeps a newer, larger struct inside our buffer.
-        buf = (ctypes.c_char * (ctypes.sizeof(_lib.Sample) + 1024))()
-        c = _lib.Sample.from_buffer(buf)
-        c.size = ctypes.sizeof(_lib.Sample)
+        c = _lib.new(_lib.Sample)
         self._check(self._cdll.dose_get_sample(self._handle, ctypes.byref(c)), "dose_get_sample")
         return Sample._from_c(c)
 

@@ -8,6 +8,9 @@
 #include "model/model_internal.h"
 
 #define ALIGN_UP(n) (((n) + 15u) & ~(size_t)15u)
+/* The size of dose_state_t in version 1.0: its last member is u. A later version may add fields
+ * after it; a 1.0 caller's state must still be accepted then. */
+#define STATE_SIZE_V1_0 (offsetof(dose_state_t, u) + sizeof(double))
 
 int model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 {
@@ -250,9 +253,10 @@ static int check_state(const dose_model_t *m, const dose_state_t *s)
 int dose_set_state(dose_model_t *m, const dose_state_t *s)
 {
     if (m == NULL || s == NULL) return DOSE_EINVAL;
-    if (s->size < sizeof(dose_state_t))
-        return model_fail(m, DOSE_EINVAL, "dose_set_state: state.size = %u: must be sizeof(dose_state_t) = %u",
-                          (unsigned)s->size, (unsigned)sizeof(dose_state_t));
+    /* every field of version 1.0 is needed; fields a newer caller adds beyond ours are ignored */
+    if (s->size < STATE_SIZE_V1_0)
+        return model_fail(m, DOSE_EINVAL, "dose_set_state: state.size = %u: must be at least %u (sizeof(dose_state_t))",
+                          (unsigned)s->size, (unsigned)STATE_SIZE_V1_0);
     int rc = check_state(m, s);
     if (rc != DOSE_OK) return rc;
     m->t = s->t;
@@ -281,9 +285,14 @@ int dose_set_state(dose_model_t *m, const dose_state_t *s)
 int dose_get_sample(const dose_model_t *m, dose_sample_t *s)
 {
     if (m == NULL || s == NULL) return DOSE_EINVAL;
+    if (s->size < sizeof(uint32_t))
+        return model_fail(m, DOSE_EINVAL, "dose_get_sample: sample.size is not set (use sizeof(dose_sample_t))");
     double y[MODEL_MAX_STATES];
+    dose_sample_t full;
     m->ops->pack(m, y);
-    m->ops->sample(m, y, s);
+    m->ops->sample(m, y, &full);
+    full.size = s->size < sizeof full ? s->size : (uint32_t)sizeof full;
+    memcpy(s, &full, full.size);
     return DOSE_OK;
 }
 

@@ -53,7 +53,7 @@ class Params(unittest.TestCase):
         expected = [p.name.decode() for p in params() if p.drives & (1 << DRIVE_CAM)]
         self.assertEqual(names, expected)
         self.assertNotIn("power.bore", names)
-        self.assertIn("m^3" if False else "m³", r.stdout)  # units as people read them
+        self.assertIn("m³", r.stdout)  # units as people read them, not "m^3"
 
     def test_table_shows_both_defaults(self):
         r = run_dosesim("params")

@@ -19,13 +19,11 @@ ROOT = os.path.normpath(os.path.join(HERE, os.pardir, os.pardir))
 INCLUDE = os.path.join(ROOT, "include")
 
 # `make check` sets PYTHONPATH; a bare `python3 -m unittest` from the tree finds the package too.
-if os.path.join(ROOT, "python") not in sys.path:
-    try:
-        import dosing  # noqa: F401
-    except ImportError:
-        sys.path.insert(0, os.path.join(ROOT, "python"))
-
-import dosing  # noqa: E402
+try:
+    import dosing
+except ImportError:
+    sys.path.insert(0, os.path.join(ROOT, "python"))
+    import dosing
 from dosing import _lib  # noqa: E402
 
 _tmp = None

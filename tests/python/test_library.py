@@ -4,6 +4,9 @@ import ctypes
 import ctypes.util
 import os
 import re
+import shutil
+import subprocess
+import sys
 import unittest
 
 import support  # noqa: F401  (finds the package)
@@ -61,6 +64,33 @@ class LoadingTest(unittest.TestCase):
         cdll, where = _lib.load_library({})
         self.assertEqual(where, _lib.BUILD_TREE_LIBRARY)
         self.assertEqual(cdll.dose_version(), dosing.version_number())
+
+    def test_the_system_library_is_the_last_resort(self):
+        """With DOSE_LIBRARY unset and no build tree, the loader's search path is used."""
+        lib_dir = os.path.join(support.tmpdir(), "system-lib")
+        os.makedirs(lib_dir, exist_ok=True)
+        shutil.copy(os.path.realpath(dosing.library_path()), os.path.join(lib_dir, "libdose.so.1"))
+        code = ("import dosing._lib as L\n"
+                "L.BUILD_TREE_LIBRARY = %r\n"
+                "try:\n"
+                "    cdll, path = L.load_library({})\n"
+                "    print('loaded', path, cdll.dose_version())\n"
+                "except L.LibraryError as e:\n"
+                "    print('error', e)\n" % os.path.join(lib_dir, "no-build-tree", "libdose.so.1"))
+        env = {k: v for k, v in os.environ.items() if k not in ("DOSE_LIBRARY", "LD_LIBRARY_PATH")}
+        env["PYTHONPATH"] = os.path.dirname(os.path.dirname(dosing.__file__))
+        found = subprocess.run([sys.executable, "-c", code], env=dict(env, LD_LIBRARY_PATH=lib_dir),
+                               capture_output=True, text=True)
+        self.assertEqual(found.stdout.strip(), "loaded libdose.so.1 %d" % dosing.version_number(),
+                         found.stderr)
+        missing = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+        if missing.stdout.startswith("loaded"):
+            self.skipTest("a libdose.so.1 is installed on this system")
+        message = missing.stdout
+        self.assertIn("libdose not found", message)
+        self.assertIn("DOSE_LIBRARY (not set)", message)
+        self.assertIn("no-build-tree", message)
+        self.assertIn("system's library path", message)
 
     def test_a_library_of_another_version_is_refused_clearly(self):
         for number, text in ((20000, "2.0.0"), (905, "0.9.5")):

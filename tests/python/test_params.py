@@ -1,6 +1,5 @@
 """Parameters: defaults, round trips, labels, the mapping view, and the library's refusals."""
 
-import ctypes
 import math
 import unittest
 

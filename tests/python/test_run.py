@@ -218,7 +218,7 @@ class StepAndStateTest(unittest.TestCase):
         """The built-in controller's u schedule, run from Python with a 1 ms tick."""
         reference = dosing.Model("hydraulic").run_cycle()
         m = dosing.Model("hydraulic")
-        L, tick, u, reached_top = m["plunger.stroke"], 1e-3, 1.0, False
+        tick, u, reached_top = 1e-3, 1.0, False
         s = m.state
         while s.t < 5.0:
             s = m.step(tick, u)

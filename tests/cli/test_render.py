@@ -1,0 +1,131 @@
+"""What users see: the report and the SVG opened in headless Chromium, the screenshot checked.
+
+Needs Debian's `chromium` package; the test is skipped (and says so) where it is missing.
+"""
+import os
+import shutil
+import struct
+import subprocess
+import tempfile
+import unittest
+import zlib
+
+from cli_support import TempDirTestCase
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+WINDOW = (1200, 1600)
+
+# Colours the figure draws with (cli/svg.c): the run's curves, the supply flow, the motor-on band.
+RUN_BLUE = (0x0B, 0x53, 0x94)
+SUPPLY_ORANGE = (0xD5, 0x5E, 0x00)
+MOTOR_ON = (0xFD, 0xF3, 0xD6)
+
+
+def read_png(path):
+    """(width, height, rows of RGB tuples) of an 8-bit RGB or RGBA PNG, with zlib only."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, header = 8, [], None
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat.append(body)
+        elif kind == b"IEND":
+            break
+        pos += 12 + length
+    width, height, depth, color_type, _, _, interlace = header
+    assert depth == 8 and color_type in (2, 6) and interlace == 0, header
+    channels = 3 if color_type == 2 else 4
+    raw = zlib.decompress(b"".join(idat))
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        start = y * (stride + 1)
+        kind, line = raw[start], bytearray(raw[start + 1:start + 1 + stride])
+        if kind == 1:
+            for i in range(channels, stride):
+                line[i] = (line[i] + line[i - channels]) & 0xFF
+        elif kind == 2:
+            for i in range(stride):
+                line[i] = (line[i] + previous[i]) & 0xFF
+        elif kind == 3:
+            for i in range(stride):
+                left = line[i - channels] if i >= channels else 0
+                line[i] = (line[i] + ((left + previous[i]) >> 1)) & 0xFF
+        elif kind == 4:
+            for i in range(stride):
+                a = line[i - channels] if i >= channels else 0
+                b = previous[i]
+                c = previous[i - channels] if i >= channels else 0
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 0xFF
+        rows.append([tuple(line[i:i + 3]) for i in range(0, stride, channels)])
+        previous = line
+    return width, height, rows
+
+
+def near(color, target, tolerance=24):
+    return all(abs(a - b) <= tolerance for a, b in zip(color, target))
+
+
+@unittest.skipIf(CHROMIUM is None, "headless Chromium is not installed (Debian: apt-get install chromium)")
+class Rendering(TempDirTestCase):
+    def screenshot(self, page):
+        png = self.path(os.path.basename(page) + ".png")
+        profile = tempfile.mkdtemp(prefix="dosesim-chromium-")
+        self.addCleanup(shutil.rmtree, profile, ignore_errors=True)
+        subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                        "--hide-scrollbars", f"--user-data-dir={profile}", f"--screenshot={png}",
+                        f"--window-size={WINDOW[0]},{WINDOW[1]}", "file://" + page],
+                       capture_output=True, timeout=180)
+        self.assertTrue(os.path.exists(png), "Chromium wrote no screenshot")
+        if os.environ.get("DOSESIM_KEEP_SCREENSHOTS"):  # to look at them: a directory to copy them to
+            shutil.copy(png, os.environ["DOSESIM_KEEP_SCREENSHOTS"])
+        return read_png(png)
+
+    def assert_drawn(self, image, min_colors, colors):
+        width, height, rows = image
+        self.assertEqual((width, height), WINDOW)
+        pixels = [p for row in rows[::2] for p in row[::2]]  # every fourth pixel is plenty
+        distinct = set(pixels)
+        non_white = sum(1 for p in pixels if p != (255, 255, 255))
+        self.assertGreater(len(distinct), min_colors, "the page looks blank")
+        self.assertGreater(non_white / len(pixels), 0.03, "the page is nearly all white")
+        for name, target in colors.items():
+            count = sum(1 for p in pixels if near(p, target))
+            self.assertGreater(count, 60, f"no {name} on the page")  # a thin dashed line is ~100 here
+        return rows
+
+    def test_svg_renders(self):
+        r = self.dosesim("run", "--svg", "fig.svg")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = self.assert_drawn(self.screenshot(self.path("fig.svg")), 50,
+                                 {"curves": RUN_BLUE, "supply flow": SUPPLY_ORANGE, "motor-on bands": MOTOR_ON})
+        # the figure fills its 960 px width: curves in its right part too
+        right = [p for row in rows[100:1150] for p in row[700:940]]
+        self.assertGreater(sum(1 for p in right if near(p, RUN_BLUE)), 200)
+
+    def test_report_renders(self):
+        r = self.dosesim("run", "--cycles", "2", "--report", "report.html")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = self.assert_drawn(self.screenshot(self.path("report.html")), 100,
+                                 {"curves": RUN_BLUE, "motor-on bands": MOTOR_ON})
+        # text at the top of the page: the title and the tables are dark pixels there
+        top = [p for row in rows[0:400] for p in row]
+        self.assertGreater(sum(1 for p in top if sum(p) < 200), 2000)
+
+    def test_compare_report_renders(self):
+        r = self.dosesim("compare", "--cycles", "1", "--report", "cmp.html")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assert_drawn(self.screenshot(self.path("cmp.html")), 100,
+                          {"hydraulic curves": (0x00, 0x72, 0xB2), "cam curves": (0xD5, 0x5E, 0x00)})
+
+
+if __name__ == "__main__":
+    unittest.main()
