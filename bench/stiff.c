@@ -1,14 +1,46 @@
-/* bench/stiff.c - one default dosing cycle of each drive: libdose DOPRI5 against libdose RODAS4
- * at matched tolerances, the error of v_delivered and duration against a tight DOPRI5 run
- * (rtol 1e-10). Prints cycles/s, steps, RHS evaluations, Jacobians, LU factorizations and the
- * speed ratio. Figures, not tests. (The CVODE and SciPy columns of the issue are not here yet:
- * see bench/README.md.) */
+/* bench/stiff.c - one default dosing cycle of each drive: libdose DOPRI5 and libdose RODAS4
+ * against SUNDIALS CVODE (BDF, dense direct linear solver, difference-quotient Jacobian) on the
+ * same C right-hand side, root functions and mode logic of the model, at a range of tolerances.
+ * Errors of v_delivered and duration are relative to a DOPRI5 run at rtol 1e-10. Prints cycles/s,
+ * steps, RHS evaluations, Jacobians, LU factorizations, and the speed ratios at the same rtol
+ * and at matched accuracy. Figures, not tests.
+ *
+ *   build/bench/stiff [--repeat N] [--min-time S] [--tsv]
+ *
+ * --repeat N: timing trials per configuration, the best is kept (default 3); each trial repeats
+ * the cycle for at least --min-time seconds (default 0.2). --tsv: machine-readable rows (read by
+ * bench/stiff_scipy.py, which adds SciPy's solve_ivp and prints the combined table).
+ *
+ * The CVODE run loop (compiled only when SUNDIALS is installed: HAVE_SUNDIALS) mirrors
+ * src/model/run.c: it drives the model's own model_drive_t (rhs, roots, root directions,
+ * begin_segment, on_roots, pack/unpack), locates every event with CVODE's rootfinding in
+ * CV_ONE_STEP mode with a stop time, lets on_roots() apply the mode changes, and calls
+ * CVodeReInit at every restart that on_roots() asks for. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "dose.h"
+
+#ifdef HAVE_SUNDIALS
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "model/model_internal.h"
+#endif
+
+enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_CVODE, N_SOLVERS };
+static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "cvode"};
+enum { N_DRIVES = 2, N_RTOLS = 5, MAX_ROWS = N_DRIVES * N_SOLVERS * N_RTOLS };
+static const int drives[N_DRIVES] = {DOSE_DRIVE_HYDRAULIC, DOSE_DRIVE_CAM};
+static const char *const drive_names[N_DRIVES] = {"hydraulic", "cam"};
+static const double rtols[N_RTOLS] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+#define REFERENCE_RTOL 1e-10
 
 static double now(void)
 {
@@ -17,65 +49,361 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-struct result {
-    dose_cycle_t c;
-    double seconds; /* per cycle */
-};
+/* One measured configuration: the figures and work of one cycle, the best time per cycle. */
+typedef struct row {
+    int drive, solver, ok;
+    double rtol;
+    double duration, v_delivered;
+    unsigned long long steps, rejected, nfev, njac, nlu, nevents;
+    double seconds;
+    double err_vdel, err_dur;
+} row_t;
 
-static int run(int drive, int method, double rtol, struct result *r)
+static double row_error(const row_t *r) { return fmax(r->err_vdel, r->err_dur); }
+
+/* ---- libdose ------------------------------------------------------------------------------- */
+
+static dose_model_t *libdose_open(int drive, int method, double rtol)
 {
     dose_model_t *m = dose_model_new(drive);
-    int reps = 0, rc = DOSE_OK;
-    double t0, t1;
-    if (m == NULL)
-        return DOSE_ENOMEM;
-    dose_set(m, "solver.method", (double)method);
-    dose_set(m, "solver.rtol", rtol);
-    dose_set(m, "solver.max_steps", 1e8);
-    t0 = now();
-    do { /* the same first cycle from the default state, repeated for >= 0.2 s */
-        dose_reset(m);
-        memset(&r->c, 0, sizeof r->c);
-        r->c.size = sizeof r->c;
-        rc = dose_run_cycle(m, &r->c);
-        reps++;
-        t1 = now();
-    } while (rc == DOSE_OK && t1 - t0 < 0.2);
-    r->seconds = (t1 - t0) / reps;
-    dose_model_free(m);
+    if (m == NULL) return NULL;
+    if (dose_set(m, "solver.method", (double)method) != DOSE_OK || dose_set(m, "solver.rtol", rtol) != DOSE_OK ||
+        dose_set(m, "solver.max_steps", 1e8) != DOSE_OK) {
+        dose_model_free(m);
+        return NULL;
+    }
+    return m;
+}
+
+/* The first cycle from the default state. */
+static int libdose_cycle(void *ctx, row_t *r)
+{
+    dose_model_t *m = ctx;
+    dose_cycle_t c;
+    dose_reset(m);
+    memset(&c, 0, sizeof c);
+    c.size = sizeof c;
+    int rc = dose_run_cycle(m, &c);
+    if (rc != DOSE_OK) {
+        fprintf(stderr, "dose_run_cycle: %s\n", dose_last_error(m));
+        return -1;
+    }
+    r->duration = c.duration, r->v_delivered = c.v_delivered;
+    r->steps = c.nsteps, r->rejected = c.nrejected, r->nfev = c.nfev;
+    r->njac = c.njac, r->nlu = c.ndecomp, r->nevents = c.nevents;
+    return 0;
+}
+
+/* ---- SUNDIALS CVODE on the model's own drive -------------------------------------------------- */
+
+#ifdef HAVE_SUNDIALS
+typedef struct cvode_run {
+    SUNContext ctx;
+    void *mem;
+    N_Vector y;
+    SUNMatrix A;
+    SUNLinearSolver ls;
+    dose_model_t *m;
+    unsigned long long nrhs;
+} cvode_run_t;
+
+static int cv_rhs(realtype t, N_Vector y, N_Vector ydot, void *user)
+{
+    cvode_run_t *cv = user;
+    cv->nrhs++;
+    return cv->m->ops->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), cv->m) == 0 ? 0 : -1;
+}
+
+static int cv_roots(realtype t, N_Vector y, realtype *g, void *user)
+{
+    cvode_run_t *cv = user;
+    return cv->m->ops->roots(t, N_VGetArrayPointer(y), g, cv->m) == 0 ? 0 : -1;
+}
+
+static void cvode_close(cvode_run_t *cv)
+{
+    if (cv == NULL) return;
+    if (cv->mem != NULL) CVodeFree(&cv->mem);
+    if (cv->ls != NULL) SUNLinSolFree(cv->ls);
+    if (cv->A != NULL) SUNMatDestroy(cv->A);
+    if (cv->y != NULL) N_VDestroy(cv->y);
+    if (cv->ctx != NULL) SUNContext_Free(&cv->ctx);
+    dose_model_free(cv->m);
+    free(cv);
+}
+
+/* A model with the default parameters and CVODE set up on its drive: BDF, dense direct linear
+ * solver with CVODE's default difference-quotient Jacobian, the model's rtol and atol_i =
+ * rtol * scale_i (as configure_solver in src/model/run.c), rootfinding on the drive's root
+ * functions with their directions. */
+static cvode_run_t *cvode_open(int drive, double rtol)
+{
+    cvode_run_t *cv = calloc(1, sizeof *cv);
+    if (cv == NULL) return NULL;
+    cv->m = libdose_open(drive, DOSE_METHOD_DOPRI5, rtol); /* the method is not used */
+    if (cv->m == NULL) goto fail;
+    const model_drive_t *ops = cv->m->ops;
+    sunindextype n = (sunindextype)ops->n_states;
+    double scale[MODEL_MAX_STATES];
+    int directions[DOSE_ODE_MAX_ROOTS];
+    if (SUNContext_Create(NULL, &cv->ctx) != 0) goto fail;
+    if ((cv->y = N_VNew_Serial(n, cv->ctx)) == NULL) goto fail;
+    ops->pack(cv->m, N_VGetArrayPointer(cv->y));
+    if ((cv->mem = CVodeCreate(CV_BDF, cv->ctx)) == NULL) goto fail;
+    if (CVodeInit(cv->mem, cv_rhs, 0.0, cv->y) != CV_SUCCESS) goto fail;
+    if (CVodeSetUserData(cv->mem, cv) != CV_SUCCESS) goto fail;
+    N_Vector atol = N_VNew_Serial(n, cv->ctx);
+    if (atol == NULL) goto fail;
+    ops->state_scales(cv->m, scale);
+    for (sunindextype i = 0; i < n; i++) N_VGetArrayPointer(atol)[i] = rtol * scale[i];
+    int rc = CVodeSVtolerances(cv->mem, rtol, atol); /* CVODE keeps a copy */
+    N_VDestroy(atol);
+    if (rc != CV_SUCCESS) goto fail;
+    if ((cv->A = SUNDenseMatrix(n, n, cv->ctx)) == NULL) goto fail;
+    if ((cv->ls = SUNLinSol_Dense(cv->y, cv->A, cv->ctx)) == NULL) goto fail;
+    if (CVodeSetLinearSolver(cv->mem, cv->ls, cv->A) != CV_SUCCESS) goto fail;
+    if (CVodeRootInit(cv->mem, (int)ops->n_roots, cv_roots) != CV_SUCCESS) goto fail;
+    for (size_t i = 0; i < ops->n_roots; i++) directions[i] = ops->root_directions[i];
+    if (CVodeSetRootDirection(cv->mem, directions) != CV_SUCCESS) goto fail;
+    /* a watched root function may start exactly at 0 after a restart (v = 0 after a halt):
+     * CVODE then keeps it inactive until it leaves 0, as libdose does; no warning for that */
+    if (CVodeSetNoInactiveRootWarn(cv->mem) != CV_SUCCESS) goto fail;
+    if (CVodeSetMaxNumSteps(cv->mem, 100000) != CV_SUCCESS) goto fail;
+    return cv;
+fail:
+    fprintf(stderr, "cvode: setup failed\n");
+    cvode_close(cv);
+    return NULL;
+}
+
+/* Add the work of the segment that ends (CVODE's counters restart at CVodeReInit). */
+static void cvode_segment_stats(const cvode_run_t *cv, row_t *r)
+{
+    long nst = 0, netf = 0, ncfn = 0, njev = 0, nsetups = 0;
+    CVodeGetNumSteps(cv->mem, &nst);
+    CVodeGetNumErrTestFails(cv->mem, &netf);
+    CVodeGetNumNonlinSolvConvFails(cv->mem, &ncfn);
+    CVodeGetNumJacEvals(cv->mem, &njev);
+    CVodeGetNumLinSolvSetups(cv->mem, &nsetups);
+    r->steps += (unsigned long long)nst;
+    r->rejected += (unsigned long long)(netf + ncfn);
+    r->njac += (unsigned long long)njev;
+    r->nlu += (unsigned long long)nsetups; /* each setup factorizes I - gamma J */
+}
+
+static int cvode_restart(cvode_run_t *cv, double t_end)
+{
+    dose_model_t *m = cv->m;
+    m->ops->pack(m, N_VGetArrayPointer(cv->y));
+    if (CVodeReInit(cv->mem, m->t, cv->y) != CV_SUCCESS) return -1;
+    return CVodeSetStopTime(cv->mem, t_end) == CV_SUCCESS ? 0 : -1;
+}
+
+/* One dosing cycle from the default state, the loop of src/model/run.c (run() with
+ * CONTROL_CYCLE) with CVODE as the integrator. */
+static int cvode_cycle(void *ctx, row_t *r)
+{
+    cvode_run_t *cv = ctx;
+    dose_model_t *m = cv->m;
+    const model_drive_t *ops = m->ops;
+    dose_reset(m);
+    if (model_validate(m) != DOSE_OK) {
+        fprintf(stderr, "cvode: %s\n", m->error);
+        return -1;
+    }
+    if (m->pristine) ops->initial_state(m);
+    m->pristine = 0;
+    run_context_t *run = &m->run;
+    memset(run, 0, sizeof *run);
+    run->control = CONTROL_CYCLE;
+    m->u = 1.0;
+    run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
+    ops->begin_segment(m);
+
+    double t_start = m->t, v_out0 = m->x.v_out, t_end = m->t + m->params.cycle_t_max;
+    r->steps = r->rejected = r->njac = r->nlu = 0;
+    cv->nrhs = 0;
+    if (CVodeSetInitStep(cv->mem, 0.0) != CV_SUCCESS || cvode_restart(cv, t_end) != 0) return -1;
+    const double *y = N_VGetArrayPointer(cv->y);
+    while (m->t < t_end && !run->cycle_done) {
+        realtype t = m->t;
+        int flag = CVode(cv->mem, t_end, cv->y, &t, CV_ONE_STEP);
+        if (flag < 0) {
+            fprintf(stderr, "cvode: CVode failed (%s) at t = %.9g s\n", CVodeGetReturnFlagName(flag), t);
+            return -1;
+        }
+        m->t = t;
+        ops->unpack(m, y);
+        if (flag == CV_ROOT_RETURN) {
+            int found[DOSE_ODE_MAX_ROOTS], which[DOSE_ODE_MAX_ROOTS];
+            CVodeGetRootInfo(cv->mem, found);
+            for (size_t i = 0; i < ops->n_roots; i++) which[i] = found[i] != 0;
+            run->nevents++;
+            if (ops->on_roots(m, which)) {
+                /* restart: CVODE's own initial step estimate (a restart with the last step
+                 * size, as the model's run loop does, costs CVODE more: bench/README.md) */
+                cvode_segment_stats(cv, r);
+                if (cvode_restart(cv, t_end) != 0) return -1;
+            }
+        } else if (flag == CV_TSTOP_RETURN) {
+            break;
+        }
+    }
+    cvode_segment_stats(cv, r);
+    r->nfev = cv->nrhs; /* every call: steps, Newton iterations and Jacobian columns */
+    r->nevents = run->nevents;
+    r->duration = m->t - t_start;
+    r->v_delivered = m->x.v_out - v_out0;
+    if (!run->cycle_done) {
+        fprintf(stderr, "cvode: the cycle did not end (t = %g s)\n", m->t);
+        return -1;
+    }
+    return 0;
+}
+#endif
+
+/* ---- timing -------------------------------------------------------------------------------- */
+
+typedef int (*cycle_fn)(void *ctx, row_t *r);
+
+/* The best time per cycle over `repeat` trials of at least min_time seconds each. */
+static int measure(cycle_fn cycle, void *ctx, int repeat, double min_time, row_t *r)
+{
+    r->seconds = HUGE_VAL;
+    for (int k = 0; k < repeat; k++) {
+        int reps = 0;
+        double t0 = now(), t1;
+        do {
+            if (cycle(ctx, r) != 0) return -1;
+            reps++;
+            t1 = now();
+        } while (t1 - t0 < min_time);
+        r->seconds = fmin(r->seconds, (t1 - t0) / reps);
+    }
+    return 0;
+}
+
+static int run_config(int d, int solver, double rtol, int repeat, double min_time, row_t *r)
+{
+    int rc = -1;
+    memset(r, 0, sizeof *r);
+    r->drive = d, r->solver = solver, r->rtol = rtol;
+    if (solver == SOLVER_CVODE) {
+#ifdef HAVE_SUNDIALS
+        cvode_run_t *cv = cvode_open(drives[d], rtol);
+        if (cv != NULL) rc = measure(cvode_cycle, cv, repeat, min_time, r);
+        cvode_close(cv);
+#endif
+    } else {
+        dose_model_t *m = libdose_open(drives[d], solver == SOLVER_DOPRI5 ? DOSE_METHOD_DOPRI5 : DOSE_METHOD_RODAS4, rtol);
+        if (m != NULL) rc = measure(libdose_cycle, m, repeat, min_time, r);
+        dose_model_free(m);
+    }
+    r->ok = rc == 0;
     return rc;
 }
 
-int main(void)
+/* The fastest row of a solver on a drive at least as accurate as `error`, or NULL. */
+static const row_t *fastest_within(const row_t *rows, int nrows, int d, int solver, double error)
 {
-    static const char *const names[2] = {"cam", "hydraulic"};
-    static const int drives[2] = {DOSE_DRIVE_CAM, DOSE_DRIVE_HYDRAULIC};
-    static const double rtols[3] = {1e-4, 1e-6, 1e-8};
-    printf("%-9s %-6s %6s %10s %9s %9s %9s %7s %7s %9s %9s\n", "drive", "method", "rtol",
-           "cycles/s", "steps", "rejected", "nfev", "njac", "ndecomp", "err_vdel", "err_dur");
-    for (int d = 0; d < 2; d++) {
-        struct result ref, r[2];
-        if (run(drives[d], DOSE_METHOD_DOPRI5, 1e-10, &ref) != DOSE_OK)
-            return 1;
-        for (int k = 0; k < 3; k++) {
-            for (int meth = 0; meth < 2; meth++) {
-                int method = meth == 0 ? DOSE_METHOD_DOPRI5 : DOSE_METHOD_RODAS4;
-                struct result *x = &r[meth];
-                if (run(drives[d], method, rtols[k], x) != DOSE_OK) {
-                    printf("%s method %d rtol %g failed\n", names[d], method, rtols[k]);
-                    return 1;
-                }
-                printf("%-9s %-6s %6.0e %10.1f %9llu %9llu %9llu %7llu %7llu %9.1e %9.1e\n",
-                       names[d], meth == 0 ? "dopri5" : "rodas4", rtols[k], 1.0 / x->seconds,
-                       (unsigned long long)x->c.nsteps, (unsigned long long)x->c.nrejected,
-                       (unsigned long long)x->c.nfev, (unsigned long long)x->c.njac,
-                       (unsigned long long)x->c.ndecomp,
-                       fabs(x->c.v_delivered / ref.c.v_delivered - 1.0),
-                       fabs(x->c.duration / ref.c.duration - 1.0));
-            }
-            printf("%-9s ratio  %6.0e %10.1fx (rodas4 cycles/s over dopri5's)\n", names[d],
-                   rtols[k], r[0].seconds / r[1].seconds);
+    const row_t *best = NULL;
+    for (int i = 0; i < nrows; i++) {
+        const row_t *x = &rows[i];
+        if (x->ok && x->drive == d && x->solver == solver && row_error(x) <= error &&
+            (best == NULL || x->seconds < best->seconds))
+            best = x;
+    }
+    return best;
+}
+
+static const row_t *find_row(const row_t *rows, int nrows, int d, int solver, double rtol)
+{
+    for (int i = 0; i < nrows; i++)
+        if (rows[i].ok && rows[i].drive == d && rows[i].solver == solver && rows[i].rtol == rtol) return &rows[i];
+    return NULL;
+}
+
+static void print_ratios(const row_t *rows, int nrows, int d)
+{
+    for (int k = 0; k < N_RTOLS; k++) {
+        const row_t *ro = find_row(rows, nrows, d, SOLVER_RODAS4, rtols[k]);
+        if (ro == NULL) continue;
+        printf("%-9s rodas4 %6.0e (err %.1e, %8.1f cycles/s)", drive_names[d], rtols[k], row_error(ro), 1.0 / ro->seconds);
+        for (int s = 0; s < N_SOLVERS; s++) {
+            if (s == SOLVER_RODAS4) continue;
+            const row_t *same = find_row(rows, nrows, d, s, rtols[k]);
+            const row_t *match = fastest_within(rows, nrows, d, s, row_error(ro));
+            if (same == NULL) continue;
+            printf("  / %s: %6.1fx same rtol, ", solver_names[s], same->seconds / ro->seconds);
+            if (match != NULL)
+                printf("%6.1fx matched (rtol %.0e)", match->seconds / ro->seconds, match->rtol);
+            else
+                printf("  none as accurate");
         }
+        printf("\n");
+    }
+}
+
+int main(int argc, char **argv)
+{
+    int repeat = 3, tsv = 0;
+    double min_time = 0.2;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
+            repeat = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--min-time") == 0 && i + 1 < argc) {
+            min_time = atof(argv[++i]);
+        } else if (strcmp(argv[i], "--tsv") == 0) {
+            tsv = 1;
+        } else {
+            fprintf(stderr, "usage: %s [--repeat N] [--min-time S] [--tsv]\n", argv[0]);
+            return 2;
+        }
+    }
+    if (repeat < 1) repeat = 1;
+#ifdef HAVE_SUNDIALS
+    const int n_solvers = N_SOLVERS;
+#else
+    const int n_solvers = SOLVER_CVODE; /* built without SUNDIALS: no CVODE rows */
+#endif
+    static row_t rows[MAX_ROWS];
+    int nrows = 0;
+    if (!tsv)
+        printf("%-9s %-6s %6s %10s %8s %8s %9s %6s %6s %6s %9s %9s\n", "drive", "solver", "rtol", "cycles/s",
+               "steps", "rejected", "nfev", "njac", "nLU", "events", "err_vdel", "err_dur");
+    for (int d = 0; d < N_DRIVES; d++) {
+        row_t ref;
+        if (run_config(d, SOLVER_DOPRI5, REFERENCE_RTOL, 1, 0.0, &ref) != 0) return 1;
+        if (tsv)
+            printf("ref\t%s\t%.17g\t%.17g\t%.0e\n", drive_names[d], ref.duration, ref.v_delivered, REFERENCE_RTOL);
+        else
+            printf("%-9s reference: dopri5 rtol %.0e: duration %.12g s, v_delivered %.12g m^3\n", drive_names[d],
+                   REFERENCE_RTOL, ref.duration, ref.v_delivered);
+        for (int k = 0; k < N_RTOLS; k++) {
+            for (int s = 0; s < n_solvers; s++) {
+                row_t *x = &rows[nrows++];
+                if (run_config(d, s, rtols[k], repeat, min_time, x) != 0) {
+                    fprintf(stderr, "%s %s rtol %g failed\n", drive_names[d], solver_names[s], rtols[k]);
+                    continue;
+                }
+                x->err_vdel = fabs(x->v_delivered / ref.v_delivered - 1.0);
+                x->err_dur = fabs(x->duration / ref.duration - 1.0);
+                if (tsv)
+                    printf("row\t%s\t%s\t%.0e\t%.6g\t%llu\t%llu\t%llu\t%llu\t%llu\t%llu\t%.17g\t%.17g\n",
+                           drive_names[d], solver_names[s], x->rtol, 1.0 / x->seconds, x->steps, x->rejected,
+                           x->nfev, x->njac, x->nlu, x->nevents, x->duration, x->v_delivered);
+                else
+                    printf("%-9s %-6s %6.0e %10.1f %8llu %8llu %9llu %6llu %6llu %6llu %9.1e %9.1e\n",
+                           drive_names[d], solver_names[s], x->rtol, 1.0 / x->seconds, x->steps, x->rejected,
+                           x->nfev, x->njac, x->nlu, x->nevents, x->err_vdel, x->err_dur);
+                fflush(stdout);
+            }
+        }
+    }
+    if (!tsv) {
+        printf("\nratios: rodas4 cycles/s over the other's, at the same rtol and at matched accuracy (the\n"
+               "other's fastest run whose error max(err_vdel, err_dur) is at most rodas4's)\n");
+        for (int d = 0; d < N_DRIVES; d++) print_ratios(rows, nrows, d);
     }
     return 0;
 }

@@ -31,11 +31,15 @@ static int on_sample(const series_point_t *p, void *user, char *why, size_t why_
     return 0;
 }
 
+/* Only the last cycle is shown: forget the one before, but keep its last point, which is the new
+ * cycle's first (a repeated sample is passed on once, see simulate.c). */
 static void on_cycle_start(size_t index, void *user)
 {
     compare_sink_t *s = user;
+    series_t *series = s->series;
     (void)index;
-    series_clear(s->series);
+    if (series->count > 0) series->points[0] = series->points[series->count - 1];
+    series->count = series->count > 0 ? 1 : 0;
 }
 
 /* Two files of one name in different directories: "pump" and "pump (2)" tell the columns apart. */

@@ -21,6 +21,7 @@ static const char style[] =
     "th,td{padding:3px 8px;border-bottom:1px solid #e6e6e6;vertical-align:top}\n"
     "th{background:#f3f5f8;text-align:left;font-weight:600}\n"
     "td.num,th.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\n"
+    "table.figures td:first-child{white-space:nowrap}\n"
     "th .unit{display:block;font-weight:400;color:#666}\n"
     "tr.changed td{background:#fff8e1}\n"
     ".scroll{overflow-x:auto}\n"
@@ -66,7 +67,7 @@ typedef struct column {
 /* Figures as rows and cycles (or designs) as columns: about twenty figures fit the page down,
  * where twenty columns would not fit it across. A run of many cycles shows its first and last
  * REPORT_EDGE_CYCLES; the table on stdout and the JSON have them all. */
-enum { REPORT_EDGE_CYCLES = 6 };
+enum { REPORT_EDGE_CYCLES = 5 };
 
 static void figures_table(FILE *f, const column_t *cols, size_t ncols, const char *corner)
 {

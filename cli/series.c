@@ -28,8 +28,6 @@ int series_append(series_t *s, const series_point_t *p)
     return 0;
 }
 
-void series_clear(series_t *s) { s->count = 0; }
-
 void series_free(series_t *s)
 {
     free(s->points);

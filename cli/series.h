@@ -24,8 +24,6 @@ typedef struct series {
 void series_point_from_sample(const dose_sample_t *s, series_point_t *p);
 /* Append a copy. Returns 0, or -1 when the buffer cannot grow (out of memory). */
 int series_append(series_t *s, const series_point_t *p);
-/* Forget the points, keep the memory. */
-void series_clear(series_t *s);
 void series_free(series_t *s);
 /* Bytes one point takes, for messages about memory. */
 size_t series_point_size(void);

@@ -163,7 +163,7 @@ static void trace_path(FILE *f, const frame_t *fr, const plot_trace_t *t, size_t
     fputs("\"/>\n", f);
 }
 
-/* Scaled values are compared in channel units; the frame's y axis is in display units. */
+/* The range of a panel's values in display units, over every trace it shows. */
 static void panel_range(const panel_t *panel, const plot_t *p, double *min, double *max)
 {
     *min = HUGE_VAL, *max = -HUGE_VAL;

@@ -99,7 +99,7 @@ int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
     }
     if (angle->ncycles > 0) {
         describe_cycles(angle, cycles, sizeof cycles);
-        snprintf(angle->message, sizeof angle->message, "Pressure angle in %s: max |\xce\xb1| = %.1f\xc2\xb0 is over "
+        snprintf(angle->message, sizeof angle->message, "Pressure angle in %s: max |\xce\xb1| = %.2f\xc2\xb0 is over "
                  "%.0f\xc2\xb0, where the follower risks jamming; a larger cam.base_radius or a longer cam.rise "
                  "lowers it.", cycles, alpha_max, WARN_PRESSURE_ANGLE_DEG);
         w->count++;

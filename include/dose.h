@@ -250,7 +250,8 @@ typedef struct dose_cycle {
     int flags;                     /* DOSE_FLAG_* */
     double t_start;                /* model time the cycle began, s */
     double duration;               /* s */
-    double forward_duration;       /* delivery stroke (hydraulic: to x = L; cam: the rise), s */
+    double forward_duration;       /* delivery stroke (hydraulic: to x = L, 0 if x never got
+                                      there; cam: the time spent in the rise), s */
     double v_delivered;            /* V_out over the cycle, m^3 */
     double v_intake;               /* V_in over the cycle, m^3 */
     double v_geometric;            /* A2 * L, m^3 */
@@ -318,8 +319,9 @@ DOSE_API int dose_step(dose_model_t *m, double dt, double u);
  *  the model usable. */
 DOSE_API int dose_run_cycle(dose_model_t *m, dose_cycle_t *out);
 
-/** Call f at every accepted step (interval 0) or every `interval` seconds of model time (on a
- *  grid from the start of each run, by dense output), and at every event. f NULL removes it. */
+/** Call f at the start of every run, at every accepted step (interval 0) or at every multiple
+ *  of `interval` seconds of model time (by dense output), and at every event (at the event, and
+ *  again after the mode change when there is one). f NULL removes it. */
 DOSE_API int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double interval);
 /** The instantaneous sample (state, flows, torques) of the current state; the caller sets
  *  s->size (the library fills at most that many bytes). */

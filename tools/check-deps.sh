@@ -17,6 +17,9 @@ command -v nm >/dev/null 2>&1 || missing="$missing binutils"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
 # the command-line tests render the report and the figure in a headless browser
 command -v chromium >/dev/null 2>&1 || missing="$missing chromium"
+if command -v dpkg >/dev/null 2>&1; then  # fonts for the rendered pages, on Debian
+    dpkg -s fonts-dejavu-core >/dev/null 2>&1 || missing="$missing fonts-dejavu-core"
+fi
 [ -z "$missing" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
     echo "check-deps: installing$missing"

@@ -11,7 +11,10 @@
 
 #define TWO_PI 6.28318530717958647692
 
-enum { Y_PHI, Y_OMEGA, Y_P_DISP, Y_V_OUT, Y_V_IN, Y_E_MOTOR, N_STATES };
+enum {
+    Y_PHI = CAM_PHI, Y_OMEGA = CAM_OMEGA, Y_P_DISP = CAM_P_DISP, Y_V_OUT = CAM_V_OUT,
+    Y_V_IN = CAM_V_IN, Y_E_MOTOR = CAM_E_MOTOR, N_STATES = CAM_N_STATES
+};
 
 enum {
     R_VALVE_OUT,   /* p_disp - p_press */
@@ -275,6 +278,6 @@ static void state_scales(const dose_model_t *m, double *scale)
 }
 
 const model_drive_t cam_drive = {
-    N_STATES, N_ROOTS, pack, unpack, rhs, roots, root_directions,
+    N_STATES, N_ROOTS, pack, unpack, rhs, cam_jacobian, roots, root_directions,
     begin_segment, on_roots, sample, initial_state, state_scales,
 };

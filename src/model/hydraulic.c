@@ -6,7 +6,11 @@
 #include "model/elements.h"
 #include "model/model_internal.h"
 
-enum { Y_PHI, Y_OMEGA, Y_X, Y_V, Y_P_POW, Y_P_DISP, Y_V_OUT, Y_V_IN, Y_E_MOTOR, N_STATES };
+enum {
+    Y_PHI = HYD_PHI, Y_OMEGA = HYD_OMEGA, Y_X = HYD_X, Y_V = HYD_V, Y_P_POW = HYD_P_POW,
+    Y_P_DISP = HYD_P_DISP, Y_V_OUT = HYD_V_OUT, Y_V_IN = HYD_V_IN, Y_E_MOTOR = HYD_E_MOTOR,
+    N_STATES = HYD_N_STATES
+};
 
 /* Root functions; those a mode does not watch return a constant that never crosses zero. */
 enum {
@@ -229,6 +233,6 @@ static void state_scales(const dose_model_t *m, double *scale)
 }
 
 const model_drive_t hydraulic_drive = {
-    N_STATES, N_ROOTS, pack, unpack, rhs, roots, root_directions,
+    N_STATES, N_ROOTS, pack, unpack, rhs, hydraulic_jacobian, roots, root_directions,
     begin_segment, on_roots, sample, initial_state, state_scales,
 };

@@ -20,6 +20,13 @@ typedef struct model_derived {
     double phase_start[4], phase_length[4]; /* cam phases within one revolution */
 } model_derived_t;
 
+/* The integrator's state vector of each drive (hydraulic.c, cam_drive.c, jacobian.c). */
+enum {
+    HYD_PHI, HYD_OMEGA, HYD_X, HYD_V, HYD_P_POW, HYD_P_DISP, HYD_V_OUT, HYD_V_IN, HYD_E_MOTOR,
+    HYD_N_STATES
+};
+enum { CAM_PHI, CAM_OMEGA, CAM_P_DISP, CAM_V_OUT, CAM_V_IN, CAM_E_MOTOR, CAM_N_STATES };
+
 /* The physical state in named form; the drives pack it into the integrator's vector. */
 typedef struct plant_state {
     double phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor;
@@ -85,6 +92,8 @@ typedef struct model_drive {
     void (*pack)(const dose_model_t *m, double *y);
     void (*unpack)(dose_model_t *m, const double *y);
     dose_rhs_fn rhs;             /* user pointer: the model */
+    /* Analytic df/dy of rhs in the same frozen segment (jacobian.c), for the stiff method. */
+    dose_jac_fn jacobian;
     dose_root_fn roots;
     const int *root_directions;
     /* Freeze what the coming segment's equations depend on (mode, phase, signs). */
@@ -99,6 +108,9 @@ typedef struct model_drive {
 } model_drive_t;
 
 extern const model_drive_t hydraulic_drive;
+/* jacobian.c: J[i*n + j] = d rhs_i / d y_j of each drive (user pointer: the model). */
+int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
+int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
 extern const model_drive_t cam_drive;
 
 void model_derive(dose_model_t *m);

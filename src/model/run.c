@@ -80,6 +80,17 @@ static void accumulate_stats(dose_model_t *m, const dose_ode_stats_t *st)
     if (st->naccept > 0) total->h_last = st->h_last;
 }
 
+static const char *mode_name(int mode)
+{
+    switch (mode) {
+    case DOSE_MODE_STUCK: return "stuck";
+    case DOSE_MODE_SLIDE_FWD: return "sliding forward";
+    case DOSE_MODE_SLIDE_BWD: return "sliding back";
+    case DOSE_MODE_AT_BOTTOM: return "at the bottom stop";
+    default: return "at the top stop";
+    }
+}
+
 static int configure_solver(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
@@ -91,6 +102,9 @@ static int configure_solver(dose_model_t *m)
     if (rc == DOSE_OK)
         rc = dose_ode_set_initial_step(m->ode, (int)p->solver_method == DOSE_METHOD_RK4 ? p->solver_fixed_step : 0.0);
     if (rc == DOSE_OK) rc = dose_ode_set_max_steps(m->ode, 0);
+    /* The stiff method uses the drive's analytic Jacobian (jacobian.c, docs/stiff.md). */
+    if (rc == DOSE_OK)
+        rc = dose_ode_set_jacobian(m->ode, (int)p->solver_method == DOSE_METHOD_RODAS4 ? m->ops->jacobian : NULL);
     /* The explicit methods' steps are held near 1e-5 s by stability, far below the time between
      * two events: the step's ends and the integrator's dip test at them suffice, and interior
      * samples would quadruple the cost of a cycle. The stiff method's long steps get samples. */
@@ -204,14 +218,14 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);
             run->nevents++;
-            if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) break;
+            if (m->observer != NULL && (rc = observe(m, y)) != DOSE_OK) break; /* the event itself */
             if (m->ops->on_roots(m, which)) {
                 if ((rc = restart_after_event(m)) != DOSE_OK) {
                     rc = integration_failed(m, rc, t);
                     break;
                 }
                 track(m, &tracker);
-                if ((rc = observe_now(m)) != DOSE_OK) break;
+                if ((rc = observe_now(m)) != DOSE_OK) break; /* the state after the transition */
             }
         } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
             break;
@@ -228,8 +242,8 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle
 done:
     if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
         run->flags |= DOSE_FLAG_STALLED;
-        rc = model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (x = %g m, mode %d)",
-                        m->params.cycle_t_max, m->x.x, m->mode);
+        rc = model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
+                        m->params.cycle_t_max, mode_name(m->mode), m->x.x);
     }
     if (tracker.p_disp_min < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
     dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};

@@ -76,7 +76,7 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
     ode->method = &ode_method_dopri5;
     ode->method_id = DOSE_METHOD_DOPRI5;
     ode->rtol = DEFAULT_RTOL;
-    ode->hmax = INFINITY;
+    ode->hmax = HUGE_VAL;
     ode->max_steps = DEFAULT_MAX_STEPS;
     ode->root_samples = DEFAULT_ROOT_SAMPLES;
     ode->stiff_interval = DEFAULT_STIFF_INTERVAL;

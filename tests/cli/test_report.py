@@ -53,6 +53,7 @@ class Report(TempDirTestCase):
         self.assertEqual(rows["dispenser.bore"][1], "m")
         self.assertEqual(rows["motor.breakdown_torque"][1], "N·m")
         self.assertEqual(rows["dispenser.dead_volume"][1], "m³")
+        self.assertEqual(rows["valve.supply_conductance"][1], "m⁴/(s·√N)")
         # the cycle figures: one column per cycle, rows with units
         figures = next(t for t in root.iter("table") if t.get("class") == "figures")
         head = [all_text(th) for th in figures.iter("th")]
@@ -80,7 +81,14 @@ class Report(TempDirTestCase):
         items = [li for li in root.iter("li")]
         angle = [li for li in items if li.get("class") == "pressure_angle"]
         self.assertEqual(len(angle), 1, [all_text(li) for li in items])
-        self.assertRegex(all_text(angle[0]), r"max \|α\| = \d+\.\d° is over 30°")
+        self.assertRegex(all_text(angle[0]), r"max \|α\| = \d+\.\d\d° is over 30°")
+
+    def test_many_cycles_show_the_first_and_last_five(self):
+        _, root = self.report("run", "--drive", "cam", "--cycles", "12", "--sample", "0.005")
+        figures = next(t for t in root.iter("table") if t.get("class") == "figures")
+        head = [all_text(th) for th in figures.iter("th")][2:]
+        self.assertEqual(head, [f"cycle {i}" for i in range(1, 6)] + ["…"] + [f"cycle {i}" for i in range(8, 13)])
+        self.assertIn("Cycles 6 to 7 are left out", all_text(root))
 
     def test_compare_report(self):
         html, root = self.report("compare", "--cycles", "1")

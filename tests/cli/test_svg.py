@@ -88,6 +88,19 @@ class SvgFigure(TempDirTestCase):
         strokes = lambda g: {p.get("stroke") for p in g.iter(SVG + "path")}
         self.assertEqual(len(strokes(by_id["panel-x"])), 2)
         self.assertEqual(len(strokes(by_id["panel-p_pow"])), 1)
+        # each design's last cycle starts at the left edge: its start sample is kept
+        starts = {p.get("d").split()[0] for p in by_id["panel-x"].iter(SVG + "path")}
+        self.assertEqual(len(starts), 1, starts)
+
+    def test_compare_of_several_cycles_starts_each_trace_at_zero(self):
+        r = self.dosesim("compare", "--cycles", "2", "--svg", "cmp.svg")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        root = ET.parse(self.path("cmp.svg")).getroot()
+        panel = next(g for g in panels(root) if g.get("id") == "panel-x")
+        frame = next(e for e in panel.iter(SVG + "rect") if e.get("fill") == "none")
+        for path in panel.iter(SVG + "path"):
+            self.assertEqual(float(path.get("d").split()[0][1:]), float(frame.get("x")))
+        self.assertIn("Motor speed i·ω", " ".join(texts(root)))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,223 @@
+/* Analytic Jacobians J = df/dy of both drives' right-hand sides, for the stiff method
+ * (docs/stiff.md, "The model's Jacobian"). Each one differentiates exactly what rhs() in
+ * hydraulic.c / cam_drive.c computes in the current segment: the frozen mode, cam phase, motion
+ * and friction signs, the control u. Row-major: J[i*n + j] = d f_i / d y_j.
+ *
+ * Non-smooth points are differentiated on the side the state is on, as the right-hand side
+ * evaluates there: a valve at dp <= 0 is closed (flow and derivative 0), at dp > 0 open with
+ * dQ/d(dp) = G / (2 sqrt(dp)) (or the regularized law's derivative); |v| and |p| have the
+ * derivative sign(.), at 0 the sign of the frozen motion. The integral states (V_out, V_in, E_m)
+ * appear in no right-hand side: their columns are zero.
+ *
+ * A user motor hook is differentiated by a central difference; the Kloss characteristic
+ * analytically. A user cam hook's s''' by a difference of its s'' inside the frozen phase; the
+ * built-in laws analytically. */
+#include <math.h>
+#include <string.h>
+
+#include "model/cam_law.h"
+#include "model/elements.h"
+#include "model/model_internal.h"
+
+#define PI 3.14159265358979323846
+#define CBRT_EPS 6.0555e-06 /* DBL_EPSILON^(1/3): central-difference step, relative */
+
+/* d valve_flow / d dp (elements.c): 0 where the valve is closed (dp <= 0). */
+static double valve_slope(double conductance, double dp, double transition_pressure)
+{
+    if (!(dp > 0.0)) return 0.0;
+    if (transition_pressure > 0.0) {
+        /* Q = G dp (dp^2 + d^2)^(-1/4): Q' = G (dp^2 / 2 + d^2) (dp^2 + d^2)^(-5/4) */
+        double r = dp * dp + transition_pressure * transition_pressure;
+        return conductance * (0.5 * dp * dp + transition_pressure * transition_pressure) / (r * sqrt(sqrt(r)));
+    }
+    return 0.5 * conductance / sqrt(dp);
+}
+
+/* d orifice_flow / d dp = G / (2 sqrt|dp|); at dp = 0 (a vertical tangent) 0, as for a valve
+ * that is just closed. */
+static double orifice_slope(double conductance, double dp)
+{
+    double a = fabs(dp);
+    return a > 0.0 ? 0.5 * conductance / sqrt(a) : 0.0;
+}
+
+/* d|z|/dz = sign(z); at z = 0 the side given by tie (+1/-1). */
+static double abs_slope(double z, double tie)
+{
+    return z > 0.0 ? 1.0 : z < 0.0 ? -1.0 : tie;
+}
+
+/* Motor torque M_m and dM_m/d(omega_m) at motor speed omega_m. Nonzero (with the error set)
+ * when a user hook returns a non-finite value. */
+static int motor_torque_slope(const dose_model_t *m, double omega_m, double *torque, double *slope)
+{
+    const model_params_t *p = &m->params;
+    if (m->motor_hook == NULL) {
+        double w0 = p->motor_sync_speed, mk = p->motor_breakdown_torque, sk = p->motor_critical_slip;
+        double s = (w0 - omega_m) / w0, den = s * s + sk * sk;
+        *torque = 2.0 * mk * s * sk / den;
+        /* dM/ds = 2 M_k s_k (s_k^2 - s^2) / (s^2 + s_k^2)^2, ds/d(omega_m) = -1/omega_0 */
+        *slope = -2.0 * mk * sk * (sk * sk - s * s) / (den * den * w0);
+        return 0;
+    }
+    double h = CBRT_EPS * fmax(fabs(omega_m), p->motor_sync_speed);
+    double up = omega_m + h, down = omega_m - h;
+    double m0 = m->motor_hook(omega_m, m->motor_user);
+    double mu = m->motor_hook(up, m->motor_user), md = m->motor_hook(down, m->motor_user);
+    if (!isfinite(m0) || !isfinite(mu) || !isfinite(md))
+        return model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque near motor speed %g rad/s",
+                          omega_m);
+    *torque = m0;
+    *slope = (mu - md) / (up - down);
+    return 0;
+}
+
+/* ---- hydraulic drive ------------------------------------------------------------------------ */
+
+int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
+{
+    (void)t;
+    enum { N = HYD_N_STATES };
+    const dose_model_t *m = user;
+    const model_params_t *p = &m->params;
+    const model_derived_t *d = &m->derived;
+    double omega = y[HYD_OMEGA], x = y[HYD_X], v = y[HYD_V], p_pow = y[HYD_P_POW], p_disp = y[HYD_P_DISP];
+    double (*J)[N] = (double (*)[N])jac;
+    memset(jac, 0, N * N * sizeof *jac);
+
+    double gear = p->gear_ratio, omega_m = gear * omega, torque, slope;
+    if (motor_torque_slope(m, omega_m, &torque, &slope) != 0) return -1;
+    double u = m->u;
+
+    /* phi' = omega */
+    J[HYD_PHI][HYD_OMEGA] = 1.0;
+    /* omega' = (u M(i omega) i eta - g1 (p_pow - p0) - b omega) / I */
+    J[HYD_OMEGA][HYD_OMEGA] = (u * slope * gear * gear * p->gear_efficiency - p->shaft_viscous_friction) / d->inertia;
+    J[HYD_OMEGA][HYD_P_POW] = -d->g1 / d->inertia;
+    /* x' = v, v' = (P - F_fric(v) dir) / m while sliding; 0 at rest */
+    if (m->mode == DOSE_MODE_SLIDE_FWD || m->mode == DOSE_MODE_SLIDE_BWD) {
+        double dir = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0, mass = p->plunger_mass;
+        J[HYD_X][HYD_V] = 1.0;
+        J[HYD_V][HYD_X] = -p->spring_rate / mass;
+        J[HYD_V][HYD_V] = -d->B4 * abs_slope(v, dir) * dir / mass;
+        J[HYD_V][HYD_P_POW] = (d->A1 - d->B5 * abs_slope(p_pow, 1.0) * dir) / mass;
+        J[HYD_V][HYD_P_DISP] = (-d->A2 - d->B6 * abs_slope(p_disp, 1.0) * dir) / mass;
+    }
+    /* p_pow' = (g2 omega - Q_unload - A1 v) / (K1 (dV1 + A1 x)) */
+    double vol_pow = p->power.dead_volume + d->A1 * x;
+    double cap_pow = d->K1 * vol_pow;
+    double unload_slope = (1.0 - u) * orifice_slope(p->pump_unload_conductance, p_pow - p->pump_inlet_pressure);
+    J[HYD_P_POW][HYD_OMEGA] = d->g2 / cap_pow;
+    J[HYD_P_POW][HYD_X] = -fy[HYD_P_POW] * d->A1 / vol_pow;
+    J[HYD_P_POW][HYD_V] = -d->A1 / cap_pow;
+    J[HYD_P_POW][HYD_P_POW] = -unload_slope / cap_pow;
+    /* p_disp' = (A2 v - Q1 + Q2) / (K2 (dV2 + A2 (L - x))); V_out' = Q1, V_in' = Q2 */
+    double vol_disp = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x);
+    double cap_disp = d->K2 * vol_disp;
+    double q1_slope = valve_slope(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
+    double q2_slope = -valve_slope(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
+    J[HYD_P_DISP][HYD_X] = fy[HYD_P_DISP] * d->A2 / vol_disp;
+    J[HYD_P_DISP][HYD_V] = d->A2 / cap_disp;
+    J[HYD_P_DISP][HYD_P_DISP] = (q2_slope - q1_slope) / cap_disp;
+    J[HYD_V_OUT][HYD_P_DISP] = q1_slope;
+    J[HYD_V_IN][HYD_P_DISP] = q2_slope;
+    /* E_m' = u M(i omega) i omega */
+    J[HYD_E_MOTOR][HYD_OMEGA] = u * gear * (torque + omega_m * slope);
+    return 0;
+}
+
+/* ---- cam drive ------------------------------------------------------------------------------ */
+
+/* f''' of a built-in law (cam_law.c has f, f', f''). */
+static double lift_third(int law, double tau)
+{
+    switch (law) {
+    case CAM_POLY5:
+        return 60.0 - 360.0 * tau + 360.0 * tau * tau;
+    case CAM_CYCLOIDAL:
+        return 4.0 * PI * PI * cos(2.0 * PI * tau);
+    case CAM_HARMONIC:
+        return -0.5 * PI * PI * PI * sin(PI * tau);
+    default: /* CAM_POLY7 */
+        return tau * (840.0 - 5040.0 * tau + 8400.0 * tau * tau - 4200.0 * tau * tau * tau);
+    }
+}
+
+/* s'''(phi) in the frozen phase. Built-in laws analytically; a user hook by a difference of its
+ * s'' that stays inside the phase (its ends are discontinuities of s''). */
+static int cam_third(const dose_model_t *m, double phi, double *s3)
+{
+    const model_params_t *p = &m->params;
+    const model_derived_t *d = &m->derived;
+    double beta = d->phase_length[m->cam_phase];
+    if (!((int)p->cam_law == CAM_USER && m->cam_hook != NULL)) {
+        double sign = m->cam_phase == CAM_PHASE_RISE ? 1.0 : m->cam_phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
+        double tau = (phi - m->cam_phase_start) / beta;
+        *s3 = sign == 0.0 ? 0.0 : sign * p->plunger_stroke * lift_third((int)p->cam_law, tau) / (beta * beta * beta);
+        return 0;
+    }
+    double h = CBRT_EPS * fmax(1.0, fabs(phi)), start = m->cam_phase_start, end = start + beta;
+    double a = phi - h, b = phi + h;
+    if (a < start) a = phi;
+    if (b > end) b = phi;
+    if (!(b > a)) { /* a phase shorter than the step: no usable difference */
+        *s3 = 0.0;
+        return 0;
+    }
+    double la[3], lb[3];
+    if (cam_profile(m, a, la) != 0 || cam_profile(m, b, lb) != 0) return -1;
+    *s3 = (lb[2] - la[2]) / (b - a);
+    return 0;
+}
+
+int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
+{
+    (void)t;
+    enum { N = CAM_N_STATES };
+    const dose_model_t *m = user;
+    const model_params_t *p = &m->params;
+    const model_derived_t *d = &m->derived;
+    double phi = y[CAM_PHI], omega = y[CAM_OMEGA], p_disp = y[CAM_P_DISP];
+    double (*J)[N] = (double (*)[N])jac;
+    memset(jac, 0, N * N * sizeof *jac);
+
+    double lift[3], s3;
+    if (cam_profile(m, phi, lift) != 0 || cam_third(m, phi, &s3) != 0) return -1;
+    double s = lift[0], sp = lift[1], spp = lift[2];
+    double gear = p->gear_ratio, omega_m = gear * omega, torque, slope;
+    if (motor_torque_slope(m, omega_m, &torque, &slope) != 0) return -1;
+    double u = m->u;
+
+    /* F_rest = A2 p - A4 p8 + c (x0 + s) + sigma (F0 + B4 |s' omega| + B6 |p| + B8 |p8|) */
+    double sigma = (double)m->cam_motion_sign, v = sp * omega;
+    double dabs_v = sigma * abs_slope(v, sigma); /* d(sigma |v|)/dv */
+    double rest = -plunger_driving_force(m, s, 0.0, p_disp) + sigma * plunger_friction(m, v, 0.0, p_disp);
+    double rest_phi = p->spring_rate * sp + d->B4 * dabs_v * spp * omega;
+    double rest_omega = d->B4 * dabs_v * sp;
+    double rest_p = d->A2 + sigma * d->B6 * abs_slope(p_disp, 1.0);
+
+    /* omega' = N / D, N = u M i eta - s' mu s'' omega^2 - s' F_rest - b omega, D = I + mu s'^2 */
+    double mu = p->plunger_mass / (1.0 - p->cam_friction);
+    double den = d->inertia + mu * sp * sp;
+    double num_phi = -mu * omega * omega * (spp * spp + sp * s3) - spp * rest - sp * rest_phi;
+    double den_phi = 2.0 * mu * sp * spp;
+    J[CAM_PHI][CAM_OMEGA] = 1.0;
+    J[CAM_OMEGA][CAM_PHI] = (num_phi - fy[CAM_OMEGA] * den_phi) / den;
+    J[CAM_OMEGA][CAM_OMEGA] = (u * slope * gear * gear * p->gear_efficiency - 2.0 * sp * mu * spp * omega -
+                               sp * rest_omega - p->shaft_viscous_friction) / den;
+    J[CAM_OMEGA][CAM_P_DISP] = -sp * rest_p / den;
+
+    /* p' = (A2 s' omega - Q1 + Q2) / (K2 (dV + A2 (L - s))) */
+    double vol = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - s);
+    double cap = d->K2 * vol;
+    double q1_slope = valve_slope(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
+    double q2_slope = -valve_slope(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
+    J[CAM_P_DISP][CAM_PHI] = d->A2 * spp * omega / cap + fy[CAM_P_DISP] * d->A2 * sp / vol;
+    J[CAM_P_DISP][CAM_OMEGA] = d->A2 * sp / cap;
+    J[CAM_P_DISP][CAM_P_DISP] = (q2_slope - q1_slope) / cap;
+    J[CAM_V_OUT][CAM_P_DISP] = q1_slope;
+    J[CAM_V_IN][CAM_P_DISP] = q2_slope;
+    J[CAM_E_MOTOR][CAM_OMEGA] = u * gear * (torque + omega_m * slope);
+    return 0;
+}
