@@ -3,21 +3,13 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ode_problems.h"
 #include "test_util.h"
 
 #include "dose.h"
 #include "ode/ode_internal.h" /* the stiffness-test interval has no public setter */
 
 #define PI 3.14159265358979323846
-
-static dose_ode_stats_t stats_of(const dose_ode_t *ode)
-{
-    dose_ode_stats_t s;
-    memset(&s, 0, sizeof s);
-    s.size = sizeof s;
-    assert_int_equal(dose_ode_get_stats(ode, &s), DOSE_OK);
-    return s;
-}
 
 static dose_ode_t *make(size_t n, dose_rhs_fn f, void *user, double rtol, double atol)
 {
@@ -208,14 +200,6 @@ static void test_kepler_orbit_exact_and_periodic(void **state)
         if (!(fabs(y[i] - y0[i]) < 1e-7))
             fail_msg("after 3 periods y[%d] = %.12g, start %.12g", i, y[i], y0[i]);
     dose_ode_free(ode);
-}
-
-static int oscillator(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)u;
-    f[0] = y[1];
-    f[1] = -y[0];
-    return 0;
 }
 
 static void test_oscillator_energy(void **state)

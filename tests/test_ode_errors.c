@@ -2,19 +2,11 @@
  * failing and non-finite callbacks, step budget and step-size underflow. */
 #include <string.h>
 
+#include "ode_problems.h"
 #include "test_util.h"
 
 #include "dose.h"
 #include "ode/ode_internal.h" /* to see that the Jacobian callback is stored */
-
-static dose_ode_stats_t stats_of(const dose_ode_t *ode)
-{
-    dose_ode_stats_t s;
-    memset(&s, 0, sizeof s);
-    s.size = sizeof s;
-    assert_int_equal(dose_ode_get_stats(ode, &s), DOSE_OK);
-    return s;
-}
 
 static int decay(double t, const double *y, double *f, void *u)
 {

@@ -3,38 +3,14 @@
 #include <float.h>
 #include <string.h>
 
+#include "ode_problems.h"
 #include "test_util.h"
 
 #include "dose.h"
 
 #define PI 3.14159265358979323846
-#define GRAVITY 9.81
-
-static dose_ode_stats_t stats_of(const dose_ode_t *ode)
-{
-    dose_ode_stats_t s;
-    memset(&s, 0, sizeof s);
-    s.size = sizeof s;
-    assert_int_equal(dose_ode_get_stats(ode, &s), DOSE_OK);
-    return s;
-}
 
 /* ---- bouncing ball ----------------------------------------------------------------------- */
-
-static int ball(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)u;
-    f[0] = y[1];
-    f[1] = -GRAVITY;
-    return 0;
-}
-
-static int height(double t, const double *y, double *g, void *u)
-{
-    (void)t, (void)u;
-    g[0] = y[0];
-    return 0;
-}
 
 /* Drop from 1 m, restitution 0.8: impact k at t_k = t_1 + sum 2 u_j / g, u_j = 0.8^j v_1.
  * zero_height: the jump puts the ball exactly on the floor (g = 0 at the restart: inactive until
@@ -78,21 +54,6 @@ static void test_bouncing_ball_impact_times(void **state)
 }
 
 /* ---- sin t: roots at k pi, direction filters --------------------------------------------- */
-
-static int oscillator(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)u;
-    f[0] = y[1];
-    f[1] = -y[0];
-    return 0;
-}
-
-static int first_component(double t, const double *y, double *g, void *u)
-{
-    (void)t, (void)u;
-    g[0] = y[0];
-    return 0;
-}
 
 /* y = (sin t, cos t) from t0 = 0, where g = sin t is exactly 0: not a root there. */
 static void sin_roots(int direction, double t0, double tend)
@@ -148,13 +109,6 @@ static void test_sin_roots_backward(void **state)
 }
 
 /* ---- two crossings inside one step ------------------------------------------------------- */
-
-static int unit_speed(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)y, (void)u;
-    f[0] = 1.0;
-    return 0;
-}
 
 struct pair {
     double a, b;

@@ -5,21 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ode_problems.h"
 #include "test_util.h"
 
 #include "dose.h"
 
 #define PI 3.14159265358979323846
-#define GRAVITY 9.81
-
-static dose_ode_stats_t stats_of(const dose_ode_t *ode)
-{
-    dose_ode_stats_t s;
-    memset(&s, 0, sizeof s);
-    s.size = sizeof s;
-    assert_int_equal(dose_ode_get_stats(ode, &s), DOSE_OK);
-    return s;
-}
 
 static dose_ode_t *new_rodas(size_t n, dose_rhs_fn f, void *u)
 {
@@ -213,21 +204,6 @@ static void test_prothero_robinson_order(void **state)
 
 /* ---- events on the stiff method --------------------------------------------------------- */
 
-static int ball(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)u;
-    f[0] = y[1];
-    f[1] = -GRAVITY;
-    return 0;
-}
-
-static int height(double t, const double *y, double *g, void *u)
-{
-    (void)t, (void)u;
-    g[0] = y[0];
-    return 0;
-}
-
 static void test_bouncing_ball(void **state)
 {
     (void)state;
@@ -261,21 +237,6 @@ static void test_bouncing_ball(void **state)
     }
 }
 
-static int oscillator(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)u;
-    f[0] = y[1];
-    f[1] = -y[0];
-    return 0;
-}
-
-static int first_component(double t, const double *y, double *g, void *u)
-{
-    (void)t, (void)u;
-    g[0] = y[0];
-    return 0;
-}
-
 /* sin t from 0 (a root at t0: inactive until g leaves zero), each direction filter */
 static void test_sin_roots_with_directions(void **state)
 {
@@ -303,13 +264,6 @@ static void test_sin_roots_with_directions(void **state)
         assert_int_equal(found, direction == 0 ? 10 : 5);
         dose_ode_free(ode);
     }
-}
-
-static int unit_speed(double t, const double *y, double *f, void *u)
-{
-    (void)t, (void)y, (void)u;
-    f[0] = 1.0;
-    return 0;
 }
 
 static int parabola(double t, const double *y, double *g, void *u)

@@ -12,6 +12,7 @@
  * A user motor hook is differentiated by a central difference; the Kloss characteristic
  * analytically. A user cam hook's s''' by a difference of its s'' inside the frozen phase; the
  * built-in laws analytically. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -22,16 +23,52 @@
 #define PI 3.14159265358979323846
 #define CBRT_EPS 6.0555e-06 /* DBL_EPSILON^(1/3): central-difference step, relative */
 
-/* d valve_flow / d dp (elements.c): 0 where the valve is closed (dp <= 0). */
-static double valve_slope(double conductance, double dp, double transition_pressure)
+/* d valve_flow / d dp (elements.c) for dp > 0. */
+static double valve_law_slope(double conductance, double dp, double transition_pressure)
 {
-    if (!(dp > 0.0)) return 0.0;
     if (transition_pressure > 0.0) {
         /* Q = G dp (dp^2 + d^2)^(-1/4): Q' = G (dp^2 / 2 + d^2) (dp^2 + d^2)^(-5/4) */
         double r = dp * dp + transition_pressure * transition_pressure;
         return conductance * (0.5 * dp * dp + transition_pressure * transition_pressure) / (r * sqrt(sqrt(r)));
     }
     return 0.5 * conductance / sqrt(dp);
+}
+
+static double valve_conductance(const dose_model_t *m, unsigned valve)
+{
+    return valve == VALVE_DELIVERY ? m->params.delivery_conductance : m->params.supply_conductance;
+}
+
+double model_valve_flow(const dose_model_t *m, unsigned valve, double dp)
+{
+    double g = valve_conductance(m, valve), delta = m->params.transition_pressure;
+    if (!m->valve_modes) return valve_flow(g, dp, delta);
+    if (!(m->valve_open & valve)) return 0.0;
+    return dp >= 0.0 ? valve_flow(g, dp, delta) : -valve_flow(g, -dp, delta);
+}
+
+/* The root law's slope G / (2 sqrt(dp)) is infinite at dp = 0; below the resolution of the
+ * pressures (an ulp of the line pressure) dp is taken as that resolution. */
+double model_valve_slope(const dose_model_t *m, unsigned valve, double dp)
+{
+    const model_params_t *p = &m->params;
+    if (m->valve_modes ? !(m->valve_open & valve) : !(dp > 0.0)) return 0.0;
+    double line = valve == VALVE_DELIVERY ? p->delivery_pressure : p->supply_pressure;
+    double a = fmax(fabs(dp), DBL_EPSILON * fmax(fabs(line), 1.0));
+    return valve_law_slope(valve_conductance(m, valve), a, p->transition_pressure);
+}
+
+int model_valve_settle(dose_model_t *m, double dp_out, double dp_in, double a2v)
+{
+    if (!m->valve_modes) return 0;
+    unsigned before = m->valve_open, open = 0;
+    /* closed, the chamber pressure rises at (a2v + Q2)/C (delivery) and falls at (a2v - Q1)/C */
+    double rate_out = a2v + model_valve_flow(m, VALVE_SUPPLY, dp_in);
+    double rate_in = model_valve_flow(m, VALVE_DELIVERY, dp_out) - a2v;
+    if (dp_out > 0.0 || (rate_out > 0.0 && ((before & VALVE_DELIVERY) || dp_out == 0.0))) open |= VALVE_DELIVERY;
+    if (dp_in > 0.0 || (rate_in > 0.0 && ((before & VALVE_SUPPLY) || dp_in == 0.0))) open |= VALVE_SUPPLY;
+    m->valve_open = open;
+    return open != before;
 }
 
 /* d orifice_flow / d dp = G / (2 sqrt|dp|); at dp = 0 (a vertical tangent) 0, as for a valve
@@ -115,8 +152,8 @@ int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac,
     /* p_disp' = (A2 v - Q1 + Q2) / (K2 (dV2 + A2 (L - x))); V_out' = Q1, V_in' = Q2 */
     double vol_disp = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x);
     double cap_disp = d->K2 * vol_disp;
-    double q1_slope = valve_slope(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
-    double q2_slope = -valve_slope(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
+    double q1_slope = model_valve_slope(m, VALVE_DELIVERY, p_disp - p->delivery_pressure);
+    double q2_slope = -model_valve_slope(m, VALVE_SUPPLY, p->supply_pressure - p_disp);
     J[HYD_P_DISP][HYD_X] = fy[HYD_P_DISP] * d->A2 / vol_disp;
     J[HYD_P_DISP][HYD_V] = d->A2 / cap_disp;
     J[HYD_P_DISP][HYD_P_DISP] = (q2_slope - q1_slope) / cap_disp;
@@ -211,8 +248,8 @@ int cam_jacobian(double t, const double *y, const double *fy, double *jac, void 
     /* p' = (A2 s' omega - Q1 + Q2) / (K2 (dV + A2 (L - s))) */
     double vol = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - s);
     double cap = d->K2 * vol;
-    double q1_slope = valve_slope(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
-    double q2_slope = -valve_slope(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
+    double q1_slope = model_valve_slope(m, VALVE_DELIVERY, p_disp - p->delivery_pressure);
+    double q2_slope = -model_valve_slope(m, VALVE_SUPPLY, p->supply_pressure - p_disp);
     J[CAM_P_DISP][CAM_PHI] = d->A2 * spp * omega / cap + fy[CAM_P_DISP] * d->A2 * sp / vol;
     J[CAM_P_DISP][CAM_OMEGA] = d->A2 * sp / cap;
     J[CAM_P_DISP][CAM_P_DISP] = (q2_slope - q1_slope) / cap;

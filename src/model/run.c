@@ -186,6 +186,8 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle
     run_context_t *run = &m->run;
     memset(run, 0, sizeof *run);
     run->control = control;
+    /* the stiff method integrates the valves as modes of the segment (docs/stiff.md, "Valves") */
+    m->valve_modes = (int)m->params.solver_method == DOSE_METHOD_RODAS4;
     if (control == CONTROL_CYCLE) {
         m->u = 1.0;
         run->phi_cycle_end = m->x.phi + 6.28318530717958647692;

@@ -76,60 +76,10 @@ static void dopri5_reset(struct dose_ode *ode)
 
 static double sq(double x) { return x * x; }
 
-/* HINIT: the first step from the sizes of y0, f0 and a difference estimate of y'' (order 5). */
+/* HINIT for order 5 (hinit.c). */
 static int dopri5_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    const size_t n = ode->n;
-    const double *y = ode->y, *f0 = ode->f, *atol = ode->atol;
-    const double rtol = ode->rtol, posneg = tout >= ode->t ? 1.0 : -1.0;
-    double *y1 = ode->ynew, *f1 = ode->fnew;
-    double dnf = 0.0, dny = 0.0, der2 = 0.0, der12, h, h1;
-    size_t i;
-    int rc;
-
-    if (ode->h0 > 0.0) {
-        *hout = posneg * fmin(ode->h0, hmax);
-        return 0;
-    }
-    for (i = 0; i < n; i++) {
-        double sk = atol[i] + rtol * fabs(y[i]);
-        dnf = dnf + sq(f0[i] / sk);
-        dny = dny + sq(y[i] / sk);
-    }
-    if (dnf <= 1.0e-10 || dny <= 1.0e-10)
-        h = 1.0e-6;
-    else
-        h = sqrt(dny / dnf) * 0.01;
-    h = fmin(h, hmax);
-    h = posneg * h;
-    /* One explicit Euler step. A recoverable failure there shrinks the trial step. */
-    for (;;) {
-        for (i = 0; i < n; i++)
-            y1[i] = y[i] + h * f0[i];
-        rc = ode_call_rhs(ode, ode->t + h, y1, f1);
-        if (rc <= 0)
-            break;
-        ode->nfail++;
-        h *= 0.25;
-        if (0.1 * fabs(h) <= fabs(ode->t) * ODE_UROUND || h == 0.0)
-            return rc == ODE_NONFINITE ? DOSE_ENONFINITE : DOSE_ESTEP;
-    }
-    if (rc < 0)
-        return rc;
-    for (i = 0; i < n; i++) {
-        double sk = atol[i] + rtol * fabs(y[i]);
-        der2 = der2 + sq((f1[i] - f0[i]) / sk);
-    }
-    der2 = sqrt(der2) / h;
-    /* h^5 * max(|f0|, |y''|) = 0.01 */
-    der12 = fmax(fabs(der2), sqrt(dnf));
-    if (der12 <= 1.0e-15)
-        h1 = fmax(1.0e-6, fabs(h) * 1.0e-3);
-    else
-        h1 = pow(0.01 / der12, 1.0 / 5.0);
-    h = fmin(fmin(100.0 * fabs(h), h1), hmax);
-    *hout = posneg * h;
-    return 0;
+    return ode_initial_step(ode, tout, hmax, 5.0, hout);
 }
 
 static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)

@@ -167,6 +167,9 @@ struct dose_ode {
 /* Unit roundoff of the step-underflow test (Hairer's UROUND). */
 #define ODE_UROUND 2.3e-16
 
+/* hinit.c: Hairer's first step size for a method of the given order */
+int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout);
+
 /* callbacks.c: the callback contract in one place */
 int ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt);
 int ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g);

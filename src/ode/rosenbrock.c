@@ -99,57 +99,10 @@ static void rodas_reset(struct dose_ode *ode)
 
 static double sq(double x) { return x * x; }
 
-/* HINIT of Hairer's codes for a method of order 4: h^4 max(|f0|, |y''|) = 0.01 in the error
- * norm, from an explicit Euler step; a user h0 (dose_ode_set_initial_step) wins. */
+/* HINIT of Hairer's codes for a method of order 4 (hinit.c); rodas itself starts at 1e-6. */
 static int rodas_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    const size_t n = ode->n;
-    const double *y = ode->y, *f0 = ode->f, *atol = ode->atol;
-    const double rtol = ode->rtol, posneg = tout >= ode->t ? 1.0 : -1.0;
-    double *y1 = ode->ynew, *f1 = ode->fnew;
-    double dnf = 0.0, dny = 0.0, der2 = 0.0, der12, h, h1;
-    size_t i;
-    int rc;
-
-    if (ode->h0 > 0.0) {
-        *hout = posneg * fmin(ode->h0, hmax);
-        return 0;
-    }
-    for (i = 0; i < n; i++) {
-        double sk = fmax(atol[i] + rtol * fabs(y[i]), 1e-300);
-        dnf += sq(f0[i] / sk);
-        dny += sq(y[i] / sk);
-    }
-    if (dnf <= 1.0e-10 || dny <= 1.0e-10)
-        h = 1.0e-6;
-    else
-        h = sqrt(dny / dnf) * 0.01;
-    h = posneg * fmin(h, hmax);
-    for (;;) {
-        for (i = 0; i < n; i++)
-            y1[i] = y[i] + h * f0[i];
-        rc = ode_call_rhs(ode, ode->t + h, y1, f1);
-        if (rc <= 0)
-            break;
-        ode->nfail++;
-        h *= 0.25;
-        if (0.1 * fabs(h) <= fabs(ode->t) * ODE_UROUND || h == 0.0)
-            return rc == ODE_NONFINITE ? DOSE_ENONFINITE : DOSE_ESTEP;
-    }
-    if (rc < 0)
-        return rc;
-    for (i = 0; i < n; i++) {
-        double sk = fmax(atol[i] + rtol * fabs(y[i]), 1e-300);
-        der2 += sq((f1[i] - f0[i]) / sk);
-    }
-    der2 = sqrt(der2) / fabs(h);
-    der12 = fmax(der2, sqrt(dnf));
-    if (der12 <= 1.0e-15)
-        h1 = fmax(1.0e-6, fabs(h) * 1.0e-3);
-    else
-        h1 = pow(0.01 / der12, 0.25);
-    *hout = posneg * fmin(fmin(100.0 * fabs(h), h1), hmax);
-    return 0;
+    return ode_initial_step(ode, tout, hmax, 4.0, hout);
 }
 
 /* J and fx at the step's start (t, y), f0 = f(t, y). */

@@ -1,0 +1,559 @@
+#!/usr/bin/env python3
+"""bench/stiff_scipy.py - the default dosing cycles with SciPy's solve_ivp, next to libdose.
+
+The dosing model of /work/shared/MODEL.md (sections 2-5, the defaults of section 6) written again
+in Python for scipy.integrate.solve_ivp, the way a Python user would: one right-hand side per
+drive, the mode's events as event functions (terminal for mode changes, cam phase boundaries and
+the cycle end; non-terminal, only located, for the valves, the unloading kink and cavitation),
+and a loop that applies the mode change after each terminal event and restarts solve_ivp there.
+Tolerances as libdose's: rtol, and atol_i = rtol * scale_i with the model's state scales.
+
+  python3 bench/stiff_scipy.py [--repeat N] [--no-c] [--c-tsv FILE] [--quick]
+
+- Radau (SciPy's finite-difference Jacobian) runs full cycles at several rtols.
+- RK45 would take about a minute per cycle (its step is held near 1e-5 s by stability), so it is
+  timed over K windows spread evenly across the cycle, each started from the state of a tight
+  Radau run at that instant, and scaled by cycle duration / total window length (printed as
+  such; its error is not available).
+- Unless --no-c, it runs build/bench/stiff --tsv (libdose DOPRI5, RODAS4 and SUNDIALS CVODE;
+  `make bench` builds it) or reads that program's output from --c-tsv, checks that the
+  SciPy cycles agree with the libdose reference (DOPRI5, rtol 1e-10), and prints one table
+  with every solver and the ratios of libdose RODAS4 to each at matched accuracy.
+
+Timings are the best of --repeat trials (default 3).
+"""
+
+import argparse
+import copy
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import scipy
+from scipy.integrate import solve_ivp
+
+PI = math.pi
+TWO_PI = 2.0 * math.pi
+
+# ---- parameters (MODEL.md section 6) and derived constants (section 2) ---------------------------
+
+
+def default_params(drive):
+    hyd = drive == "hydraulic"
+    return dict(
+        w0=157.08, Mk=5.7, sk=0.36, I_motor=8e-4,
+        gear_ratio=1.0 if hyd else 15.0, gear_eff=1.0 if hyd else 0.9,
+        I_shaft=2e-4 if hyd else 0.02, b_shaft=1e-4,
+        L=0.020, mass=1.5 if hyd else 0.8,
+        c_spring=5000.0 if hyd else 2000.0, x0=0.020 if hyd else 0.010,
+        F0=20.0,
+        disp=dict(bore=0.020, rod=0.012, dead=2e-6, wall=0.005, E_wall=2.0e11, E_liq=2.2e9,
+                  f=0.05, H=0.008, h=50.0),
+        power=dict(bore=0.040, rod=0.012, dead=2e-5, wall=0.006, E_wall=2.0e11, E_liq=1.5e9,
+                   f=0.05, H=0.008, h=50.0),
+        gear_b=0.010, gear_m=0.0015, gear_z=10.0, pump_eta=0.9,
+        p0=1e5, G_unload=2e-7,
+        p_supply=1.5e5, p_press=6.0e6, p7=1e5, p8=1e5,
+        G_supply=2e-7, G_press=6e-8, delta=0.0, p_vap=2.3e3,
+        cam_phases=(PI, 0.0, PI, 0.0),  # rise, dwell top, return, dwell bottom
+        cam_friction=0.05, t_max=10.0,
+    )
+
+
+def compressibility(c):
+    return (1.0 + c["bore"] * c["E_liq"] / (c["wall"] * c["E_wall"])) / c["E_liq"]
+
+
+def kloss(p, omega_m):
+    s = (p["w0"] - omega_m) / p["w0"]
+    return 2.0 * p["Mk"] * s * p["sk"] / (s * s + p["sk"] ** 2)
+
+
+def valve(G, dp, delta):
+    if not dp > 0.0:
+        return 0.0
+    if delta > 0.0:
+        return G * dp / math.sqrt(math.sqrt(dp * dp + delta * delta))
+    return G * math.sqrt(dp)
+
+
+def orifice(G, dp):
+    return G * math.sqrt(dp) if dp >= 0.0 else -G * math.sqrt(-dp)
+
+
+# Plunger modes (libdose's DOSE_MODE_*)
+STUCK, SLIDE_FWD, SLIDE_BWD, AT_BOTTOM, AT_TOP = 0, 1, 2, 3, 4
+
+
+def event(fn, terminal, direction, name):
+    fn.terminal, fn.direction, fn.__name__ = terminal, direction, name
+    return fn
+
+
+class Hydraulic:
+    """Motor -> gear pump -> power cylinder -> plunger, spring return; stick/slide/stop modes."""
+
+    name = "hydraulic"
+    n = 9
+
+    def __init__(self, p):
+        self.p = p
+        d, w = p["disp"], p["power"]
+        self.A1 = PI * w["bore"] ** 2 / 4
+        self.A2 = PI * d["bore"] ** 2 / 4
+        self.A3 = PI * (w["bore"] ** 2 - w["rod"] ** 2) / 4
+        self.A4 = PI * (d["bore"] ** 2 - d["rod"] ** 2) / 4
+        self.B4 = w["h"] + d["h"]
+        self.B5 = PI * w["f"] * w["bore"] * w["H"] / 2
+        self.B6 = PI * d["f"] * d["bore"] * d["H"] / 2
+        self.B7 = PI * w["f"] * (w["bore"] + w["rod"]) * w["H"] / 2
+        self.B8 = PI * d["f"] * (d["bore"] + d["rod"]) * d["H"] / 2
+        self.K1, self.K2 = compressibility(w), compressibility(d)
+        bm2 = p["gear_b"] * p["gear_m"] ** 2
+        self.g1, self.g2 = bm2 * (p["gear_z"] + 1.0), bm2 * p["gear_z"] * p["pump_eta"]
+        self.inertia = p["I_motor"] * p["gear_ratio"] ** 2 + p["I_shaft"]
+        self.v_geometric = self.A2 * p["L"]
+        # the constant parts of the forces
+        self.F_const = -self.A3 * p["p7"] + self.A4 * p["p8"] - p["c_spring"] * p["x0"]
+        self.F0_const = p["F0"] + self.B7 * abs(p["p7"]) + self.B8 * abs(p["p8"])
+
+    def initial(self):
+        p = self.p
+        self.u, self.mode, self.reached_top, self.done, self.cavitation = 1.0, AT_BOTTOM, False, False, False
+        y = np.array([0.0, p["w0"] / p["gear_ratio"], 0.0, 0.0, p["p0"], p["p_supply"], 0.0, 0.0, 0.0])
+        return self.begin_segment(y)
+
+    def scales(self):
+        p = self.p
+        omega = p["w0"] / p["gear_ratio"]
+        pressure = max(p["p_press"], p["p_supply"], p["p0"])
+        speed = self.g2 * omega / self.A1
+        return np.array([1.0, omega, p["L"], speed, pressure, pressure, self.v_geometric, self.v_geometric,
+                         self.v_geometric * pressure])
+
+    def force(self, x, p_pow, p_disp):
+        return self.A1 * p_pow - self.A2 * p_disp + self.F_const - self.p["c_spring"] * x
+
+    def breakaway(self, p_pow, p_disp):
+        return self.F0_const + self.B5 * abs(p_pow) + self.B6 * abs(p_disp)
+
+    def rhs(self, t, y):
+        p = self.p
+        omega, x, v, p_pow, p_disp = y[1], y[2], y[3], y[4], y[5]
+        i = p["gear_ratio"]
+        motor = self.u * kloss(p, i * omega)
+        domega = (motor * i * p["gear_eff"] - self.g1 * (p_pow - p["p0"]) - p["b_shaft"] * omega) / self.inertia
+        if self.mode == SLIDE_FWD or self.mode == SLIDE_BWD:
+            direction = 1.0 if self.mode == SLIDE_FWD else -1.0
+            friction = self.breakaway(p_pow, p_disp) + self.B4 * abs(v)
+            dx, dv = v, (self.force(x, p_pow, p_disp) - friction * direction) / p["mass"]
+        else:
+            dx = dv = 0.0
+        q_out = valve(p["G_press"], p_disp - p["p_press"], p["delta"])
+        q_in = valve(p["G_supply"], p["p_supply"] - p_disp, p["delta"])
+        q_unload = (1.0 - self.u) * orifice(p["G_unload"], p_pow - p["p0"])
+        dp_pow = (self.g2 * omega - q_unload - self.A1 * v) / (self.K1 * (p["power"]["dead"] + self.A1 * x))
+        dp_disp = (self.A2 * v - q_out + q_in) / (self.K2 * (p["disp"]["dead"] + self.A2 * (p["L"] - x)))
+        return np.array([omega, domega, dx, dv, dp_pow, dp_disp, q_out, q_in, motor * i * omega])
+
+    def settle(self, y, rest_mode):
+        F, F0 = self.force(y[2], y[4], y[5]), self.breakaway(y[4], y[5])
+        if F > F0 and rest_mode != AT_TOP:
+            return SLIDE_FWD
+        if -F > F0 and rest_mode != AT_BOTTOM:
+            return SLIDE_BWD
+        return rest_mode
+
+    def begin_segment(self, y):
+        if self.mode not in (SLIDE_FWD, SLIDE_BWD):
+            y[3] = 0.0
+            self.mode = self.settle(y, self.mode)
+        return y
+
+    def events(self):
+        """(terminal events, located-only events) watched in the current mode."""
+        p = self.p
+        L = p["L"]
+        located = [
+            event(lambda t, y: y[5] - p["p_press"], False, 0, "valve_out"),
+            event(lambda t, y: p["p_supply"] - y[5], False, 0, "valve_in"),
+            event(lambda t, y: y[5] - p["p_vap"], False, -1, "cavitation"),
+        ]
+        if self.u < 1.0 and p["G_unload"] > 0.0:
+            located.append(event(lambda t, y: y[4] - p["p0"], False, 0, "unload"))
+        m = self.mode
+        if m == SLIDE_FWD:
+            terminal = [event(lambda t, y: y[2] - L, True, 1, "top"), event(lambda t, y: y[3], True, -1, "halt")]
+        elif m == SLIDE_BWD:
+            terminal = [event(lambda t, y: y[2], True, -1, "bottom"), event(lambda t, y: y[3], True, 1, "halt")]
+        else:
+            terminal = []
+            if m in (STUCK, AT_BOTTOM):
+                terminal.append(event(lambda t, y: self.force(y[2], y[4], y[5]) - self.breakaway(y[4], y[5]),
+                                      True, 1, "break_fwd"))
+            if m in (STUCK, AT_TOP):
+                terminal.append(event(lambda t, y: -self.force(y[2], y[4], y[5]) - self.breakaway(y[4], y[5]),
+                                      True, 1, "break_bwd"))
+        return terminal, located
+
+    def on_events(self, names, t, y):
+        """Apply the terminal events that fired at t; returns the state to restart from."""
+        if "top" in names:
+            y[2], y[3], self.mode = self.p["L"], 0.0, AT_TOP
+            if not self.reached_top:
+                self.reached_top, self.t_forward_end, self.u = True, t, 0.0  # limit switch: motor off
+        elif "bottom" in names:
+            y[2], y[3], self.mode = 0.0, 0.0, AT_BOTTOM
+            self.done = self.reached_top
+        elif "halt" in names:
+            y[3], self.mode = 0.0, STUCK
+        elif "break_fwd" in names:
+            self.mode = SLIDE_FWD
+        elif "break_bwd" in names:
+            self.mode = SLIDE_BWD
+        return self.begin_segment(y)
+
+
+# poly7, the paper's cam law: f, f', f'' of tau
+def poly7(tau):
+    t2 = tau * tau
+    t3 = t2 * tau
+    return (t3 * tau * (35.0 - 84.0 * tau + 70.0 * t2 - 20.0 * t3),
+            t3 * (140.0 - 420.0 * tau + 420.0 * t2 - 140.0 * t3),
+            t2 * (420.0 - 1680.0 * tau + 2100.0 * t2 - 840.0 * t3))
+
+
+RISE, DWELL_TOP, RETURN, DWELL_BOTTOM = 0, 1, 2, 3
+
+
+class Cam:
+    """Motor -> gearbox -> cam -> follower; one segment per cam phase (law frozen in the phase)."""
+
+    name = "cam"
+    n = 6
+
+    def __init__(self, p):
+        self.p = p
+        d = p["disp"]
+        self.A2 = PI * d["bore"] ** 2 / 4
+        self.A4 = PI * (d["bore"] ** 2 - d["rod"] ** 2) / 4
+        self.B4 = d["h"]
+        self.B6 = PI * d["f"] * d["bore"] * d["H"] / 2
+        self.B8 = PI * d["f"] * (d["bore"] + d["rod"]) * d["H"] / 2
+        self.K2 = compressibility(d)
+        self.inertia = p["I_motor"] * p["gear_ratio"] ** 2 + p["I_shaft"]
+        self.v_geometric = self.A2 * p["L"]
+        self.inertial = p["mass"] / (1.0 - p["cam_friction"])
+        self.lengths = p["cam_phases"]
+
+    def next_phase(self, phase, step):
+        for k in range(1, 5):
+            c = (phase + step * k) % 4
+            if self.lengths[c] > 0.0:
+                return c
+        return phase
+
+    def initial(self):
+        p = self.p
+        self.u, self.done, self.cavitation = 1.0, False, False
+        self.phase, self.phase_start = RISE, 0.0  # the cycle starts at the start of the rise
+        self.phi_cycle_end = TWO_PI
+        self.rise_time, self.t_rise_start, self.in_rise = 0.0, 0.0, False
+        y = np.array([0.0, p["w0"] / p["gear_ratio"], p["p_supply"], 0.0, 0.0, 0.0])
+        return self.begin_segment(y, 0.0)
+
+    def scales(self):
+        p = self.p
+        pressure = max(p["p_press"], p["p_supply"])
+        return np.array([1.0, p["w0"] / p["gear_ratio"], pressure, self.v_geometric, self.v_geometric,
+                         self.v_geometric * pressure])
+
+    def profile(self, phi):
+        L, beta = self.p["L"], self.lengths[self.phase]
+        if self.phase == RISE:
+            f, f1, f2 = poly7((phi - self.phase_start) / beta)
+            return L * f, L * f1 / beta, L * f2 / (beta * beta)
+        if self.phase == RETURN:
+            f, f1, f2 = poly7((phi - self.phase_start) / beta)
+            return L * (1.0 - f), -L * f1 / beta, -L * f2 / (beta * beta)
+        return (L if self.phase == DWELL_TOP else 0.0), 0.0, 0.0
+
+    def rhs(self, t, y):
+        p = self.p
+        phi, omega, p_disp = y[0], y[1], y[2]
+        s, sp, spp = self.profile(phi)
+        i = p["gear_ratio"]
+        motor = self.u * kloss(p, i * omega)
+        v = sp * omega
+        friction = (p["F0"] + self.B4 * abs(v) + self.B6 * abs(p_disp) + self.B8 * abs(p["p8"])) * self.motion_sign
+        rest = self.A2 * p_disp - self.A4 * p["p8"] + p["c_spring"] * (p["x0"] + s) + friction
+        domega = ((motor * i * p["gear_eff"] - sp * self.inertial * spp * omega * omega - sp * rest
+                   - p["b_shaft"] * omega) / (self.inertia + self.inertial * sp * sp))
+        q_out = valve(p["G_press"], p_disp - p["p_press"], p["delta"])
+        q_in = valve(p["G_supply"], p["p_supply"] - p_disp, p["delta"])
+        dp = (self.A2 * v - q_out + q_in) / (self.K2 * (p["disp"]["dead"] + self.A2 * (p["L"] - s)))
+        return np.array([omega, domega, dp, q_out, q_in, motor * i * omega])
+
+    def begin_segment(self, y, t):
+        self.direction = 1 if y[1] >= 0.0 else -1
+        sign = 1 if self.phase == RISE else (-1 if self.phase == RETURN else 0)
+        self.motion_sign = sign * self.direction
+        in_rise = self.phase == RISE
+        if self.in_rise and not in_rise:
+            self.rise_time += t - self.t_rise_start
+        if in_rise and not self.in_rise:
+            self.t_rise_start = t
+        self.in_rise = in_rise
+        return y
+
+    def events(self):
+        p = self.p
+        located = [
+            event(lambda t, y: y[2] - p["p_press"], False, 0, "valve_out"),
+            event(lambda t, y: p["p_supply"] - y[2], False, 0, "valve_in"),
+            event(lambda t, y: y[2] - p["p_vap"], False, -1, "cavitation"),
+        ]
+        end = self.phase_start + self.lengths[self.phase]
+        start = self.phase_start
+        cycle_end = self.phi_cycle_end
+        terminal = [event(lambda t, y: y[0] - cycle_end, True, 1, "cycle_end"),
+                    event(lambda t, y: y[1], True, 0, "omega")]
+        if self.direction > 0:
+            terminal.append(event(lambda t, y: y[0] - end, True, 1, "phase_end"))
+        else:
+            terminal.append(event(lambda t, y: y[0] - start, True, -1, "phase_begin"))
+        return terminal, located
+
+    def on_events(self, names, t, y):
+        if "phase_end" in names and self.direction > 0:
+            self.phase_start += self.lengths[self.phase]
+            self.phase = self.next_phase(self.phase, 1)
+        elif "phase_begin" in names and self.direction < 0:
+            self.phase = self.next_phase(self.phase, -1)
+            self.phase_start -= self.lengths[self.phase]
+        if "cycle_end" in names:
+            self.done = True
+        return self.begin_segment(y, t)
+
+
+# ---- the run loop: solve_ivp segment by segment, restarted at every terminal event -------------
+
+
+class Work:
+    def __init__(self):
+        self.steps = self.nfev = self.njev = self.nlu = self.events = self.restarts = 0
+
+    def add(self, sol):
+        self.steps += len(sol.t) - 1
+        self.nfev += sol.nfev
+        self.njev += sol.njev
+        self.nlu += sol.nlu
+
+
+def run(model, method, rtol, t_from=0.0, y_from=None, t_stop=None, snapshot_times=(), first_step=None):
+    """Integrate the model's cycle from (t_from, y_from) (default: the cycle's start) until it ends
+    or until t_stop. Returns (t, y, work, snapshots): snapshots are (t, y, model copy) taken at
+    snapshot_times (the integration is stopped and restarted there)."""
+    if y_from is None:
+        y = model.initial()
+        t = 0.0
+    else:
+        t, y = t_from, y_from.copy()
+    atol = rtol * model.scales()
+    t_end = t + model.p["t_max"] if t_stop is None else t_stop
+    pending = sorted(ts for ts in snapshot_times if ts > t)
+    snapshots, work = [], Work()
+    while not model.done and t < t_end:
+        terminal, located = model.events()
+        t_seg = min([t_end] + pending[:1])
+        sol = solve_ivp(model.rhs, (t, t_seg), y, method=method, rtol=rtol, atol=atol,
+                        events=terminal + located, first_step=first_step)
+        work.add(sol)
+        if sol.status < 0:
+            raise RuntimeError("%s %s rtol %g: %s at t = %g" % (model.name, method, rtol, sol.message, t))
+        work.events += sum(len(te) for te in sol.t_events)
+        if len(sol.t_events[len(terminal) + 2]) > 0:
+            model.cavitation = True
+        t, y = sol.t[-1], sol.y[:, -1].copy()
+        if sol.status == 1:
+            # every terminal event at this instant (solve_ivp reports only the first of several
+            # simultaneous ones, e.g. the cam's last phase end and the cycle end)
+            names = [ev.__name__ for k, ev in enumerate(terminal)
+                     if (len(sol.t_events[k]) > 0 and sol.t_events[k][-1] == t) or abs(ev(t, y)) <= 1e-12]
+            y = model.on_events(names, t, y)
+            work.restarts += 1
+        elif pending and t >= pending[0]:
+            snapshots.append((t, y.copy(), copy.deepcopy(model)))
+            pending.pop(0)
+    return t, y, work, snapshots
+
+
+def figures(model, t, y):
+    """duration and v_delivered of a cycle from t = 0."""
+    return t, y[6] if model.name == "hydraulic" else y[3]
+
+
+def make(drive):
+    p = default_params(drive)
+    return Hydraulic(p) if drive == "hydraulic" else Cam(p)
+
+
+def best_time(fn, repeat):
+    best, out = math.inf, None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+# ---- the C side: libdose and CVODE rows from build/bench/stiff --tsv ------------------------------
+
+
+def read_c_rows(text):
+    refs, rows = {}, []
+    for line in text.splitlines():
+        f = line.split("\t")
+        if f[0] == "ref":
+            refs[f[1]] = (float(f[2]), float(f[3]))
+        elif f[0] == "row":
+            rows.append(dict(drive=f[1], solver=f[2], rtol=float(f[3]), cps=float(f[4]), steps=int(f[5]),
+                             rejected=int(f[6]), nfev=int(f[7]), njac=int(f[8]), nlu=int(f[9]),
+                             events=int(f[10]), duration=float(f[11]), v_delivered=float(f[12])))
+    return refs, rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=3, help="timing trials, the best is kept")
+    ap.add_argument("--no-c", action="store_true", help="SciPy only: do not run build/bench/stiff")
+    ap.add_argument("--c-tsv", help="read build/bench/stiff --tsv output from this file instead")
+    ap.add_argument("--quick", action="store_true", help="fewer tolerances and windows (a smoke test)")
+    args = ap.parse_args()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+    refs, c_rows = {}, []
+    if args.c_tsv:
+        with open(args.c_tsv) as f:
+            refs, c_rows = read_c_rows(f.read())
+    elif not args.no_c:
+        exe = os.path.join(root, "build", "bench", "stiff")
+        if not os.access(exe, os.X_OK):
+            sys.exit("%s not found: run `make bench` first (or pass --no-c)" % os.path.relpath(exe))
+        print("running %s --tsv --repeat %d ..." % (os.path.relpath(exe), args.repeat), flush=True)
+        out = subprocess.run([exe, "--tsv", "--repeat", str(args.repeat)], check=True, stdout=subprocess.PIPE,
+                             universal_newlines=True).stdout
+        refs, c_rows = read_c_rows(out)
+
+    print("SciPy %s, NumPy %s, Python %s" % (scipy.__version__, np.__version__, sys.version.split()[0]))
+    radau_rtols = [1e-4, 1e-6] if args.quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
+    n_windows, window_fraction = (3, 0.01) if args.quick else (8, 0.01)
+    py_rows = []
+    for drive in ("hydraulic", "cam"):
+        for rtol in radau_rtols:
+            seconds, (t, y, work, _) = best_time(lambda: run(make(drive), "Radau", rtol), args.repeat)
+            m = make(drive)
+            duration, v_delivered = figures(m, t, y)
+            py_rows.append(dict(drive=drive, solver="radau", rtol=rtol, cps=1.0 / seconds, steps=work.steps,
+                                rejected=None, nfev=work.nfev, njac=work.njev, nlu=work.nlu,
+                                events=work.events, duration=duration, v_delivered=v_delivered, scaled=False))
+            print("  %-9s scipy radau rtol %.0e: %.3f s/cycle, duration %.9f s, v_delivered %.6e m^3"
+                  % (drive, rtol, seconds, duration, v_delivered), flush=True)
+        # RK45 over windows spread across the cycle, started from a tight Radau run's states
+        m = make(drive)
+        t_cycle, _, _, _ = run(m, "Radau", 1e-8)
+        window = window_fraction * t_cycle
+        starts = [(k + 0.5) * t_cycle / n_windows - window / 2 for k in range(n_windows)]
+        _, _, _, snaps = run(make(drive), "Radau", 1e-8, snapshot_times=starts)
+        for rtol in (1e-6,) if args.quick else (1e-4, 1e-6):
+            def rk45_windows():
+                work, span = Work(), 0.0
+                for ts, ys, ms in snaps:
+                    mm = copy.deepcopy(ms)
+                    t_end, _, w, _ = run(mm, "RK45", rtol, t_from=ts, y_from=ys, t_stop=ts + window)
+                    span += t_end - ts
+                    for k in ("steps", "nfev", "events"):
+                        setattr(work, k, getattr(work, k) + getattr(w, k))
+                return work, span
+            seconds, (work, span) = best_time(rk45_windows, max(1, args.repeat - 1))
+            scale = t_cycle / span
+            py_rows.append(dict(drive=drive, solver="rk45", rtol=rtol, cps=1.0 / (seconds * scale),
+                                steps=int(work.steps * scale), rejected=None, nfev=int(work.nfev * scale),
+                                njac=0, nlu=0, events=None, duration=None, v_delivered=None, scaled=True,
+                                fraction=span / t_cycle))
+            print("  %-9s scipy rk45  rtol %.0e: %d windows covering %.1f%% of the cycle: %.3f s, "
+                  "%d steps -> %.1f s/cycle scaled" % (drive, rtol, len(snaps), 100 * span / t_cycle, seconds,
+                                                      work.steps, seconds * scale), flush=True)
+
+    rows = c_rows + py_rows
+    if not refs:
+        print("\n(no libdose reference: errors are against SciPy Radau rtol 1e-8)")
+        for drive in ("hydraulic", "cam"):
+            t, y, _, _ = run(make(drive), "Radau", 1e-8)
+            refs[drive] = figures(make(drive), t, y)
+    for r in rows:
+        ref = refs[r["drive"]]
+        if r["duration"] is None:
+            r["err_dur"] = r["err_vdel"] = r["err"] = None
+        else:
+            r["err_dur"] = abs(r["duration"] / ref[0] - 1.0)
+            r["err_vdel"] = abs(r["v_delivered"] / ref[1] - 1.0)
+            r["err"] = max(r["err_dur"], r["err_vdel"])
+
+    fmt_e = lambda x: "%.1e" % x if x is not None else "n/a"
+    fmt_i = lambda x: "%d" % x if x is not None else "-"
+    print("\nOne default cycle per drive; errors relative to the reference (libdose DOPRI5, rtol 1e-10).")
+    print("rk45*: timed over %d windows (%.0f%% of the cycle in all) and scaled to the whole cycle; no error."
+          % (n_windows, 100 * n_windows * window_fraction))
+    for drive in ("hydraulic", "cam"):
+        if drive in refs:
+            print("%-9s reference: duration %.10f s, v_delivered %.8e m^3" % (drive, refs[drive][0], refs[drive][1]))
+    hdr = "%-9s %-7s %6s %10s %8s %8s %9s %6s %6s %8s %8s" % (
+        "drive", "solver", "rtol", "cycles/s", "steps", "rejected", "nfev", "njac", "nLU", "err_vdel", "err_dur")
+    print("\n" + hdr)
+    order = {"dopri5": 0, "rodas4": 1, "cvode": 2, "cvode-t": 3, "radau": 4, "rk45": 5}
+    for drive in ("hydraulic", "cam"):
+        for r in sorted((r for r in rows if r["drive"] == drive), key=lambda r: (order.get(r["solver"], 9), -r["rtol"])):
+            name = r["solver"] + ("*" if r.get("scaled") else "")
+            print("%-9s %-7s %6.0e %10.4g %8s %8s %9s %6s %6s %8s %8s" % (
+                drive, name, r["rtol"], r["cps"], fmt_i(r["steps"]), fmt_i(r["rejected"]), fmt_i(r["nfev"]),
+                fmt_i(r["njac"]), fmt_i(r["nlu"]), fmt_e(r["err_vdel"]), fmt_e(r["err_dur"])))
+
+    # Ratios: libdose RODAS4 at each rtol against the fastest run of each other solver that is at
+    # least as accurate (max of both errors), and against the same rtol.
+    print("\nratios: libdose rodas4 cycles/s over the other's; 'matched' = the other's fastest run whose")
+    print("error max(err_vdel, err_dur) is at most rodas4's (the rtol it needed in brackets)")
+    others = [s for s in ("dopri5", "cvode", "cvode-t", "radau") if any(r["solver"] == s for r in rows)]
+    for drive in ("hydraulic", "cam"):
+        for ro in sorted((r for r in rows if r["drive"] == drive and r["solver"] == "rodas4"), key=lambda r: -r["rtol"]):
+            parts = []
+            for s in others:
+                cand = [r for r in rows if r["drive"] == drive and r["solver"] == s]
+                same = [r for r in cand if r["rtol"] == ro["rtol"]]
+                match = [r for r in cand if r["err"] is not None and r["err"] <= ro["err"]]
+                text = "%s %s same" % (s, "%.1fx" % (ro["cps"] / same[0]["cps"]) if same else "-")
+                if match:
+                    best = max(match, key=lambda r: r["cps"])
+                    text += ", %.1fx matched (%.0e)" % (ro["cps"] / best["cps"], best["rtol"])
+                else:
+                    text += ", none as accurate"
+                parts.append(text)
+            rk = [r for r in rows if r["drive"] == drive and r["solver"] == "rk45" and r["rtol"] == ro["rtol"]]
+            if rk:
+                parts.append("rk45* %.0fx same" % (ro["cps"] / rk[0]["cps"]))
+            print("%-9s rodas4 %.0e (err %.1e): %s" % (drive, ro["rtol"], ro["err"], "; ".join(parts)))
+
+    # Do the Python model and libdose agree? (Radau at its tightest tolerance against the reference)
+    print()
+    for drive in ("hydraulic", "cam"):
+        tight = min((r for r in py_rows if r["drive"] == drive and r["solver"] == "radau"), key=lambda r: r["rtol"])
+        print("check %-9s: SciPy Radau rtol %.0e duration %.7f s, dose %.5f mL; libdose reference %.7f s, "
+              "%.5f mL: agree to %.1e" % (drive, tight["rtol"], tight["duration"], tight["v_delivered"] * 1e6,
+                                          refs[drive][0], refs[drive][1] * 1e6, tight["err"]))
+
+
+if __name__ == "__main__":
+    main()
