@@ -1,14 +1,15 @@
 /* bench/stiff.c - one default dosing cycle of each drive: libdose DOPRI5 and libdose RODAS4
- * against SUNDIALS CVODE (BDF, dense direct linear solver, difference-quotient Jacobian) on the
- * same C right-hand side, root functions and mode logic of the model, at a range of tolerances.
+ * against SUNDIALS CVODE (BDF, dense direct linear solver, difference-quotient Jacobian; with its
+ * defaults, and tuned: "cvode-t") on the same C right-hand side, root functions and mode logic
+ * of the model, at a range of tolerances.
  * Errors of v_delivered and duration are relative to a DOPRI5 run at rtol 1e-10. Prints cycles/s,
  * steps, RHS evaluations, Jacobians, LU factorizations, and the speed ratios at the same rtol
  * and at matched accuracy. Figures, not tests.
  *
  *   build/bench/stiff [--repeat N] [--min-time S] [--tsv]
  *
- * --repeat N: timing trials per configuration, the best is kept (default 3); each trial repeats
- * the cycle for at least --min-time seconds (default 0.2). --tsv: machine-readable rows (read by
+ * --repeat N: timing trials per configuration, interleaved over the configurations, the best is
+ * kept (default 3); each trial repeats the cycle for at least --min-time seconds (default 0.2). --tsv: machine-readable rows (read by
  * bench/stiff_scipy.py, which adds SciPy's solve_ivp and prints the combined table).
  *
  * The CVODE run loop (compiled only when SUNDIALS is installed: HAVE_SUNDIALS) mirrors
@@ -34,8 +35,13 @@
 #include "model/model_internal.h"
 #endif
 
-enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_CVODE, N_SOLVERS };
-static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "cvode"};
+/* cvode: CVODE's defaults (BDF up to order 5, dense LU, difference-quotient Jacobian).
+ * cvode-t: tuned for this model: BDF stability limit detection (CVodeSetStabLimDet; orders 3-5
+ * are not A-stable and the model's lightly damped hydraulic modes cap their steps) and up to 20
+ * error-test failures per step (CVODE's 7 end the default cam cycle at rtol 1e-6, where the
+ * delivery valve's sqrt law has an infinite derivative). */
+enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_CVODE, SOLVER_CVODE_TUNED, N_SOLVERS };
+static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "cvode", "cvode-t"};
 enum { N_DRIVES = 2, N_RTOLS = 5, MAX_ROWS = N_DRIVES * N_SOLVERS * N_RTOLS };
 static const int drives[N_DRIVES] = {DOSE_DRIVE_HYDRAULIC, DOSE_DRIVE_CAM};
 static const char *const drive_names[N_DRIVES] = {"hydraulic", "cam"};
@@ -136,7 +142,7 @@ static void cvode_close(cvode_run_t *cv)
  * solver with CVODE's default difference-quotient Jacobian, the model's rtol and atol_i =
  * rtol * scale_i (as configure_solver in src/model/run.c), rootfinding on the drive's root
  * functions with their directions. */
-static cvode_run_t *cvode_open(int drive, double rtol)
+static cvode_run_t *cvode_open(int drive, double rtol, int tuned)
 {
     cvode_run_t *cv = calloc(1, sizeof *cv);
     if (cv == NULL) return NULL;
@@ -169,6 +175,8 @@ static cvode_run_t *cvode_open(int drive, double rtol)
      * CVODE then keeps it inactive until it leaves 0, as libdose does; no warning for that */
     if (CVodeSetNoInactiveRootWarn(cv->mem) != CV_SUCCESS) goto fail;
     if (CVodeSetMaxNumSteps(cv->mem, 100000) != CV_SUCCESS) goto fail;
+    if (tuned && (CVodeSetStabLimDet(cv->mem, SUNTRUE) != CV_SUCCESS || CVodeSetMaxErrTestFails(cv->mem, 20) != CV_SUCCESS))
+        goto fail;
     return cv;
 fail:
     fprintf(stderr, "cvode: setup failed\n");
@@ -240,8 +248,9 @@ static int cvode_cycle(void *ctx, row_t *r)
             for (size_t i = 0; i < ops->n_roots; i++) which[i] = found[i] != 0;
             run->nevents++;
             if (ops->on_roots(m, which)) {
-                /* restart: CVODE's own initial step estimate (a restart with the last step
-                 * size, as the model's run loop does, costs CVODE more: bench/README.md) */
+                /* restart with CVODE's own initial step estimate (restarting with the last
+                 * step size, as the model's run loop does, gave CVODE mixed results and one
+                 * failure: bench/README.md) */
                 cvode_segment_stats(cv, r);
                 if (cvode_restart(cv, t_end) != 0) return -1;
             }
@@ -288,9 +297,9 @@ static int run_config(int d, int solver, double rtol, int repeat, double min_tim
     int rc = -1;
     memset(r, 0, sizeof *r);
     r->drive = d, r->solver = solver, r->rtol = rtol;
-    if (solver == SOLVER_CVODE) {
+    if (solver == SOLVER_CVODE || solver == SOLVER_CVODE_TUNED) {
 #ifdef HAVE_SUNDIALS
-        cvode_run_t *cv = cvode_open(drives[d], rtol);
+        cvode_run_t *cv = cvode_open(drives[d], rtol, solver == SOLVER_CVODE_TUNED);
         if (cv != NULL) rc = measure(cvode_cycle, cv, repeat, min_time, r);
         cvode_close(cv);
 #endif
@@ -367,36 +376,54 @@ int main(int argc, char **argv)
     const int n_solvers = SOLVER_CVODE; /* built without SUNDIALS: no CVODE rows */
 #endif
     static row_t rows[MAX_ROWS];
+    row_t refs[N_DRIVES];
     int nrows = 0;
-    if (!tsv)
-        printf("%-9s %-6s %6s %10s %8s %8s %9s %6s %6s %6s %9s %9s\n", "drive", "solver", "rtol", "cycles/s",
-               "steps", "rejected", "nfev", "njac", "nLU", "events", "err_vdel", "err_dur");
     for (int d = 0; d < N_DRIVES; d++) {
-        row_t ref;
-        if (run_config(d, SOLVER_DOPRI5, REFERENCE_RTOL, 1, 0.0, &ref) != 0) return 1;
-        if (tsv)
-            printf("ref\t%s\t%.17g\t%.17g\t%.0e\n", drive_names[d], ref.duration, ref.v_delivered, REFERENCE_RTOL);
-        else
-            printf("%-9s reference: dopri5 rtol %.0e: duration %.12g s, v_delivered %.12g m^3\n", drive_names[d],
-                   REFERENCE_RTOL, ref.duration, ref.v_delivered);
-        for (int k = 0; k < N_RTOLS; k++) {
+        if (run_config(d, SOLVER_DOPRI5, REFERENCE_RTOL, 1, 0.0, &refs[d]) != 0) return 1;
+        for (int k = 0; k < N_RTOLS; k++)
             for (int s = 0; s < n_solvers; s++) {
                 row_t *x = &rows[nrows++];
-                if (run_config(d, s, rtols[k], repeat, min_time, x) != 0) {
-                    fprintf(stderr, "%s %s rtol %g failed\n", drive_names[d], solver_names[s], rtols[k]);
-                    continue;
-                }
-                x->err_vdel = fabs(x->v_delivered / ref.v_delivered - 1.0);
-                x->err_dur = fabs(x->duration / ref.duration - 1.0);
+                if (run_config(d, s, rtols[k], 1, min_time, x) != 0) continue;
+                x->err_vdel = fabs(x->v_delivered / refs[d].v_delivered - 1.0);
+                x->err_dur = fabs(x->duration / refs[d].duration - 1.0);
+            }
+    }
+    /* further timing trials interleaved over all configurations, so that a burst of load from
+     * other processes does not hit every trial of one configuration */
+    for (int trial = 1; trial < repeat; trial++)
+        for (int i = 0; i < nrows; i++) {
+            row_t again;
+            if (rows[i].ok && run_config(rows[i].drive, rows[i].solver, rows[i].rtol, 1, min_time, &again) == 0)
+                rows[i].seconds = fmin(rows[i].seconds, again.seconds);
+        }
+
+    if (!tsv)
+        printf("%-9s %-7s %6s %10s %8s %8s %9s %6s %6s %6s %9s %9s\n", "drive", "solver", "rtol", "cycles/s",
+               "steps", "rejected", "nfev", "njac", "nLU", "events", "err_vdel", "err_dur");
+    for (int d = 0; d < N_DRIVES; d++) {
+        if (tsv)
+            printf("ref\t%s\t%.17g\t%.17g\t%.0e\n", drive_names[d], refs[d].duration, refs[d].v_delivered,
+                   REFERENCE_RTOL);
+        else
+            printf("%-9s reference: dopri5 rtol %.0e: duration %.12g s, v_delivered %.12g m^3\n", drive_names[d],
+                   REFERENCE_RTOL, refs[d].duration, refs[d].v_delivered);
+        for (int i = 0; i < nrows; i++) {
+            const row_t *x = &rows[i];
+            if (x->drive != d) continue;
+            if (!x->ok) {
                 if (tsv)
-                    printf("row\t%s\t%s\t%.0e\t%.6g\t%llu\t%llu\t%llu\t%llu\t%llu\t%llu\t%.17g\t%.17g\n",
-                           drive_names[d], solver_names[s], x->rtol, 1.0 / x->seconds, x->steps, x->rejected,
-                           x->nfev, x->njac, x->nlu, x->nevents, x->duration, x->v_delivered);
+                    printf("fail\t%s\t%s\t%.0e\n", drive_names[d], solver_names[x->solver], x->rtol);
                 else
-                    printf("%-9s %-6s %6.0e %10.1f %8llu %8llu %9llu %6llu %6llu %6llu %9.1e %9.1e\n",
-                           drive_names[d], solver_names[s], x->rtol, 1.0 / x->seconds, x->steps, x->rejected,
-                           x->nfev, x->njac, x->nlu, x->nevents, x->err_vdel, x->err_dur);
-                fflush(stdout);
+                    printf("%-9s %-7s %6.0e     failed (the message is on stderr)\n", drive_names[d],
+                           solver_names[x->solver], x->rtol);
+            } else if (tsv) {
+                printf("row\t%s\t%s\t%.0e\t%.6g\t%llu\t%llu\t%llu\t%llu\t%llu\t%llu\t%.17g\t%.17g\n",
+                       drive_names[d], solver_names[x->solver], x->rtol, 1.0 / x->seconds, x->steps, x->rejected,
+                       x->nfev, x->njac, x->nlu, x->nevents, x->duration, x->v_delivered);
+            } else {
+                printf("%-9s %-7s %6.0e %10.1f %8llu %8llu %9llu %6llu %6llu %6llu %9.1e %9.1e\n",
+                       drive_names[d], solver_names[x->solver], x->rtol, 1.0 / x->seconds, x->steps, x->rejected,
+                       x->nfev, x->njac, x->nlu, x->nevents, x->err_vdel, x->err_dur);
             }
         }
     }

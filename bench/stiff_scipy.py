@@ -1,26 +1,29 @@
 #!/usr/bin/env python3
 """bench/stiff_scipy.py - the default dosing cycles with SciPy's solve_ivp, next to libdose.
 
-The dosing model of /work/shared/MODEL.md (sections 2-5, the defaults of section 6) written again
-in Python for scipy.integrate.solve_ivp, the way a Python user would: one right-hand side per
-drive, the mode's events as event functions (terminal for mode changes, cam phase boundaries and
-the cycle end; non-terminal, only located, for the valves, the unloading kink and cavitation),
-and a loop that applies the mode change after each terminal event and restarts solve_ivp there.
-Tolerances as libdose's: rtol, and atol_i = rtol * scale_i with the model's state scales.
+The dosing model of the model specification (MODEL.md sections 2-5 with the defaults of section
+6; docs/model.md) written again in Python for scipy.integrate.solve_ivp, the way a Python user
+would: one right-hand side per drive, the mode's events as event functions (terminal for mode
+changes, cam phase boundaries and the cycle end; non-terminal, only located, for the valves, the
+unloading kink and cavitation), and a loop that applies the mode change after each terminal
+event and restarts solve_ivp there. Tolerances as libdose's: rtol, and atol_i = rtol * scale_i
+with the model's state scales.
 
-  python3 bench/stiff_scipy.py [--repeat N] [--no-c] [--c-tsv FILE] [--quick]
+  python3 bench/stiff_scipy.py [--repeat N] [--build DIR] [--no-c] [--c-tsv FILE] [--quick] [--markdown]
 
 - Radau (SciPy's finite-difference Jacobian) runs full cycles at several rtols.
-- RK45 would take about a minute per cycle (its step is held near 1e-5 s by stability), so it is
-  timed over K windows spread evenly across the cycle, each started from the state of a tight
-  Radau run at that instant, and scaled by cycle duration / total window length (printed as
-  such; its error is not available).
-- Unless --no-c, it runs build/bench/stiff --tsv (libdose DOPRI5, RODAS4 and SUNDIALS CVODE;
-  `make bench` builds it) or reads that program's output from --c-tsv, checks that the
-  SciPy cycles agree with the libdose reference (DOPRI5, rtol 1e-10), and prints one table
-  with every solver and the ratios of libdose RODAS4 to each at matched accuracy.
+- RK45 would take 15-20 s per cycle (about 250,000 steps: its step is held near 1e-5 s by
+  stability), so it is timed over 8 windows of 1% of the cycle, spread evenly across it, each
+  started from the state of a Radau rtol-1e-8 run at that instant, and scaled by cycle duration /
+  total window length (marked rk45* in the table; its error is not available).
+- Unless --no-c, it runs DIR/bench/stiff --tsv (DIR: --build, default build/ of the project, as
+  the Makefile's BUILD; libdose DOPRI5, RODAS4 and SUNDIALS CVODE; `make bench` builds it) or
+  reads that program's output from --c-tsv, checks that the SciPy cycles agree with the libdose
+  reference (DOPRI5, rtol 1e-10), and prints one table with every solver and the ratios of
+  libdose RODAS4 to each, at the same rtol and at matched accuracy.
 
-Timings are the best of --repeat trials (default 3).
+Timings are the best of --repeat trials (default 3), interleaved over the configurations; a run
+longer than 2 s is not repeated.
 """
 
 import argparse
@@ -30,6 +33,7 @@ import os
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import scipy
@@ -401,15 +405,6 @@ def make(drive):
     return Hydraulic(p) if drive == "hydraulic" else Cam(p)
 
 
-def best_time(fn, repeat):
-    best, out = math.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
-
-
 # ---- the C side: libdose and CVODE rows from build/bench/stiff --tsv ------------------------------
 
 
@@ -419,6 +414,10 @@ def read_c_rows(text):
         f = line.split("\t")
         if f[0] == "ref":
             refs[f[1]] = (float(f[2]), float(f[3]))
+        elif f[0] == "fail":
+            rows.append(dict(drive=f[1], solver=f[2], rtol=float(f[3]), cps=None, steps=None, rejected=None,
+                             nfev=None, njac=None, nlu=None, events=None, duration=None, v_delivered=None,
+                             failed=True))
         elif f[0] == "row":
             rows.append(dict(drive=f[1], solver=f[2], rtol=float(f[3]), cps=float(f[4]), steps=int(f[5]),
                              rejected=int(f[6]), nfev=int(f[7]), njac=int(f[8]), nlu=int(f[9]),
@@ -429,10 +428,15 @@ def read_c_rows(text):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=3, help="timing trials, the best is kept")
+    ap.add_argument("--build", help="the build directory holding bench/stiff (default: build/ of the project)")
     ap.add_argument("--no-c", action="store_true", help="SciPy only: do not run build/bench/stiff")
     ap.add_argument("--c-tsv", help="read build/bench/stiff --tsv output from this file instead")
     ap.add_argument("--quick", action="store_true", help="fewer tolerances and windows (a smoke test)")
+    ap.add_argument("--markdown", action="store_true", help="print the table in Markdown (for bench/README.md)")
     args = ap.parse_args()
+    # SciPy's finite-difference Jacobian (num_jac) overflows its step factors near the cam's
+    # closing valves (sqrt law) and says so on every call; the results are not affected.
+    warnings.filterwarnings("ignore", category=RuntimeWarning, module="scipy")
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
     refs, c_rows = {}, []
@@ -440,7 +444,7 @@ def main():
         with open(args.c_tsv) as f:
             refs, c_rows = read_c_rows(f.read())
     elif not args.no_c:
-        exe = os.path.join(root, "build", "bench", "stiff")
+        exe = os.path.join(args.build or os.path.join(root, "build"), "bench", "stiff")
         if not os.access(exe, os.X_OK):
             sys.exit("%s not found: run `make bench` first (or pass --no-c)" % os.path.relpath(exe))
         print("running %s --tsv --repeat %d ..." % (os.path.relpath(exe), args.repeat), flush=True)
@@ -451,45 +455,67 @@ def main():
     print("SciPy %s, NumPy %s, Python %s" % (scipy.__version__, np.__version__, sys.version.split()[0]))
     radau_rtols = [1e-4, 1e-6] if args.quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
     n_windows, window_fraction = (3, 0.01) if args.quick else (8, 0.01)
-    py_rows = []
+    # the jobs: (drive, solver, rtol, function); Radau runs whole cycles, RK45 the windows
+    jobs = []
+    windows = {}
     for drive in ("hydraulic", "cam"):
         for rtol in radau_rtols:
-            seconds, (t, y, work, _) = best_time(lambda: run(make(drive), "Radau", rtol), args.repeat)
-            m = make(drive)
-            duration, v_delivered = figures(m, t, y)
+            jobs.append((drive, "radau", rtol, lambda drive=drive, rtol=rtol: run(make(drive), "Radau", rtol)))
+        # RK45 over windows spread evenly across the cycle, each started from the state of a
+        # tight Radau run at that instant
+        t_cycle = run(make(drive), "Radau", 1e-8)[0]
+        window = window_fraction * t_cycle
+        starts = [(k + 0.5) * t_cycle / n_windows - window / 2 for k in range(n_windows)]
+        snaps = run(make(drive), "Radau", 1e-8, snapshot_times=starts)[3]
+        windows[drive] = (t_cycle, len(snaps))
+
+        def rk45_windows(snaps=snaps, window=window, rtol=None):
+            work, span = Work(), 0.0
+            for ts, ys, ms in snaps:
+                t_end, _, w, _ = run(copy.deepcopy(ms), "RK45", rtol, t_from=ts, y_from=ys, t_stop=ts + window)
+                span += t_end - ts
+                for k in ("steps", "nfev", "events"):
+                    setattr(work, k, getattr(work, k) + getattr(w, k))
+            return work, span
+        for rtol in (1e-6,) if args.quick else (1e-4, 1e-6):
+            jobs.append((drive, "rk45", rtol, lambda f=rk45_windows, rtol=rtol: f(rtol=rtol)))
+
+    # timing trials interleaved over the jobs (a run longer than 2 s is not repeated)
+    best, results = [math.inf] * len(jobs), [None] * len(jobs)
+    for trial in range(args.repeat):
+        for j, (drive, solver, rtol, fn) in enumerate(jobs):
+            if trial > 0 and best[j] > 2.0:
+                continue
+            t0 = time.perf_counter()
+            results[j] = fn()
+            best[j] = min(best[j], time.perf_counter() - t0)
+            if trial == 0:
+                print("  %-9s scipy %-5s rtol %.0e: %.3f s" % (drive, solver, rtol, best[j]), flush=True)
+
+    py_rows = []
+    for j, (drive, solver, rtol, _) in enumerate(jobs):
+        seconds = best[j]
+        if solver == "radau":
+            t, y, work, _ = results[j]
+            duration, v_delivered = figures(make(drive), t, y)
             py_rows.append(dict(drive=drive, solver="radau", rtol=rtol, cps=1.0 / seconds, steps=work.steps,
                                 rejected=None, nfev=work.nfev, njac=work.njev, nlu=work.nlu,
                                 events=work.events, duration=duration, v_delivered=v_delivered, scaled=False))
-            print("  %-9s scipy radau rtol %.0e: %.3f s/cycle, duration %.9f s, v_delivered %.6e m^3"
-                  % (drive, rtol, seconds, duration, v_delivered), flush=True)
-        # RK45 over windows spread across the cycle, started from a tight Radau run's states
-        m = make(drive)
-        t_cycle, _, _, _ = run(m, "Radau", 1e-8)
-        window = window_fraction * t_cycle
-        starts = [(k + 0.5) * t_cycle / n_windows - window / 2 for k in range(n_windows)]
-        _, _, _, snaps = run(make(drive), "Radau", 1e-8, snapshot_times=starts)
-        for rtol in (1e-6,) if args.quick else (1e-4, 1e-6):
-            def rk45_windows():
-                work, span = Work(), 0.0
-                for ts, ys, ms in snaps:
-                    mm = copy.deepcopy(ms)
-                    t_end, _, w, _ = run(mm, "RK45", rtol, t_from=ts, y_from=ys, t_stop=ts + window)
-                    span += t_end - ts
-                    for k in ("steps", "nfev", "events"):
-                        setattr(work, k, getattr(work, k) + getattr(w, k))
-                return work, span
-            seconds, (work, span) = best_time(rk45_windows, max(1, args.repeat - 1))
+        else:
+            work, span = results[j]
+            t_cycle, n_snaps = windows[drive]
             scale = t_cycle / span
             py_rows.append(dict(drive=drive, solver="rk45", rtol=rtol, cps=1.0 / (seconds * scale),
                                 steps=int(work.steps * scale), rejected=None, nfev=int(work.nfev * scale),
-                                njac=0, nlu=0, events=None, duration=None, v_delivered=None, scaled=True,
-                                fraction=span / t_cycle))
-            print("  %-9s scipy rk45  rtol %.0e: %d windows covering %.1f%% of the cycle: %.3f s, "
-                  "%d steps -> %.1f s/cycle scaled" % (drive, rtol, len(snaps), 100 * span / t_cycle, seconds,
-                                                      work.steps, seconds * scale), flush=True)
+                                njac=0, nlu=0, events=None, duration=None, v_delivered=None, scaled=True))
+            print("  %-9s scipy rk45  rtol %.0e: %d windows covering %.1f%% of the cycle: %.3f s, %d steps"
+                  " -> %.1f s/cycle scaled" % (drive, rtol, n_snaps, 100 * span / t_cycle, seconds, work.steps,
+                                               seconds * scale))
 
     rows = c_rows + py_rows
+    ref_name = "libdose DOPRI5, rtol 1e-10"
     if not refs:
+        ref_name = "SciPy Radau, rtol 1e-8"
         print("\n(no libdose reference: errors are against SciPy Radau rtol 1e-8)")
         for drive in ("hydraulic", "cam"):
             t, y, _, _ = run(make(drive), "Radau", 1e-8)
@@ -505,22 +531,38 @@ def main():
 
     fmt_e = lambda x: "%.1e" % x if x is not None else "n/a"
     fmt_i = lambda x: "%d" % x if x is not None else "-"
-    print("\nOne default cycle per drive; errors relative to the reference (libdose DOPRI5, rtol 1e-10).")
+    print("\nOne default cycle per drive; errors relative to the reference (%s)." % ref_name)
     print("rk45*: timed over %d windows (%.0f%% of the cycle in all) and scaled to the whole cycle; no error."
           % (n_windows, 100 * n_windows * window_fraction))
     for drive in ("hydraulic", "cam"):
         if drive in refs:
             print("%-9s reference: duration %.10f s, v_delivered %.8e m^3" % (drive, refs[drive][0], refs[drive][1]))
-    hdr = "%-9s %-7s %6s %10s %8s %8s %9s %6s %6s %8s %8s" % (
-        "drive", "solver", "rtol", "cycles/s", "steps", "rejected", "nfev", "njac", "nLU", "err_vdel", "err_dur")
-    print("\n" + hdr)
+    # the table: one row per run; the last column is libdose RODAS4's cycles/s at the same rtol
+    # over the row's
+    head = ["drive", "solver", "rtol", "cycles/s", "steps", "rejected", "nfev", "njac", "nLU", "events",
+            "err_vdel", "err_dur", "rodas4/this"]
+    widths = [9, 7, 6, 10, 8, 8, 9, 6, 6, 6, 8, 8, 11]
+
+    def line(cells):
+        if args.markdown:
+            return "| " + " | ".join(cells) + " |"
+        return " ".join(c.ljust(w) if k < 2 else c.rjust(w) for k, (c, w) in enumerate(zip(cells, widths)))
+    print()
+    print(line(head))
+    if args.markdown:
+        print("|" + "|".join("---" if k < 2 else "---:" for k in range(len(head))) + "|")
     order = {"dopri5": 0, "rodas4": 1, "cvode": 2, "cvode-t": 3, "radau": 4, "rk45": 5}
     for drive in ("hydraulic", "cam"):
         for r in sorted((r for r in rows if r["drive"] == drive), key=lambda r: (order.get(r["solver"], 9), -r["rtol"])):
             name = r["solver"] + ("*" if r.get("scaled") else "")
-            print("%-9s %-7s %6.0e %10.4g %8s %8s %9s %6s %6s %8s %8s" % (
-                drive, name, r["rtol"], r["cps"], fmt_i(r["steps"]), fmt_i(r["rejected"]), fmt_i(r["nfev"]),
-                fmt_i(r["njac"]), fmt_i(r["nlu"]), fmt_e(r["err_vdel"]), fmt_e(r["err_dur"])))
+            if r.get("failed"):
+                print(line([drive, name, "%.0e" % r["rtol"], "failed"] + [""] * (len(head) - 4)))
+                continue
+            ro = [x for x in rows if x["drive"] == drive and x["solver"] == "rodas4" and x["rtol"] == r["rtol"]]
+            ratio = "%.3gx" % (ro[0]["cps"] / r["cps"]) if ro and r["solver"] != "rodas4" else ""
+            print(line([drive, name, "%.0e" % r["rtol"], "%.4g" % r["cps"], fmt_i(r["steps"]), fmt_i(r["rejected"]),
+                        fmt_i(r["nfev"]), fmt_i(r["njac"]), fmt_i(r["nlu"]), fmt_i(r["events"]), fmt_e(r["err_vdel"]),
+                        fmt_e(r["err_dur"]), ratio]))
 
     # Ratios: libdose RODAS4 at each rtol against the fastest run of each other solver that is at
     # least as accurate (max of both errors), and against the same rtol.
@@ -532,7 +574,7 @@ def main():
             parts = []
             for s in others:
                 cand = [r for r in rows if r["drive"] == drive and r["solver"] == s]
-                same = [r for r in cand if r["rtol"] == ro["rtol"]]
+                same = [r for r in cand if r["rtol"] == ro["rtol"] and r["cps"] is not None]
                 match = [r for r in cand if r["err"] is not None and r["err"] <= ro["err"]]
                 text = "%s %s same" % (s, "%.1fx" % (ro["cps"] / same[0]["cps"]) if same else "-")
                 if match:
@@ -546,9 +588,32 @@ def main():
                 parts.append("rk45* %.0fx same" % (ro["cps"] / rk[0]["cps"]))
             print("%-9s rodas4 %.0e (err %.1e): %s" % (drive, ro["rtol"], ro["err"], "; ".join(parts)))
 
+    # The issue's targets: the default hydraulic cycle, libdose RODAS4 at rtol 1e-6.
+    ro = [r for r in rows if r["drive"] == "hydraulic" and r["solver"] == "rodas4" and r["rtol"] == 1e-6]
+    if ro:
+        ro = ro[0]
+        print("\ntargets: default hydraulic cycle, libdose rodas4 at rtol 1e-6 (%.4g cycles/s, error %.1e)"
+              % (ro["cps"], ro["err"]))
+        for s, target in (("dopri5", 30.0), ("cvode", 1.5), ("cvode-t", 1.5), ("radau", 300.0)):
+            cand = [r for r in rows if r["drive"] == "hydraulic" and r["solver"] == s and r["cps"] is not None]
+            if not cand:
+                continue
+            same = [r for r in cand if r["rtol"] == 1e-6]
+            match = [r for r in cand if r["err"] is not None and r["err"] <= ro["err"]]
+            same_x = ro["cps"] / same[0]["cps"] if same else None
+            if match:
+                best = max(match, key=lambda r: r["cps"])
+                match_x, match_txt = ro["cps"] / best["cps"], "rtol %.0e, error %.1e" % (best["rtol"], best["err"])
+            else:
+                match_x, match_txt = None, "no run as accurate"
+            shown = match_x if match_x is not None else same_x
+            print("  vs %-8s >= %5.1fx: %s at the same rtol, %s at matched accuracy (%s): %s" % (
+                s, target, "%.1fx" % same_x if same_x else "-", "%.1fx" % match_x if match_x else "-", match_txt,
+                "met" if shown is not None and shown >= target else "NOT met"))
+
     # Do the Python model and libdose agree? (Radau at its tightest tolerance against the reference)
     print()
-    for drive in ("hydraulic", "cam"):
+    for drive in ("hydraulic", "cam") if c_rows else ():
         tight = min((r for r in py_rows if r["drive"] == drive and r["solver"] == "radau"), key=lambda r: r["rtol"])
         print("check %-9s: SciPy Radau rtol %.0e duration %.7f s, dose %.5f mL; libdose reference %.7f s, "
               "%.5f mL: agree to %.1e" % (drive, tight["rtol"], tight["duration"], tight["v_delivered"] * 1e6,

@@ -1,4 +1,5 @@
-/* Both default dosing cycles with solver.method = rodas4 agree with DOPRI5 at tight tolerance. */
+/* Both default dosing cycles with solver.method = rodas4 agree with DOPRI5 at tight tolerance:
+ * the cycle figures within 10 rtol. */
 #include <string.h>
 
 #include "test_util.h"
@@ -6,7 +7,7 @@
 #include "dose.h"
 #include "model_fixtures.h"
 
-static dose_cycle_t one_cycle(int drive, double method, double rtol)
+static dose_cycle_t one_cycle(int drive, double method, double rtol, double cam_law)
 {
     dose_model_t *m = dose_model_new(drive);
     dose_cycle_t c = new_cycle();
@@ -14,45 +15,59 @@ static dose_cycle_t one_cycle(int drive, double method, double rtol)
     set_or_fail(m, "solver.method", method);
     set_or_fail(m, "solver.rtol", rtol);
     set_or_fail(m, "solver.max_steps", 1e7);
+    if (drive == DOSE_DRIVE_CAM) set_or_fail(m, "cam.law", cam_law);
     assert_int_equal(dose_run_cycle(m, &c), DOSE_OK);
     dose_model_free(m);
     return c;
 }
 
-static void compare(int drive, double rtol, double rel)
+/* rodas4 at each rtol against DOPRI5 at 1e-9: duration, volumes and energy within 10 rtol, in a
+ * small fraction of the explicit method's steps, and without a valve's chatter (rejected steps
+ * a small fraction of the accepted ones). */
+static void compare(int drive, double cam_law)
 {
-    dose_cycle_t s = one_cycle(drive, 2.0, rtol), r = one_cycle(drive, 0.0, 1e-9);
-    assert_close(s.duration, r.duration, rel);
-    assert_close(s.v_delivered, r.v_delivered, rel);
-    assert_close(s.v_intake, r.v_intake, rel);
-    assert_close(s.e_motor, r.e_motor, rel);
-    assert_true(s.njac > 0 && s.ndecomp >= s.njac);
+    static const double rtols[] = {1e-6, 1e-7, 1e-8};
+    dose_cycle_t r = one_cycle(drive, 0.0, 1e-9, cam_law);
     assert_true(r.njac == 0 && r.ndecomp == 0);
-    assert_true(s.nsteps * 20 < r.nsteps); /* the point of the stiff method */
+    for (size_t k = 0; k < sizeof rtols / sizeof rtols[0]; k++) {
+        double rel = 10.0 * rtols[k];
+        dose_cycle_t s = one_cycle(drive, 2.0, rtols[k], cam_law);
+        assert_close(s.duration, r.duration, rel);
+        assert_close(s.v_delivered, r.v_delivered, rel);
+        assert_close(s.v_intake, r.v_intake, rel);
+        assert_close(s.e_motor, r.e_motor, rel);
+        assert_true(s.njac > 0 && s.ndecomp >= s.njac);
+        assert_true(s.nsteps * 20 < r.nsteps); /* the point of the stiff method */
+        assert_true(s.nrejected * 4 < s.nsteps);
+    }
 }
 
-/* Hydraulic drive: rodas4 at rtol 1e-8 within 10 rtol of DOPRI5 at 1e-9 (about 3.7e3 steps
- * against 2.5e5). */
+/* Hydraulic drive: about 1.1e3 / 2.0e3 / 3.7e3 steps at rtol 1e-6 / 1e-7 / 1e-8 against 2.5e5. */
 static void test_hydraulic_cycle_agrees_with_dopri5(void **state)
 {
     (void)state;
-    compare(DOSE_DRIVE_HYDRAULIC, 1e-8, 1e-7);
+    compare(DOSE_DRIVE_HYDRAULIC, 0.0);
 }
 
-/* Cam drive: duration within 10 rtol; the volumes and energy only within 1e-6 relative.
- * Known gap (see docs/stiff.md): with valve.transition_pressure = 0 the valve flow
- * G sqrt(dp) has an infinite derivative where a valve closes, and RODAS4's error estimate
- * rejects most steps there; the fix belongs to the model (a transition pressure) or to an
- * event at valve closing. */
+/* Cam drive, valve.transition_pressure = 0: the valves close while the plunger comes to rest at
+ * the ends of the rise and the return, where sqrt(dp) has its infinite slope. The Jacobian's
+ * valve entries there (src/model/jacobian.c, docs/stiff.md "Valves") keep RODAS4 converging:
+ * about 170 / 290 / 610 steps at rtol 1e-6 / 1e-7 / 1e-8 (with the exact tangent there instead:
+ * 3.6e3 steps and 2.3e3 rejected at 1e-8; with finite differences 1.5e5, 1e-6 off). */
 static void test_cam_cycle_agrees_with_dopri5(void **state)
 {
     (void)state;
-    dose_cycle_t s = one_cycle(DOSE_DRIVE_CAM, 2.0, 1e-8), r = one_cycle(DOSE_DRIVE_CAM, 0.0, 1e-9);
-    assert_close(s.duration, r.duration, 1e-7);
-    assert_close(s.v_delivered, r.v_delivered, 1e-6);
-    assert_close(s.v_intake, r.v_intake, 1e-6);
-    assert_close(s.e_motor, r.e_motor, 1e-6);
-    assert_true(s.njac > 0);
+    compare(DOSE_DRIVE_CAM, 0.0);
+}
+
+/* The cycloidal law's plunger leaves the top faster (v ~ tau^2) than the default law's (tau^3):
+ * with the tangent of the just-open delivery valve at the start of the return, the linearized
+ * valve lets liquid back and pins the chamber pressure, and the delivered volume comes out
+ * short (24 rtol at 1e-7). */
+static void test_cam_cycle_cycloidal_law_agrees_with_dopri5(void **state)
+{
+    (void)state;
+    compare(DOSE_DRIVE_CAM, 2.0);
 }
 
 int main(void)
@@ -60,6 +75,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hydraulic_cycle_agrees_with_dopri5),
         cmocka_unit_test(test_cam_cycle_agrees_with_dopri5),
+        cmocka_unit_test(test_cam_cycle_cycloidal_law_agrees_with_dopri5),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -101,8 +101,8 @@ static void unpack(dose_model_t *m, const double *y)
 static void flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in)
 {
     const model_params_t *p = &m->params;
-    *q_out = model_valve_flow(m, VALVE_DELIVERY, p_disp - p->delivery_pressure);
-    *q_in = model_valve_flow(m, VALVE_SUPPLY, p->supply_pressure - p_disp);
+    *q_out = valve_flow(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
+    *q_in = valve_flow(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
 }
 
 /* F_rest: the follower force without its inertial term. */
@@ -190,14 +190,6 @@ static void track_rise(dose_model_t *m)
     run->in_rise = in_rise;
 }
 
-/* Valve modes (stiff method): which valves are open for the coming segment. */
-static int settle_valves(dose_model_t *m)
-{
-    const model_params_t *p = &m->params;
-    return model_valve_settle(m, m->x.p_disp - p->delivery_pressure, p->supply_pressure - m->x.p_disp,
-                              m->derived.A2 * m->x.v);
-}
-
 static void begin_segment(dose_model_t *m)
 {
     m->quiet_roots = 0;
@@ -208,21 +200,17 @@ static void begin_segment(dose_model_t *m)
     unpack(m, y); /* x and v of the phase now frozen */
     m->mode = mode_of_motion(m, m->cam_motion_sign);
     track_rise(m);
-    (void)settle_valves(m);
 }
 
 static int on_roots(dose_model_t *m, const int *which)
 {
     /* Valve switches are located (the observer sees the exact instant) but need no restart: the
      * right-hand side is continuous there. Each reports its first crossing in a segment only:
-     * the explicit method's chatter around a closing valve is not a switch (docs/model.md).
-     * With valve modes (the stiff method) every valve crossing is reported, and a valve that
-     * switches restarts the integration (docs/stiff.md, "Valves"). */
+     * the explicit method's chatter around a closing valve is not a switch (docs/model.md). */
     int restart = which[R_OMEGA];
     static const int quiet_after_firing[] = {R_VALVE_OUT, R_VALVE_IN, R_CAVITATION};
-    for (size_t k = m->valve_modes ? 2 : 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
+    for (size_t k = 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
         if (which[quiet_after_firing[k]]) m->quiet_roots |= 1u << quiet_after_firing[k];
-    if ((which[R_VALVE_OUT] || which[R_VALVE_IN]) && settle_valves(m)) restart = 1;
     if (which[R_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
     if (which[R_PHASE_END] && m->cam_direction > 0) {
         m->cam_phase_start += m->derived.phase_length[m->cam_phase];
@@ -272,7 +260,6 @@ static void initial_state(dose_model_t *m)
     memset(&m->x, 0, sizeof m->x);
     m->x.omega = p->motor_sync_speed / p->gear_ratio;
     m->x.p_disp = p->supply_pressure;
-    m->valve_open = 0;
     cam_locate_phase(m, 0.0, +1);
     begin_segment(m);
 }

@@ -51,8 +51,8 @@ static void unpack(dose_model_t *m, const double *y)
 static void flows(const dose_model_t *m, const double *y, double *q_out, double *q_in, double *q_unload)
 {
     const model_params_t *p = &m->params;
-    *q_out = model_valve_flow(m, VALVE_DELIVERY, y[Y_P_DISP] - p->delivery_pressure);
-    *q_in = model_valve_flow(m, VALVE_SUPPLY, p->supply_pressure - y[Y_P_DISP]);
+    *q_out = valve_flow(p->delivery_conductance, y[Y_P_DISP] - p->delivery_pressure, p->transition_pressure);
+    *q_in = valve_flow(p->supply_conductance, p->supply_pressure - y[Y_P_DISP], p->transition_pressure);
     *q_unload = (1.0 - m->u) * orifice_flow(p->pump_unload_conductance, y[Y_P_POW] - p->pump_inlet_pressure);
 }
 
@@ -132,21 +132,12 @@ static int settle(const dose_model_t *m, int rest_mode)
     return rest_mode;
 }
 
-/* Valve modes (stiff method): which valves are open for the coming segment. */
-static int settle_valves(dose_model_t *m)
-{
-    const model_params_t *p = &m->params;
-    return model_valve_settle(m, m->x.p_disp - p->delivery_pressure, p->supply_pressure - m->x.p_disp,
-                              m->derived.A2 * m->x.v);
-}
-
 static void begin_segment(dose_model_t *m)
 {
     m->quiet_roots = 0;
     if (!is_sliding(m->mode)) m->x.v = 0.0;
     if (m->mode == DOSE_MODE_STUCK || m->mode == DOSE_MODE_AT_BOTTOM || m->mode == DOSE_MODE_AT_TOP)
         m->mode = settle(m, m->mode);
-    (void)settle_valves(m);
 }
 
 static int on_roots(dose_model_t *m, const int *which)
@@ -155,14 +146,11 @@ static int on_roots(dose_model_t *m, const int *which)
     plant_state_t *s = &m->x;
     /* Valve and unloading switches are located but need no restart: the right-hand side is
      * continuous there. Each reports its first crossing in a segment only: the explicit method's
-     * chatter around a closing valve is not a switch (docs/model.md, "Events"). With valve
-     * modes (the stiff method) every valve crossing is reported, and a valve that switches
-     * restarts the integration (docs/stiff.md, "Valves"). */
+     * chatter around a closing valve is not a switch (docs/model.md, "Events"). */
     int restart = 0;
     static const int quiet_after_firing[] = {R_VALVE_OUT, R_VALVE_IN, R_UNLOAD, R_CAVITATION};
-    for (size_t k = m->valve_modes ? 2 : 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
+    for (size_t k = 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
         if (which[quiet_after_firing[k]]) m->quiet_roots |= 1u << quiet_after_firing[k];
-    if ((which[R_VALVE_OUT] || which[R_VALVE_IN]) && settle_valves(m)) restart = 1;
     if (which[R_CAVITATION]) run->flags |= DOSE_FLAG_CAVITATION;
 
     if (which[R_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {
@@ -223,7 +211,6 @@ static void initial_state(dose_model_t *m)
     m->x.p_pow = p->pump_inlet_pressure;
     m->x.p_disp = p->supply_pressure;
     m->mode = DOSE_MODE_AT_BOTTOM;
-    m->valve_open = 0;
 }
 
 /* Typical magnitudes of the states; the absolute tolerances are rtol times these. */

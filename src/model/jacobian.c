@@ -1,17 +1,17 @@
 /* Analytic Jacobians J = df/dy of both drives' right-hand sides, for the stiff method
  * (docs/stiff.md, "The model's Jacobian"). Each one differentiates exactly what rhs() in
- * hydraulic.c / cam_drive.c computes in the current segment: the frozen mode, cam phase, motion
- * and friction signs, the control u. Row-major: J[i*n + j] = d f_i / d y_j.
+ * hydraulic.c / cam_drive.c computes in the current segment: the frozen plunger mode, cam phase,
+ * shaft direction and friction sign, the control u. Row-major: J[i*n + j] = d f_i / d y_j.
  *
  * Non-smooth points are differentiated on the side the state is on, as the right-hand side
- * evaluates there: a valve at dp <= 0 is closed (flow and derivative 0), at dp > 0 open with
- * dQ/d(dp) = G / (2 sqrt(dp)) (or the regularized law's derivative); |v| and |p| have the
- * derivative sign(.), at 0 the sign of the frozen motion. The integral states (V_out, V_in, E_m)
- * appear in no right-hand side: their columns are zero.
+ * evaluates there: |v| and |p| have the derivative sign(.), at 0 the sign of the frozen motion
+ * (or +1 for a pressure); a valve at dp <= 0 is closed (flow and derivative 0). The valves'
+ * entries where their kink is not resolved are the one deliberate exception (below). The
+ * integral states (V_out, V_in, E_m) appear in no right-hand side: their columns are zero.
  *
- * A user motor hook is differentiated by a central difference; the Kloss characteristic
- * analytically. A user cam hook's s''' by a difference of its s'' inside the frozen phase; the
- * built-in laws analytically. */
+ * A user motor hook is differentiated by a central difference, the Kloss characteristic
+ * analytically; a user cam hook's s''' by a difference of its s'' inside the frozen phase, the
+ * built-in laws analytically. Nothing here allocates or keeps state. */
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -23,7 +23,30 @@
 #define PI 3.14159265358979323846
 #define CBRT_EPS 6.0555e-06 /* DBL_EPSILON^(1/3): central-difference step, relative */
 
-/* d valve_flow / d dp (elements.c) for dp > 0. */
+/* ---- valves ---------------------------------------------------------------------------------
+ *
+ * The check valve's law Q(dp) = G sqrt(dp) for dp > 0, 0 else, has an infinite slope where the
+ * valve closes, and its tangent says nothing about the flow a little way across the kink. That
+ * is harmless while the kink is resolved: farther than KINK_BAND pressure tolerances from the
+ * state, the Jacobian entry is the exact derivative. Within that band the stages of a linearly
+ * implicit step cross the kink, and the tangent at the state misleads them: on the open side it
+ * lets the linearized valve pass a reverse flow that pins the chamber pressure to the line
+ * pressure while the plunger retreats (the delivered volume then comes out short); on the closed
+ * side it is 0 and the step runs explicitly into the open valve and back (thousands of rejected
+ * steps). There the entry is the slope the step's path sees, from the state towards the chamber's
+ * quasi-static equilibrium, where the valve passes exactly the flow the chamber balance asks of it:
+ * - no positive flow asked (the plunger draws liquid back): the valve is closing, and the step
+ *   sees it closed: 0;
+ * - a flow q_eq > 0 at dp_eq > 0: the chord slope (Q(dp) - q_eq) / (dp - dp_eq), with which the
+ *   step's linearization leads to the equilibrium from either side; used on the closed side, and
+ *   on the open side while dp_eq itself is below the tolerance (unresolved). An open valve near a
+ *   resolved equilibrium keeps the exact tangent (the chord's limit there).
+ * Only the iteration matrix changes: the right-hand side, and with it the model, is the exact
+ * one, and the error control judges every step by it (docs/stiff.md, "Valves"). */
+
+#define KINK_BAND 10.0 /* the kink counts as unresolved within this many pressure tolerances */
+
+/* dQ/d(dp) for dp > 0 (elements.c's valve_flow) */
 static double valve_law_slope(double conductance, double dp, double transition_pressure)
 {
     if (transition_pressure > 0.0) {
@@ -34,50 +57,57 @@ static double valve_law_slope(double conductance, double dp, double transition_p
     return 0.5 * conductance / sqrt(dp);
 }
 
-static double valve_conductance(const dose_model_t *m, unsigned valve)
+/* The pressure drop at which the valve passes the flow q > 0: (q/G)^2, or for the regularized
+ * law the root of z^2 - w^4 z - w^4 d^2 = 0 in z = dp^2, with w = q/G. */
+static double valve_law_inverse(double conductance, double q, double transition_pressure)
 {
-    return valve == VALVE_DELIVERY ? m->params.delivery_conductance : m->params.supply_conductance;
+    double w = q / conductance, w2 = w * w;
+    if (transition_pressure > 0.0)
+        return sqrt(0.5 * (w2 * w2 + w2 * sqrt(w2 * w2 + 4.0 * transition_pressure * transition_pressure)));
+    return w2;
 }
 
-double model_valve_flow(const dose_model_t *m, unsigned valve, double dp)
+/* The Jacobian's dQ/d(dp) for a valve of conductance G at pressure drop dp, of which the chamber
+ * balance asks the flow q_eq; line: the pressure on the valve's far side, which sets how finely dp
+ * is resolved at all (below an ulp of it dp is taken as that ulp: the slope stays finite). */
+static double valve_jacobian_slope(const dose_model_t *m, double conductance, double dp, double line, double q_eq)
 {
-    double g = valve_conductance(m, valve), delta = m->params.transition_pressure;
-    if (!m->valve_modes) return valve_flow(g, dp, delta);
-    if (!(m->valve_open & valve)) return 0.0;
-    return dp >= 0.0 ? valve_flow(g, dp, delta) : -valve_flow(g, -dp, delta);
+    const double delta = m->params.transition_pressure;
+    const double floor = DBL_EPSILON * fmax(fabs(line), 1.0), tol = m->pressure_atol;
+    double tangent = dp > 0.0 ? valve_law_slope(conductance, fmax(dp, floor), delta) : 0.0;
+    if (!(fabs(dp) < KINK_BAND * tol)) return tangent; /* the kink is resolved */
+    if (!(q_eq > 0.0)) return 0.0;                     /* closing */
+    double dp_eq = valve_law_inverse(conductance, q_eq, delta);
+    if (dp > 0.0 && !(dp_eq < tol)) return tangent; /* open near a resolved equilibrium */
+    if (dp <= 0.0) return q_eq / (dp_eq - dp);
+    if (delta == 0.0) return conductance / (sqrt(dp) + sqrt(dp_eq));
+    if (fabs(dp - dp_eq) <= 1e-6 * fmax(dp, dp_eq))
+        return valve_law_slope(conductance, fmax(0.5 * (dp + dp_eq), floor), delta);
+    return (valve_flow(conductance, dp, delta) - q_eq) / (dp - dp_eq);
 }
 
-/* The root law's slope G / (2 sqrt(dp)) is infinite at dp = 0; below the resolution of the
- * pressures (an ulp of the line pressure) dp is taken as that resolution. */
-double model_valve_slope(const dose_model_t *m, unsigned valve, double dp)
+/* dQ1/dp_disp and dQ2/dp_disp of the delivery and the supply valve; a2v = A2 v is the plunger's
+ * displacement flow. The chamber balance A2 v - Q1 + Q2 = 0 asks Q1 = A2 v + Q2 of the delivery
+ * valve and Q2 = Q1 - A2 v of the supply valve. */
+static void valve_slopes(const dose_model_t *m, double p_disp, double a2v, double *q1_slope, double *q2_slope)
 {
     const model_params_t *p = &m->params;
-    if (m->valve_modes ? !(m->valve_open & valve) : !(dp > 0.0)) return 0.0;
-    double line = valve == VALVE_DELIVERY ? p->delivery_pressure : p->supply_pressure;
-    double a = fmax(fabs(dp), DBL_EPSILON * fmax(fabs(line), 1.0));
-    return valve_law_slope(valve_conductance(m, valve), a, p->transition_pressure);
+    const double delta = p->transition_pressure;
+    double dp_out = p_disp - p->delivery_pressure, dp_in = p->supply_pressure - p_disp;
+    double q1 = valve_flow(p->delivery_conductance, dp_out, delta);
+    double q2 = valve_flow(p->supply_conductance, dp_in, delta);
+    *q1_slope = valve_jacobian_slope(m, p->delivery_conductance, dp_out, p->delivery_pressure, a2v + q2);
+    *q2_slope = -valve_jacobian_slope(m, p->supply_conductance, dp_in, p->supply_pressure, q1 - a2v);
 }
 
-int model_valve_settle(dose_model_t *m, double dp_out, double dp_in, double a2v)
+/* d orifice_flow / d dp = G / (2 sqrt|dp|) both ways (|dp| below an ulp of the line pressure is
+ * that ulp). */
+static double orifice_slope(double conductance, double dp, double line)
 {
-    if (!m->valve_modes) return 0;
-    unsigned before = m->valve_open, open = 0;
-    /* closed, the chamber pressure rises at (a2v + Q2)/C (delivery) and falls at (a2v - Q1)/C */
-    double rate_out = a2v + model_valve_flow(m, VALVE_SUPPLY, dp_in);
-    double rate_in = model_valve_flow(m, VALVE_DELIVERY, dp_out) - a2v;
-    if (dp_out > 0.0 || (rate_out > 0.0 && ((before & VALVE_DELIVERY) || dp_out == 0.0))) open |= VALVE_DELIVERY;
-    if (dp_in > 0.0 || (rate_in > 0.0 && ((before & VALVE_SUPPLY) || dp_in == 0.0))) open |= VALVE_SUPPLY;
-    m->valve_open = open;
-    return open != before;
+    return 0.5 * conductance / sqrt(fmax(fabs(dp), DBL_EPSILON * fmax(fabs(line), 1.0)));
 }
 
-/* d orifice_flow / d dp = G / (2 sqrt|dp|); at dp = 0 (a vertical tangent) 0, as for a valve
- * that is just closed. */
-static double orifice_slope(double conductance, double dp)
-{
-    double a = fabs(dp);
-    return a > 0.0 ? 0.5 * conductance / sqrt(a) : 0.0;
-}
+/* ---- shared elements ------------------------------------------------------------------------ */
 
 /* d|z|/dz = sign(z); at z = 0 the side given by tie (+1/-1). */
 static double abs_slope(double z, double tie)
@@ -93,7 +123,7 @@ static int motor_torque_slope(const dose_model_t *m, double omega_m, double *tor
     if (m->motor_hook == NULL) {
         double w0 = p->motor_sync_speed, mk = p->motor_breakdown_torque, sk = p->motor_critical_slip;
         double s = (w0 - omega_m) / w0, den = s * s + sk * sk;
-        *torque = 2.0 * mk * s * sk / den;
+        *torque = motor_kloss(omega_m, w0, mk, sk);
         /* dM/ds = 2 M_k s_k (s_k^2 - s^2) / (s^2 + s_k^2)^2, ds/d(omega_m) = -1/omega_0 */
         *slope = -2.0 * mk * sk * (sk * sk - s * s) / (den * den * w0);
         return 0;
@@ -132,7 +162,7 @@ int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac,
     /* omega' = (u M(i omega) i eta - g1 (p_pow - p0) - b omega) / I */
     J[HYD_OMEGA][HYD_OMEGA] = (u * slope * gear * gear * p->gear_efficiency - p->shaft_viscous_friction) / d->inertia;
     J[HYD_OMEGA][HYD_P_POW] = -d->g1 / d->inertia;
-    /* x' = v, v' = (P - F_fric(v) dir) / m while sliding; 0 at rest */
+    /* x' = v, v' = (P - F_fric(v) dir) / m while sliding; both 0 at rest */
     if (m->mode == DOSE_MODE_SLIDE_FWD || m->mode == DOSE_MODE_SLIDE_BWD) {
         double dir = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0, mass = p->plunger_mass;
         J[HYD_X][HYD_V] = 1.0;
@@ -144,7 +174,8 @@ int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac,
     /* p_pow' = (g2 omega - Q_unload - A1 v) / (K1 (dV1 + A1 x)) */
     double vol_pow = p->power.dead_volume + d->A1 * x;
     double cap_pow = d->K1 * vol_pow;
-    double unload_slope = (1.0 - u) * orifice_slope(p->pump_unload_conductance, p_pow - p->pump_inlet_pressure);
+    double unload_slope = (1.0 - u) * orifice_slope(p->pump_unload_conductance, p_pow - p->pump_inlet_pressure,
+                                                    p->pump_inlet_pressure);
     J[HYD_P_POW][HYD_OMEGA] = d->g2 / cap_pow;
     J[HYD_P_POW][HYD_X] = -fy[HYD_P_POW] * d->A1 / vol_pow;
     J[HYD_P_POW][HYD_V] = -d->A1 / cap_pow;
@@ -152,8 +183,8 @@ int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac,
     /* p_disp' = (A2 v - Q1 + Q2) / (K2 (dV2 + A2 (L - x))); V_out' = Q1, V_in' = Q2 */
     double vol_disp = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x);
     double cap_disp = d->K2 * vol_disp;
-    double q1_slope = model_valve_slope(m, VALVE_DELIVERY, p_disp - p->delivery_pressure);
-    double q2_slope = -model_valve_slope(m, VALVE_SUPPLY, p->supply_pressure - p_disp);
+    double q1_slope, q2_slope;
+    valve_slopes(m, p_disp, d->A2 * v, &q1_slope, &q2_slope);
     J[HYD_P_DISP][HYD_X] = fy[HYD_P_DISP] * d->A2 / vol_disp;
     J[HYD_P_DISP][HYD_V] = d->A2 / cap_disp;
     J[HYD_P_DISP][HYD_P_DISP] = (q2_slope - q1_slope) / cap_disp;
@@ -188,7 +219,7 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
     double beta = d->phase_length[m->cam_phase];
-    if (!((int)p->cam_law == CAM_USER && m->cam_hook != NULL)) {
+    if (!((int)p->cam_law == CAM_USER && m->cam_hook != NULL)) { /* as cam_profile decides */
         double sign = m->cam_phase == CAM_PHASE_RISE ? 1.0 : m->cam_phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
         double tau = (phi - m->cam_phase_start) / beta;
         *s3 = sign == 0.0 ? 0.0 : sign * p->plunger_stroke * lift_third((int)p->cam_law, tau) / (beta * beta * beta);
@@ -245,16 +276,17 @@ int cam_jacobian(double t, const double *y, const double *fy, double *jac, void 
                                sp * rest_omega - p->shaft_viscous_friction) / den;
     J[CAM_OMEGA][CAM_P_DISP] = -sp * rest_p / den;
 
-    /* p' = (A2 s' omega - Q1 + Q2) / (K2 (dV + A2 (L - s))) */
+    /* p' = (A2 s' omega - Q1 + Q2) / (K2 (dV + A2 (L - s))); V_out' = Q1, V_in' = Q2 */
     double vol = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - s);
     double cap = d->K2 * vol;
-    double q1_slope = model_valve_slope(m, VALVE_DELIVERY, p_disp - p->delivery_pressure);
-    double q2_slope = -model_valve_slope(m, VALVE_SUPPLY, p->supply_pressure - p_disp);
+    double q1_slope, q2_slope;
+    valve_slopes(m, p_disp, d->A2 * v, &q1_slope, &q2_slope);
     J[CAM_P_DISP][CAM_PHI] = d->A2 * spp * omega / cap + fy[CAM_P_DISP] * d->A2 * sp / vol;
     J[CAM_P_DISP][CAM_OMEGA] = d->A2 * sp / cap;
     J[CAM_P_DISP][CAM_P_DISP] = (q2_slope - q1_slope) / cap;
     J[CAM_V_OUT][CAM_P_DISP] = q1_slope;
     J[CAM_V_IN][CAM_P_DISP] = q2_slope;
+    /* E_m' = u M(i omega) i omega */
     J[CAM_E_MOTOR][CAM_OMEGA] = u * gear * (torque + omega_m * slope);
     return 0;
 }

@@ -68,10 +68,10 @@ struct dose_model {
     int cam_direction;      /* sign of omega frozen for the segment */
     int cam_motion_sign;    /* sign of v frozen for the segment (friction) */
     unsigned quiet_roots;   /* bit k: root function k fired this segment, silent until restart */
-    /* Valve modes (the stiff method, docs/stiff.md "Valves"): each check valve is open or
-     * closed for the whole segment, switched at its events. 0: the valve law of elements.c. */
-    int valve_modes;
-    unsigned valve_open;    /* VALVE_DELIVERY | VALVE_SUPPLY: open in the current segment */
+    /* The solver's absolute tolerance on p_disp, set by configure_solver at each run's start
+     * (0 before the first run): a valve's kink this close to the state is not resolved, and
+     * the Jacobian's valve entries treat it so (jacobian.c). */
+    double pressure_atol;
 
     /* hooks */
     dose_motor_fn motor_hook;
@@ -88,8 +88,6 @@ struct dose_model {
     char error_storage[MODEL_ERROR_SIZE];
     dose_ode_t *ode;             /* lives in the same block, after the struct */
 };
-
-enum { VALVE_DELIVERY = 1u, VALVE_SUPPLY = 2u };
 
 /* What each drive provides to the generic run loop (hydraulic.c, cam_drive.c). */
 typedef struct model_drive {
@@ -114,10 +112,11 @@ typedef struct model_drive {
 } model_drive_t;
 
 extern const model_drive_t hydraulic_drive;
-/* jacobian.c: J[i*n + j] = d rhs_i / d y_j of each drive (user pointer: the model). */
+extern const model_drive_t cam_drive;
+/* jacobian.c: J[i*n + j] = d rhs_i / d y_j of each drive's right-hand side in the current
+ * segment, for the stiff method (user pointer: the model; docs/stiff.md). */
 int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
 int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
-extern const model_drive_t cam_drive;
 
 void model_derive(dose_model_t *m);
 int model_fail(const dose_model_t *m, int code, const char *fmt, ...)
@@ -135,21 +134,5 @@ int cam_profile(const dose_model_t *m, double phi, double s[3]);
 /* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */
 void cam_locate_phase(dose_model_t *m, double phi, int dir);
 int model_validate(dose_model_t *m);
-
-/* Check valves of the dispenser (jacobian.c). dp: the pressure drop across the valve in its
- * flow direction (p_disp - p_press for the delivery valve, p_supply - p_disp for the supply
- * valve). Without valve modes the law of elements.c (open exactly where dp > 0). With valve
- * modes the valve's frozen state decides: closed gives 0; open gives the law continued to
- * dp < 0 as an odd function, so that stages of a step that stray past dp = 0 still see the
- * valve's stiff restoring flow (docs/stiff.md). */
-double model_valve_flow(const dose_model_t *m, unsigned valve, double dp);
-/* dQ/d(dp) of model_valve_flow. */
-double model_valve_slope(const dose_model_t *m, unsigned valve, double dp);
-/* With valve modes: decide which valves are open at the current state, given the pressure
- * drops and A2*v, the plunger's displacement flow. A valve is open where dp > 0; at dp <= 0 it
- * stays open (or opens at dp == 0) only while, closed, the chamber pressure would move towards
- * opening it: a valve whose closing would be undone at once is not closed. Returns nonzero
- * when a valve changed. */
-int model_valve_settle(dose_model_t *m, double dp_out, double dp_in, double a2v);
 
 #endif

@@ -102,9 +102,11 @@ static int configure_solver(dose_model_t *m)
     if (rc == DOSE_OK)
         rc = dose_ode_set_initial_step(m->ode, (int)p->solver_method == DOSE_METHOD_RK4 ? p->solver_fixed_step : 0.0);
     if (rc == DOSE_OK) rc = dose_ode_set_max_steps(m->ode, 0);
-    /* The stiff method uses the drive's analytic Jacobian (jacobian.c, docs/stiff.md). */
+    /* The stiff method uses the drive's analytic Jacobian (jacobian.c, docs/stiff.md), which
+     * needs to know how finely the chamber pressure is resolved. */
     if (rc == DOSE_OK)
         rc = dose_ode_set_jacobian(m->ode, (int)p->solver_method == DOSE_METHOD_RODAS4 ? m->ops->jacobian : NULL);
+    m->pressure_atol = atol[m->drive == DOSE_DRIVE_CAM ? CAM_P_DISP : HYD_P_DISP];
     /* The explicit methods' steps are held near 1e-5 s by stability, far below the time between
      * two events: the step's ends and the integrator's dip test at them suffice, and interior
      * samples would quadruple the cost of a cycle. The stiff method's long steps get samples. */
@@ -186,8 +188,6 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle
     run_context_t *run = &m->run;
     memset(run, 0, sizeof *run);
     run->control = control;
-    /* the stiff method integrates the valves as modes of the segment (docs/stiff.md, "Valves") */
-    m->valve_modes = (int)m->params.solver_method == DOSE_METHOD_RODAS4;
     if (control == CONTROL_CYCLE) {
         m->u = 1.0;
         run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
