@@ -213,32 +213,49 @@ static int failing_cam(double phi, double s[3], void *user)
     return phi > 1.0;
 }
 
+/* With an explicit method a hook equal to the built-in gives the very same numbers. The stiff
+ * method differentiates a hook by central differences where it differentiates Kloss exactly,
+ * so there the results agree to far below the tolerance instead. */
 static void test_hooks_equal_to_builtins_give_the_same_results(void **state)
 {
     (void)state;
-    for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
-        dose_model_t *builtin = dose_model_new(drive), *hooked = dose_model_new(drive);
-        assert_int_equal(dose_set_motor(hooked, kloss, NULL), DOSE_OK);
-        dose_cycle_t a, b;
-        run_cycles(builtin, 1, &a);
-        run_cycles(hooked, 1, &b);
-        assert_close(b.duration, a.duration, 1e-12);
-        assert_close(b.v_delivered, a.v_delivered, 1e-12);
-        assert_close(b.e_motor, a.e_motor, 1e-12);
-        assert_true(b.nsteps == a.nsteps);
+    for (int method = DOSE_METHOD_DOPRI5; method <= DOSE_METHOD_RODAS4; method += 2)
+        for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
+            dose_model_t *builtin = dose_model_new(drive), *hooked = dose_model_new(drive);
+            set_or_fail(builtin, "solver.method", method);
+            set_or_fail(hooked, "solver.method", method);
+            assert_int_equal(dose_set_motor(hooked, kloss, NULL), DOSE_OK);
+            dose_cycle_t a, b;
+            run_cycles(builtin, 1, &a);
+            run_cycles(hooked, 1, &b);
+            double same = method == DOSE_METHOD_DOPRI5 ? 0.0 : 1e-6; /* rtol */
+            assert_close(b.duration, a.duration, same);
+            assert_close(b.v_delivered, a.v_delivered, same);
+            assert_close(b.e_motor, a.e_motor, same);
+            if (method == DOSE_METHOD_DOPRI5) assert_true(b.nsteps == a.nsteps);
+            dose_model_free(builtin);
+            dose_model_free(hooked);
+        }
+    /* the user's poly7 measures tau from phi mod 2*pi, the built-in from the phase's start: the
+     * same law to rounding */
+    dose_model_t *builtin = NULL, *hooked = NULL;
+    dose_cycle_t a, b;
+    for (int method = DOSE_METHOD_DOPRI5; method <= DOSE_METHOD_RODAS4; method += 2) {
         dose_model_free(builtin);
         dose_model_free(hooked);
+        builtin = dose_model_new(DOSE_DRIVE_CAM), hooked = dose_model_new(DOSE_DRIVE_CAM);
+        set_or_fail(builtin, "solver.method", method);
+        set_or_fail(hooked, "solver.method", method);
+        assert_int_equal(dose_set_cam(hooked, poly7_cam, NULL), DOSE_OK);
+        assert_int_equal(dose_set_string(hooked, "cam.law", "user"), DOSE_OK);
+        run_cycles(builtin, 1, &a);
+        run_cycles(hooked, 1, &b);
+        double same = method == DOSE_METHOD_DOPRI5 ? 1e-9 : 1e-6;
+        assert_close(b.duration, a.duration, same);
+        assert_close(b.v_delivered, a.v_delivered, same);
+        assert_close(b.p_disp_max, a.p_disp_max, same);
+        assert_close(b.motor_torque_max, a.motor_torque_max, same);
     }
-    dose_model_t *builtin = dose_model_new(DOSE_DRIVE_CAM), *hooked = dose_model_new(DOSE_DRIVE_CAM);
-    assert_int_equal(dose_set_cam(hooked, poly7_cam, NULL), DOSE_OK);
-    assert_int_equal(dose_set_string(hooked, "cam.law", "user"), DOSE_OK);
-    dose_cycle_t a, b;
-    run_cycles(builtin, 1, &a);
-    run_cycles(hooked, 1, &b);
-    assert_close(b.duration, a.duration, 1e-9);
-    assert_close(b.v_delivered, a.v_delivered, 1e-9);
-    assert_close(b.p_disp_max, a.p_disp_max, 1e-9);
-    assert_close(b.motor_torque_max, a.motor_torque_max, 1e-9);
 
     /* a failing hook stops the run with a message, and the model stays usable */
     assert_int_equal(dose_set_cam(hooked, failing_cam, NULL), DOSE_OK);
@@ -253,28 +270,36 @@ static void test_hooks_equal_to_builtins_give_the_same_results(void **state)
     dose_model_free(hooked);
 }
 
+typedef struct sample_count {
+    int n;
+    double last_t;
+} sample_count_t;
+
 static int count_samples(const dose_sample_t *s, void *user)
 {
-    int *n = user;
+    sample_count_t *count = user;
     assert_true(s->size == sizeof *s);
-    (*n)++;
-    return *n >= 100; /* stop after 100 samples */
+    count->n++;
+    count->last_t = s->t;
+    return count->n >= 100; /* stop after 100 samples */
 }
 
 static void test_observer_grid_and_stop(void **state)
 {
     (void)state;
     dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
-    int n = 0;
-    assert_int_equal(dose_set_observer(m, count_samples, &n, -1.0), DOSE_EINVAL);
-    assert_int_equal(dose_set_observer(m, count_samples, &n, 1e-3), DOSE_OK);
+    sample_count_t count = {0, 0.0};
+    assert_int_equal(dose_set_observer(m, count_samples, &count, -1.0), DOSE_EINVAL);
+    assert_int_equal(dose_set_observer(m, count_samples, &count, 1e-3), DOSE_OK);
     dose_cycle_t c = new_cycle();
     assert_int_equal(dose_run_cycle(m, &c), DOSE_ECALLBACK);
-    assert_int_equal(n, 100);
+    assert_int_equal(count.n, 100);
     assert_non_null(strstr(dose_last_error(m), "observer"));
+    /* the model is left at the sample the observer saw last: a grid point or an event */
     dose_state_t s = new_state();
     assert_int_equal(dose_get_state(m, &s), DOSE_OK);
-    assert_true(s.t > 0.09 && s.t < 0.11);
+    assert_true(s.t == count.last_t);
+    assert_true(s.t > 0.09 && s.t < 0.1);
     assert_int_equal(dose_set_observer(m, NULL, NULL, 0.0), DOSE_OK);
     c = new_cycle();
     assert_int_equal(dose_run_cycle(m, &c), DOSE_OK);

@@ -154,10 +154,9 @@ static int roots(double t, const double *y, double *g, void *user)
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
     double phase_end = m->cam_phase_start + m->derived.phase_length[m->cam_phase];
-    unsigned quiet = m->quiet_roots;
-    g[R_VALVE_OUT] = quiet & (1u << R_VALVE_OUT) ? 1.0 : y[Y_P_DISP] - p->delivery_pressure;
-    g[R_VALVE_IN] = quiet & (1u << R_VALVE_IN) ? 1.0 : p->supply_pressure - y[Y_P_DISP];
-    g[R_CAVITATION] = quiet & (1u << R_CAVITATION) ? 1.0 : y[Y_P_DISP] - p->vapor_pressure;
+    g[R_VALVE_OUT] = quiet_or_live(m, R_VALVE_OUT, y[Y_P_DISP] - p->delivery_pressure);
+    g[R_VALVE_IN] = quiet_or_live(m, R_VALVE_IN, p->supply_pressure - y[Y_P_DISP]);
+    g[R_CAVITATION] = quiet_or_live(m, R_CAVITATION, y[Y_P_DISP] - p->vapor_pressure);
     g[R_PHASE_END] = m->cam_direction > 0 ? y[Y_PHI] - phase_end : -1.0;
     g[R_PHASE_BEGIN] = m->cam_direction < 0 ? y[Y_PHI] - m->cam_phase_start : 1.0;
     g[R_CYCLE_END] = m->run.control == CONTROL_CYCLE ? y[Y_PHI] - m->run.phi_cycle_end : -1.0;
@@ -192,7 +191,7 @@ static void track_rise(dose_model_t *m)
 
 static void begin_segment(dose_model_t *m)
 {
-    m->quiet_roots = 0;
+    memset(m->quiet_sign, 0, sizeof m->quiet_sign);
     m->cam_direction = m->x.omega >= 0.0 ? 1 : -1;
     m->cam_motion_sign = motion_sign(m) * m->cam_direction;
     double y[N_STATES];
@@ -209,8 +208,7 @@ static int on_roots(dose_model_t *m, const int *which)
      * the explicit method's chatter around a closing valve is not a switch (docs/model.md). */
     int restart = which[R_OMEGA];
     static const int quiet_after_firing[] = {R_VALVE_OUT, R_VALVE_IN, R_CAVITATION};
-    for (size_t k = 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
-        if (which[quiet_after_firing[k]]) m->quiet_roots |= 1u << quiet_after_firing[k];
+    silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
     if (which[R_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
     if (which[R_PHASE_END] && m->cam_direction > 0) {
         m->cam_phase_start += m->derived.phase_length[m->cam_phase];
@@ -281,3 +279,6 @@ const model_drive_t cam_drive = {
     N_STATES, N_ROOTS, pack, unpack, rhs, cam_jacobian, roots, root_directions,
     begin_segment, on_roots, sample, initial_state, state_scales,
 };
+
+/* quiet_sign has room for every root function (a C99 compile-time check) */
+typedef char cam_roots_fit[N_ROOTS <= MODEL_MAX_ROOTS ? 1 : -1];

@@ -107,11 +107,10 @@ static int roots(double t, const double *y, double *g, void *user)
     double breakaway = at_rest ? plunger_breakaway(m, y[Y_P_POW], y[Y_P_DISP]) : 0.0;
     int unloading = m->u < 1.0 && p->pump_unload_conductance > 0.0;
 
-    unsigned quiet = m->quiet_roots;
-    g[R_VALVE_OUT] = quiet & (1u << R_VALVE_OUT) ? 1.0 : y[Y_P_DISP] - p->delivery_pressure;
-    g[R_VALVE_IN] = quiet & (1u << R_VALVE_IN) ? 1.0 : p->supply_pressure - y[Y_P_DISP];
-    g[R_UNLOAD] = unloading && !(quiet & (1u << R_UNLOAD)) ? y[Y_P_POW] - p->pump_inlet_pressure : 1.0;
-    g[R_CAVITATION] = quiet & (1u << R_CAVITATION) ? 1.0 : y[Y_P_DISP] - p->vapor_pressure;
+    g[R_VALVE_OUT] = quiet_or_live(m, R_VALVE_OUT, y[Y_P_DISP] - p->delivery_pressure);
+    g[R_VALVE_IN] = quiet_or_live(m, R_VALVE_IN, p->supply_pressure - y[Y_P_DISP]);
+    g[R_UNLOAD] = unloading ? quiet_or_live(m, R_UNLOAD, y[Y_P_POW] - p->pump_inlet_pressure) : 1.0;
+    g[R_CAVITATION] = quiet_or_live(m, R_CAVITATION, y[Y_P_DISP] - p->vapor_pressure);
     g[R_TOP] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_X] - p->plunger_stroke : -1.0;
     g[R_BOTTOM] = mode == DOSE_MODE_SLIDE_BWD ? y[Y_X] : 1.0;
     g[R_HALT_FWD] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_V] : 1.0;
@@ -134,7 +133,7 @@ static int settle(const dose_model_t *m, int rest_mode)
 
 static void begin_segment(dose_model_t *m)
 {
-    m->quiet_roots = 0;
+    memset(m->quiet_sign, 0, sizeof m->quiet_sign);
     if (!is_sliding(m->mode)) m->x.v = 0.0;
     if (m->mode == DOSE_MODE_STUCK || m->mode == DOSE_MODE_AT_BOTTOM || m->mode == DOSE_MODE_AT_TOP)
         m->mode = settle(m, m->mode);
@@ -149,8 +148,7 @@ static int on_roots(dose_model_t *m, const int *which)
      * chatter around a closing valve is not a switch (docs/model.md, "Events"). */
     int restart = 0;
     static const int quiet_after_firing[] = {R_VALVE_OUT, R_VALVE_IN, R_UNLOAD, R_CAVITATION};
-    for (size_t k = 0; k < sizeof quiet_after_firing / sizeof quiet_after_firing[0]; k++)
-        if (which[quiet_after_firing[k]]) m->quiet_roots |= 1u << quiet_after_firing[k];
+    silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
     if (which[R_CAVITATION]) run->flags |= DOSE_FLAG_CAVITATION;
 
     if (which[R_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {
@@ -236,3 +234,6 @@ const model_drive_t hydraulic_drive = {
     N_STATES, N_ROOTS, pack, unpack, rhs, hydraulic_jacobian, roots, root_directions,
     begin_segment, on_roots, sample, initial_state, state_scales,
 };
+
+/* quiet_sign has room for every root function (a C99 compile-time check) */
+typedef char hydraulic_roots_fit[N_ROOTS <= MODEL_MAX_ROOTS ? 1 : -1];

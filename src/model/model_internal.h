@@ -7,6 +7,7 @@
 
 #define MODEL_MAX_STATES 9
 #define MODEL_ERROR_SIZE 512
+#define MODEL_MAX_ROOTS 16
 
 /* Constants derived from the parameters once per change (docs/model.md, "Derived constants"). */
 typedef struct model_derived {
@@ -67,7 +68,9 @@ struct dose_model {
     double cam_phase_start; /* absolute angle at which the current phase began */
     int cam_direction;      /* sign of omega frozen for the segment */
     int cam_motion_sign;    /* sign of v frozen for the segment (friction) */
-    unsigned quiet_roots;   /* bit k: root function k fired this segment, silent until restart */
+    /* root k fired this segment and stays silent until the next restart, holding the sign it
+     * crossed to (+1/-1); 0: live */
+    signed char quiet_sign[MODEL_MAX_ROOTS];
     /* The solver's absolute tolerance on p_disp, set by configure_solver at each run's start
      * (0 before the first run): a valve's kink this close to the state is not resolved, and
      * the Jacobian's valve entries treat it so (jacobian.c). */
@@ -117,6 +120,20 @@ extern const model_drive_t cam_drive;
  * segment, for the stiff method (user pointer: the model; docs/stiff.md). */
 int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
 int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
+
+/* The value of root function k: its live value, or the constant sign it crossed to once it has
+ * fired in this segment (a constant on the far side never crosses again). */
+static inline double quiet_or_live(const dose_model_t *m, int k, double live)
+{
+    return m->quiet_sign[k] != 0 ? (double)m->quiet_sign[k] : live;
+}
+
+/* The roots among `roots` that fired (which[k] = +1 rose, -1 fell) fall silent, on their new side. */
+static inline void silence_fired(dose_model_t *m, const int *which, const int *roots, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (which[roots[k]] != 0) m->quiet_sign[roots[k]] = (signed char)which[roots[k]];
+}
 
 void model_derive(dose_model_t *m);
 int model_fail(const dose_model_t *m, int code, const char *fmt, ...)

@@ -29,6 +29,24 @@ static void track(const dose_model_t *m, cycle_tracker_t *c)
     }
 }
 
+/* The stiff method's steps are long (a cam cycle takes under 200): its extremes are also taken
+ * on the interpolant inside each step, at EXTREMES_SAMPLES - 1 interior points. */
+#define EXTREMES_SAMPLES 8
+
+static void track_inside_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
+{
+    if ((int)m->params.solver_method != DOSE_METHOD_RODAS4) return;
+    plant_state_t at_step_end = m->x;
+    double y[MODEL_MAX_STATES];
+    for (int k = 1; k < EXTREMES_SAMPLES; k++) {
+        double tk = t_prev + (t - t_prev) * (double)k / EXTREMES_SAMPLES;
+        if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) break;
+        m->ops->unpack(m, y);
+        track(m, c);
+    }
+    m->x = at_step_end;
+}
+
 static void tracker_start(const dose_model_t *m, cycle_tracker_t *c)
 {
     c->t_start = m->t;
@@ -134,21 +152,24 @@ static int observe_now(dose_model_t *m)
     return observe(m, y);
 }
 
-/* Grid samples inside the step (t_prev, t]; *next_grid advances past them. */
+/* Grid samples inside the step (t_prev, t]; *next_grid advances past them. When the observer
+ * stops the run, the model is left at the sample it saw last (the dense output there). */
 static int observe_grid(dose_model_t *m, double t, double *next_grid)
 {
     if (m->observer == NULL || m->observer_interval <= 0.0) return DOSE_OK;
     double y[MODEL_MAX_STATES], t_model = m->t;
-    int rc = DOSE_OK;
-    while (*next_grid <= t && rc == DOSE_OK) {
+    while (*next_grid <= t) {
         if (dose_ode_dense(m->ode, *next_grid, y) == DOSE_OK) {
             m->t = *next_grid;
-            rc = observe(m, y);
+            if (observe(m, y) != DOSE_OK) {
+                m->ops->unpack(m, y);
+                return DOSE_ECALLBACK;
+            }
         }
         *next_grid = m->observer_interval * (floor(*next_grid / m->observer_interval + 0.5) + 1.0);
     }
     m->t = t_model;
-    return rc;
+    return DOSE_OK;
 }
 
 static int restart(dose_model_t *m)
@@ -204,7 +225,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle
     uint64_t max_steps = (uint64_t)m->params.solver_max_steps;
     double y[MODEL_MAX_STATES];
     while (m->t < t_end && !run->cycle_done) {
-        double t;
+        double t, t_prev = m->t;
         int step_rc = dose_ode_step(m->ode, t_end, &t, y);
         if (step_rc < 0) {
             m->t = t;
@@ -216,6 +237,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle
         m->t = t;
         m->ops->unpack(m, y);
         track(m, &tracker);
+        track_inside_step(m, &tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);

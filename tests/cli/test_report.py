@@ -63,7 +63,10 @@ class Report(TempDirTestCase):
         self.assertEqual(units["Cycle duration"], "ms")
         self.assertEqual(units["Volume delivered V_out"], "mL")
         self.assertEqual(units["Dispenser pressure, max"], "MPa")
-        self.assertIn("Stiffness", text)  # DOPRI5 on the default design is stiff (MODEL.md section 6)
+        self.assertNotIn("Stiffness", text)  # the default stiff method trips no stiffness warning
+        # DOPRI5 on the default design is stiff (MODEL.md section 6): the report says so
+        _, explicit = self.report("run", "--cycles", "1", "--method", "dopri5")
+        self.assertIn("Stiffness", all_text(explicit))
 
     def test_set_parameters_say_where_they_came_from(self):
         cfg = self.write("pump.ini", "[line]\ndelivery_pressure = 5e6\n")

@@ -65,7 +65,7 @@ class DefaultRun(unittest.TestCase):
         for unit in ("ms", "mL", "%", "MPa", "rad/s", "N·m", "J", "W"):
             self.assertIn(unit, units)
         self.assertNotIn("°", units)  # the pressure angle is a cam figure
-        self.assertIn("stiff", self.text.stdout.splitlines()[-1] + " ".join(rows[0]))
+        self.assertEqual(rows[0][-1], "-")  # no flags: the stiff method does not trip DOPRI5's test
 
     def test_table_numbers_agree_with_dose_run_cycle(self):
         # columns: cycle start duration delivery V_out V_in V_geo eta p_disp_max p_disp_min p_pow_max

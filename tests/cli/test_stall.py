@@ -21,7 +21,7 @@ class StalledDesign(TempDirTestCase):
         # the table so far: the stalled cycle's row, flagged
         rows = [line.split() for line in r.stdout.splitlines() if line.split()[:1] == ["1"]]
         self.assertEqual(len(rows), 1)
-        self.assertIn("stalled,", rows[0])
+        self.assertEqual(rows[0][-1], "stalled")
         self.assertIn("Cycle 1 stalled", r.stdout)
         # the files hold what was computed: 0.5 s of samples
         with open(self.path("s.csv"), newline="") as f:

@@ -40,12 +40,23 @@ class Boom(Exception):
 
 class MotorHookTest(unittest.TestCase):
     def test_kloss_in_python_reproduces_the_built_in_motor(self):
+        # bit for bit with DOPRI5; the stiff method differentiates a hook numerically where it
+        # differentiates the built-in Kloss law exactly, so there the figures agree to rtol
         for drive in dosing.DRIVES:
-            built_in = dosing.Model(drive).run_cycle()
-            m = dosing.Model(drive)
+            built_in = dosing.Model(drive, solver__method="dopri5").run_cycle()
+            m = dosing.Model(drive, solver__method="dopri5")
             m.set_motor(kloss_of(m))  # the only reference to the lambda is the model's
             gc.collect()
             self.assertEqual(m.run_cycle(), built_in, drive)
+            stiff_built_in = dosing.Model(drive).run_cycle()
+            stiff = dosing.Model(drive)
+            stiff.set_motor(kloss_of(stiff))
+            hooked = stiff.run_cycle()
+            # integrals to rtol; an extreme, sampled on the steps, to a few rtol
+            for name, rel in (("duration", 1e-6), ("v_delivered", 1e-6), ("v_intake", 1e-6),
+                              ("e_motor", 1e-6), ("motor_torque_max", 1e-5)):
+                self.assertAlmostEqual(getattr(hooked, name) / getattr(stiff_built_in, name), 1.0,
+                                       delta=rel, msg=(drive, name))
 
     def test_another_characteristic_changes_the_cycle(self):
         m = dosing.Model("hydraulic")
@@ -66,7 +77,7 @@ class MotorHookTest(unittest.TestCase):
 
             def motor(w):
                 calls[0] += 1
-                if calls[0] == 5000:
+                if calls[0] == 500:
                     raise Boom("motor burnt out at %g rad/s" % w)
                 return kloss(w)
 
@@ -74,7 +85,7 @@ class MotorHookTest(unittest.TestCase):
             with self.assertRaises(Boom) as cm:
                 m.run_cycle()
             self.assertIn("motor burnt out", str(cm.exception))
-            self.assertEqual(calls[0], 5000)  # not called again once it failed
+            self.assertEqual(calls[0], 500)  # not called again once it failed
             if hasattr(cm.exception, "__notes__"):
                 self.assertIn("libdose", cm.exception.__notes__[-1])
             # the model is usable: the error was not left pending

@@ -147,7 +147,9 @@ class SimulateTest(unittest.TestCase):
         self.assertGreaterEqual(n, len(grid))
         self.assertTrue(np.all(np.isin(np.round(grid / 1e-3), np.round(traj.t / 1e-3))))
         self.assertTrue(set(np.unique(traj.mode)) <= set(int(mode) for mode in dosing.Mode))
-        self.assertEqual(traj.x.max(), m["plunger.stroke"])
+        # the top stop, to the root finder's few ulps (the sample at the impact is taken where
+        # the integrator located it, an ulp or two past the stop, before x is set to L)
+        self.assertAlmostEqual(traj.x.max(), m["plunger.stroke"], delta=1e-15)
         self.assertEqual(traj.samples.dtype.names[:3], ("size", "mode", "t"))
         self.assertTrue(np.all(traj.samples["q_delivery"] == traj.Q1))
         # the u schedule of the built-in controller: on until the top, then off
@@ -169,10 +171,11 @@ class SimulateTest(unittest.TestCase):
                                    cycle.v_delivered, delta=1e-15)
 
     def test_every_step_sampling_sees_the_cycle_extremes(self):
-        """A second, independent path to the figures: the maxima and minima of the samples of
-        every accepted step are exactly the cycle's."""
+        """A second, independent path to the figures: with DOPRI5 the maxima and minima of the
+        samples of every accepted step are exactly the cycle's. (The stiff method also takes its
+        extremes inside its long steps, see test_stiff_extremes_include_the_steps.)"""
         for drive in dosing.DRIVES:
-            m = dosing.Model(drive)
+            m = dosing.Model(drive, solver__method="dopri5")
             traj = m.simulate(cycles=1, sample=0)
             c = traj.cycles[0]
             self.assertEqual(traj.p_disp.max(), c.p_disp_max, drive)
@@ -187,6 +190,18 @@ class SimulateTest(unittest.TestCase):
             self.assertGreaterEqual(traj.n, c.nsteps)
             e = traj.samples["e_motor"]
             self.assertAlmostEqual(e[-1] - e[0], c.e_motor, delta=1e-9 * c.e_motor)
+
+    def test_stiff_extremes_include_the_steps(self):
+        """RODAS4 (the default) samples its interpolant inside each step for the extremes: they
+        bound the step-end samples and exceed them by little."""
+        for drive in dosing.DRIVES:
+            m = dosing.Model(drive)
+            traj = m.simulate(cycles=1, sample=0)
+            c = traj.cycles[0]
+            self.assertGreaterEqual(c.p_disp_max, traj.p_disp.max(), drive)
+            self.assertLessEqual(c.p_disp_min, traj.p_disp.min(), drive)
+            self.assertLess(c.p_disp_max / traj.p_disp.max() - 1.0, 1e-4, drive)
+            self.assertGreaterEqual(c.motor_torque_max, traj.motor_torque.max(), drive)
 
     def test_simulation_does_not_change_the_figures(self):
         for drive, n in (("hydraulic", 1), ("cam", 2)):
