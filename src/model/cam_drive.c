@@ -98,11 +98,9 @@ static void unpack(dose_model_t *m, const double *y)
     s->v = lift[1] * s->omega;
 }
 
-static void flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in)
+double cam_pressure_angle(const dose_model_t *m, const double lift[3])
 {
-    const model_params_t *p = &m->params;
-    *q_out = valve_flow(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
-    *q_in = valve_flow(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
+    return atan((lift[1] - m->params.cam_eccentricity) / (lift[0] + m->derived.cam_s0));
 }
 
 /* F_rest: the follower force without its inertial term. */
@@ -139,7 +137,7 @@ static int rhs(double t, const double *y, double *dydt, void *user)
                      p->shaft_viscous_friction * omega) /
                     (d->inertia + inertial * sp * sp);
     double q_out, q_in;
-    flows(m, p_disp, &q_out, &q_in);
+    dispenser_valve_flows(m, p_disp, &q_out, &q_in);
     dydt[Y_P_DISP] = (d->A2 * sp * omega - q_out + q_in) /
                      (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - lift[0])));
     dydt[Y_V_OUT] = q_out;
@@ -242,14 +240,14 @@ static void sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     if (cam_profile(m, y[Y_PHI], lift) != 0 || rhs(m->t, y, dydt, (void *)(uintptr_t)m) != 0) return;
     s->x = lift[0];
     s->v = lift[1] * y[Y_OMEGA];
-    flows(m, y[Y_P_DISP], &s->q_delivery, &s->q_supply);
+    dispenser_valve_flows(m, y[Y_P_DISP], &s->q_delivery, &s->q_supply);
     s->motor_torque = m->u * model_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
     s->drive_torque = s->motor_torque * p->gear_ratio * p->gear_efficiency;
     double accel = lift[2] * y[Y_OMEGA] * y[Y_OMEGA] + lift[1] * dydt[Y_OMEGA];
     double follower = p->plunger_mass * accel / (1.0 - p->cam_friction) +
                       follower_rest_force(m, lift, y[Y_OMEGA], y[Y_P_DISP]);
     s->load_torque = follower * lift[1];
-    s->pressure_angle = atan((lift[1] - p->cam_eccentricity) / (lift[0] + m->derived.cam_s0));
+    s->pressure_angle = cam_pressure_angle(m, lift);
 }
 
 static void initial_state(dose_model_t *m)

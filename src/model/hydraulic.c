@@ -51,8 +51,7 @@ static void unpack(dose_model_t *m, const double *y)
 static void flows(const dose_model_t *m, const double *y, double *q_out, double *q_in, double *q_unload)
 {
     const model_params_t *p = &m->params;
-    *q_out = valve_flow(p->delivery_conductance, y[Y_P_DISP] - p->delivery_pressure, p->transition_pressure);
-    *q_in = valve_flow(p->supply_conductance, p->supply_pressure - y[Y_P_DISP], p->transition_pressure);
+    dispenser_valve_flows(m, y[Y_P_DISP], q_out, q_in);
     *q_unload = (1.0 - m->u) * orifice_flow(p->pump_unload_conductance, y[Y_P_POW] - p->pump_inlet_pressure);
 }
 

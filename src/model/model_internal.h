@@ -146,6 +146,10 @@ double model_motor_torque(const dose_model_t *m, double omega_m);
 double plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp);
 double plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp);
 double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp);
+/* Q1 (delivery valve, to the consumer) and Q2 (supply valve, from the tank) at p_disp. */
+void dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in);
+/* The cam's pressure angle alpha for a lift s, s', s'' (docs/model.md, "Cam drive"). */
+double cam_pressure_angle(const dose_model_t *m, const double lift[3]);
 /* Cam profile s, s', s'' at absolute angle phi within the frozen phase; nonzero on hook failure. */
 int cam_profile(const dose_model_t *m, double phi, double s[3]);
 /* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */

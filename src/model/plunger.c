@@ -1,4 +1,5 @@
-/* Forces on the plunger and the motor torque, shared by both drives (docs/model.md, "Elements"). */
+/* The elements both drives share: motor torque, forces on the plunger, the dispenser's check
+ * valves (docs/model.md, "Elements"). */
 #include <math.h>
 
 #include "model/elements.h"
@@ -35,4 +36,11 @@ double plunger_driving_force(const dose_model_t *m, double x, double p_pow, doub
     return d->A1 * p_pow - d->A2 * p_disp - d->A3 * p->power_overflow_pressure +
            d->A4 * p->dispenser_overflow_pressure -
            p->spring_rate * (p->spring_preload + x);
+}
+
+void dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in)
+{
+    const model_params_t *p = &m->params;
+    *q_out = valve_flow(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
+    *q_in = valve_flow(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
 }

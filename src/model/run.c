@@ -24,8 +24,7 @@ static void track(const dose_model_t *m, cycle_tracker_t *c)
     if (m->drive == DOSE_DRIVE_CAM) {
         double lift[3];
         if (cam_profile(m, s->phi, lift) == 0)
-            c->alpha_max = fmax(c->alpha_max, fabs(atan((lift[1] - p->cam_eccentricity) /
-                                                         (lift[0] + m->derived.cam_s0))));
+            c->alpha_max = fmax(c->alpha_max, fabs(cam_pressure_angle(m, lift)));
     }
 }
 
