@@ -31,6 +31,15 @@ static void output(const struct dose_ode *ode, double t_now, double *t, double *
         ode_state_at(ode, t_now, y);
 }
 
+/* The caller's point moves to the root; the integrator keeps its step. */
+static int stop_at_root(struct dose_ode *ode, double troot, double *t, double *y)
+{
+    ode->t_user = troot;
+    ode->stats.nroots++;
+    output(ode, troot, t, y);
+    return DOSE_ROOT;
+}
+
 /* A step shortened to land on tout often has so small an error that the controller only
  * proposes its largest growth (x10 for DOPRI5, x5 for RODAS4): that says nothing about the size
  * the solution allows, so go on with the size planned before the shortening if it is larger.
@@ -143,12 +152,8 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
                 output(ode, ode->t_old, t, y);
                 return rc;
             }
-            if (rc == DOSE_ROOT) {
-                ode->t_user = troot;
-                ode->stats.nroots++;
-                output(ode, troot, t, y);
-                return DOSE_ROOT;
-            }
+            if (rc == DOSE_ROOT)
+                return stop_at_root(ode, troot, t, y);
         }
         ode->t_user = ode->t;
         if (one_step)
@@ -193,12 +198,8 @@ int ode_drive(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
                 output(ode, ode->t_user, t, y);
                 return rc;
             }
-            if (rc == DOSE_ROOT) {
-                ode->t_user = troot;
-                ode->stats.nroots++;
-                output(ode, troot, t, y);
-                return DOSE_ROOT;
-            }
+            if (rc == DOSE_ROOT)
+                return stop_at_root(ode, troot, t, y);
         }
         ode->t_user = tend;
         if (tend == tout || one_step) { /* one step: finishing the current one counts */
