@@ -75,8 +75,7 @@ static void test_mass_balance_of_compressible_liquid(void **state)
 
 /* Stiffer liquid and walls: the dose tends to the geometric volume. Nearly all of the default
  * gap (0.37 %) is the liquid's compression at full chamber, K2*dp*(dV + A2*L)/(A2*L) = 0.36 %,
- * so stiffening k-fold must shrink the gap about k-fold. (The explicit method's cost grows with
- * the stiffness: the factors stay small here.) */
+ * so stiffening k-fold must shrink the gap about k-fold. */
 static void test_dose_tends_to_geometric_volume(void **state)
 {
     (void)state;
@@ -94,6 +93,33 @@ static void test_dose_tends_to_geometric_volume(void **state)
         dose_model_free(m);
     }
     assert_close(gaps[0], 0.0037, 0.05);
+}
+
+/* Stiffer liquid and walls and wider valves together: the dose goes to the geometric volume. */
+static void test_dose_tends_to_geometric_volume_with_open_valves(void **state)
+{
+    (void)state;
+    static const double stiffness[] = {1.0, 5.5, 30.0}, openness[] = {1.0, 3.16, 10.0};
+    double previous_gap = 1.0;
+    for (int k = 0; k < 3; k++) {
+        for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
+            static const char *const names[] = {"dispenser.liquid_modulus", "dispenser.wall_modulus",
+                                                "valve.delivery_conductance", "valve.supply_conductance", NULL};
+            const double values[] = {2.2e9 * stiffness[k], 2e11 * stiffness[k], 6e-8 * openness[k],
+                                     2e-7 * openness[k]};
+            dose_model_t *m = model_with(drive, names, values);
+            dose_cycle_t c;
+            run_cycles(m, 1, &c);
+            double gap = 1.0 - c.volumetric_efficiency;
+            assert_true(gap > 0.0);
+            if (drive == DOSE_DRIVE_HYDRAULIC) {
+                assert_true(gap < previous_gap);
+                previous_gap = gap;
+            }
+            if (k == 2) assert_true(gap < 2e-4); /* from 0.37 % at the defaults */
+            dose_model_free(m);
+        }
+    }
 }
 
 static double delivered_with(int drive, const char *name, double value)
@@ -212,6 +238,7 @@ int main(void)
         cmocka_unit_test(test_default_cam_cycle_matches_reference),
         cmocka_unit_test(test_mass_balance_of_compressible_liquid),
         cmocka_unit_test(test_dose_tends_to_geometric_volume),
+        cmocka_unit_test(test_dose_tends_to_geometric_volume_with_open_valves),
         cmocka_unit_test(test_dose_falls_with_delivery_pressure_and_dead_volume),
         cmocka_unit_test(test_motor_energy_exceeds_hydraulic_work),
         cmocka_unit_test(test_cam_cycle_is_one_revolution_at_mean_speed),
