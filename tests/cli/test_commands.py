@@ -88,7 +88,10 @@ class Compare(TempDirTestCase):
 
 class Progress(TempDirTestCase):
     def run_with_stderr_on_a_terminal(self, *args):
-        master, slave = pty.openpty()
+        try:
+            master, slave = pty.openpty()
+        except OSError as e:  # e.g. a chroot without /dev/pts: no terminal to test with
+            self.skipTest(f"no pseudo-terminal available ({e})")
         try:
             p = subprocess.run([DOSESIM, *args], stdout=subprocess.PIPE, stderr=slave, cwd=self.dir, timeout=600)
             os.close(slave)
