@@ -12,45 +12,11 @@
 
 /* ---- bouncing ball ----------------------------------------------------------------------- */
 
-/* Drop from 1 m, restitution 0.8: impact k at t_k = t_1 + sum 2 u_j / g, u_j = 0.8^j v_1.
- * zero_height: the jump puts the ball exactly on the floor (g = 0 at the restart: inactive until
- * it leaves zero), with both directions watched; otherwise the interpolated height is kept and
- * only falling crossings are watched. */
-static void bounce(int zero_height)
-{
-    const double e = 0.8, h0 = 1.0;
-    const int dir_falling = -1;
-    dose_ode_t *ode = dose_ode_new(2, ball, NULL);
-    double y[2] = {h0, 0.0}, t;
-    int which[1];
-    assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-12), DOSE_OK);
-    assert_int_equal(dose_ode_set_roots(ode, 1, height, zero_height ? NULL : &dir_falling), DOSE_OK);
-    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
-    double t_exact = sqrt(2.0 * h0 / GRAVITY), v = GRAVITY * t_exact;
-    for (int k = 1; k <= 10; k++) {
-        assert_int_equal(dose_ode_advance(ode, 100.0, &t, y), DOSE_ROOT);
-        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
-        assert_int_equal(which[0], -1);
-        if (!(fabs(t - t_exact) < 1e-10))
-            fail_msg("impact %d at %.15g, exact %.15g", k, t, t_exact);
-        assert_true(y[0] <= 0.0 && y[0] > -1e-12); /* the crossing has happened */
-        assert_true(fabs(y[1] + v) < 1e-9);
-        if (zero_height)
-            y[0] = 0.0;
-        y[1] = -e * y[1];
-        assert_int_equal(dose_ode_init(ode, t, y), DOSE_OK);
-        v *= e;
-        t_exact += 2.0 * v / GRAVITY;
-    }
-    assert_int_equal(stats_of(ode).nroots, 10);
-    dose_ode_free(ode);
-}
-
 static void test_bouncing_ball_impact_times(void **state)
 {
     (void)state;
-    bounce(0);
-    bounce(1);
+    check_bouncing_ball(DOSE_METHOD_DOPRI5, 0, 1e-12);
+    check_bouncing_ball(DOSE_METHOD_DOPRI5, 1, 1e-12);
 }
 
 /* ---- sin t: roots at k pi, direction filters --------------------------------------------- */

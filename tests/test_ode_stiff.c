@@ -207,34 +207,8 @@ static void test_prothero_robinson_order(void **state)
 static void test_bouncing_ball(void **state)
 {
     (void)state;
-    for (int zero_height = 0; zero_height <= 1; zero_height++) {
-        const double e = 0.8;
-        const int falling = -1;
-        dose_ode_t *ode = new_rodas(2, ball, NULL);
-        double y[2] = {1.0, 0.0}, t;
-        int which[1];
-        assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-12), DOSE_OK);
-        assert_int_equal(dose_ode_set_roots(ode, 1, height, zero_height ? NULL : &falling),
-                         DOSE_OK);
-        assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
-        double t_exact = sqrt(2.0 / GRAVITY), v = GRAVITY * t_exact;
-        for (int k = 1; k <= 10; k++) {
-            assert_int_equal(dose_ode_advance(ode, 100.0, &t, y), DOSE_ROOT);
-            assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
-            assert_int_equal(which[0], -1);
-            if (!(fabs(t - t_exact) < 1e-10))
-                fail_msg("impact %d at %.15g, exact %.15g", k, t, t_exact);
-            assert_true(y[0] <= 0.0 && y[0] > -1e-10);
-            if (zero_height)
-                y[0] = 0.0;
-            y[1] = -e * y[1];
-            assert_int_equal(dose_ode_init(ode, t, y), DOSE_OK);
-            v *= e;
-            t_exact += 2.0 * v / GRAVITY;
-        }
-        assert_int_equal(stats_of(ode).nroots, 10);
-        dose_ode_free(ode);
-    }
+    check_bouncing_ball(DOSE_METHOD_RODAS4, 0, 1e-10);
+    check_bouncing_ball(DOSE_METHOD_RODAS4, 1, 1e-10);
 }
 
 /* sin t from 0 (a root at t0: inactive until g leaves zero), each direction filter */
