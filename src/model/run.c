@@ -196,22 +196,29 @@ static int integration_failed(dose_model_t *m, int rc, double t)
     return model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
 }
 
-static int run(dose_model_t *m, double t_end, control_kind_t control, dose_cycle_t *out)
+/* Everything that can refuse a run, before anything of the model changes: a refused run leaves
+ * the model exactly as it was. */
+static int prepare_run(dose_model_t *m)
 {
     int rc = model_validate(m);
-    if (rc != DOSE_OK) return rc;
+    if (rc == DOSE_OK) rc = configure_solver(m);
+    return rc;
+}
+
+/* Integrate from the current state to t_end with the control input u held (or the built-in
+ * cycle controller), after prepare_run succeeded. */
+static int run(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+{
+    int rc;
     if (m->pristine) m->ops->initial_state(m);
     m->pristine = 0;
-    if ((rc = configure_solver(m)) != DOSE_OK) return rc;
     m->error[0] = '\0';
+    m->u = u;
 
     run_context_t *run = &m->run;
     memset(run, 0, sizeof *run);
     run->control = control;
-    if (control == CONTROL_CYCLE) {
-        m->u = 1.0;
-        run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
-    }
+    if (control == CONTROL_CYCLE) run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
     m->ops->begin_segment(m);
     if ((rc = restart(m)) != DOSE_OK) return model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
 
@@ -283,11 +290,8 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (!(u >= 0.0 && u <= 1.0)) return model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     double t_end = m->t + dt;
     if (!(t_end > m->t)) return model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
-    double u_before = m->u;
-    m->u = u;
-    int rc = run(m, t_end, CONTROL_HELD, NULL);
-    if (rc == DOSE_EINCONSISTENT || rc == DOSE_EINVAL) m->u = u_before; /* refused before starting */
-    return rc;
+    int rc = prepare_run(m);
+    return rc != DOSE_OK ? rc : run(m, t_end, CONTROL_HELD, u, NULL);
 }
 
 int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
@@ -295,5 +299,6 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
     if (m == NULL) return DOSE_EINVAL;
     if (out != NULL && out->size < sizeof(uint32_t))
         return model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
-    return run(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, out);
+    int rc = prepare_run(m);
+    return rc != DOSE_OK ? rc : run(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
 }
