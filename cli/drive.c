@@ -14,3 +14,11 @@ int drive_parse(const char *text)
 }
 
 const char *drive_name(int drive) { return drive == DOSE_DRIVE_CAM ? "cam" : "hydraulic"; }
+
+int drive_param_info(int index, int drive, dose_param_info_t *p)
+{
+    memset(p, 0, sizeof *p);
+    p->size = sizeof *p;
+    if (dose_param_info(index, p) != DOSE_OK) return 0;
+    return drive < 0 || (p->drives & (1 << drive)) != 0;
+}

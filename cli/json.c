@@ -128,10 +128,7 @@ void json_params(FILE *f, int drive)
     int count = dose_param_count(), first = 1;
     for (int i = 0; i < count; i++) {
         dose_param_info_t p;
-        memset(&p, 0, sizeof p);
-        p.size = sizeof p;
-        if (dose_param_info(i, &p) != DOSE_OK) continue;
-        if (drive >= 0 && !(p.drives & (1 << drive))) continue;
+        if (!drive_param_info(i, drive, &p)) continue;
         int kind = p.flags & DOSE_PARAM_KIND_MASK;
         fputs(first ? "    {\"name\": " : ",\n    {\"name\": ", f);
         first = 0;

@@ -4,7 +4,6 @@
 #include "report.h"
 
 #include <stdlib.h>
-#include <string.h>
 
 #include "drive.h"
 #include "escape.h"
@@ -49,10 +48,8 @@ static void solver_text(const design_t *d, char *out, size_t size)
     dose_get(d->model, "solver.rtol", &rtol);
     int index = dose_param_find("solver.method");
     dose_param_info_t p;
-    memset(&p, 0, sizeof p);
-    p.size = sizeof p;
     const char *name = "?";
-    if (index >= 0 && dose_param_info(index, &p) == DOSE_OK && (int)method < p.nlabels) name = p.labels[(int)method];
+    if (index >= 0 && drive_param_info(index, -1, &p) && (int)method < p.nlabels) name = p.labels[(int)method];
     snprintf(out, size, "%s, rtol %g", name, rtol);
 }
 
@@ -190,9 +187,7 @@ static void parameters_table(FILE *f, const report_t *r)
     int count = dose_param_count();
     for (int i = 0; i < count; i++) {
         dose_param_info_t p;
-        memset(&p, 0, sizeof p);
-        p.size = sizeof p;
-        if (dose_param_info(i, &p) != DOSE_OK) continue;
+        if (!drive_param_info(i, -1, &p)) continue;
         int used = 0, changed = 0;
         for (size_t d = 0; d < r->n; d++) {
             used |= (p.drives & (1 << r->designs[d].drive)) != 0;

@@ -159,9 +159,7 @@ void table_params(FILE *f, int drive)
     char unit[64], bounds[128], value[64];
     for (int i = 0; i < count; i++) {
         dose_param_info_t p;
-        memset(&p, 0, sizeof p);
-        p.size = sizeof p;
-        if (dose_param_info(i, &p) != DOSE_OK) continue;
+        if (!drive_param_info(i, -1, &p)) continue;
         if (strlen(p.name) > name_w) name_w = strlen(p.name);
         units_pretty(p.unit, unit, sizeof unit);
         if (units_display_width(unit) > unit_w) unit_w = units_display_width(unit);
@@ -180,10 +178,7 @@ void table_params(FILE *f, int drive)
     fputs("  description\n", f);
     for (int i = 0; i < count; i++) {
         dose_param_info_t p;
-        memset(&p, 0, sizeof p);
-        p.size = sizeof p;
-        if (dose_param_info(i, &p) != DOSE_OK) continue;
-        if (drive >= 0 && !(p.drives & (1 << drive))) continue;
+        if (!drive_param_info(i, drive, &p)) continue;
         pad_left_aligned(f, p.name, name_w);
         fputs("  ", f), pad_left_aligned(f, units_pretty(p.unit, unit, sizeof unit), unit_w);
         for (int dr = DOSE_DRIVE_HYDRAULIC; dr >= DOSE_DRIVE_CAM; dr--) {
