@@ -54,6 +54,12 @@ void model_derive(dose_model_t *m)
         d->B4 = disp->viscous;
     }
     d->inertia = p->motor_inertia * p->gear_ratio * p->gear_ratio + p->shaft_inertia;
+    /* the constant overflow pressures' and the spring preload's shares of the plunger's forces
+     * (A3 = B7 = 0 for the cam drive) */
+    d->breakaway_fixed = p->friction_static + d->B7 * fabs(p->power_overflow_pressure) +
+                         d->B8 * fabs(p->dispenser_overflow_pressure);
+    d->force_fixed = -d->A3 * p->power_overflow_pressure + d->A4 * p->dispenser_overflow_pressure -
+                     p->spring_rate * p->spring_preload;
     d->v_geometric = d->A2 * p->plunger_stroke;
     derive_cam_phases(d, p);
 }

@@ -16,6 +16,8 @@ typedef struct model_derived {
     double K1, K2;                  /* effective compressibilities, 1/Pa */
     double g1, g2;                  /* pump torque and delivery per radian, m^3/rad */
     double inertia;                 /* I = I_motor*i^2 + I_shaft */
+    double breakaway_fixed;         /* F0 + B7|p7| + B8|p8|: the part of F_fric(0) no state moves */
+    double force_fixed;             /* -A3 p7 + A4 p8 - c x0: the part of P no state moves */
     double v_geometric;             /* A2*L */
     double cam_s0;                  /* sqrt(R0^2 - e^2) */
     double phase_start[4], phase_length[4]; /* cam phases within one revolution */

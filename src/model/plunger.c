@@ -16,10 +16,7 @@ double model_motor_torque(const dose_model_t *m, double omega_m)
 double plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp)
 {
     const model_derived_t *d = &m->derived;
-    const model_params_t *p = &m->params;
-    return p->friction_static + d->B5 * fabs(p_pow) + d->B6 * fabs(p_disp) +
-           d->B7 * fabs(p->power_overflow_pressure) + /* B7 = 0 for the cam drive */
-           d->B8 * fabs(p->dispenser_overflow_pressure);
+    return d->breakaway_fixed + d->B5 * fabs(p_pow) + d->B6 * fabs(p_disp);
 }
 
 double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp)
@@ -31,11 +28,7 @@ double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_
 double plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp)
 {
     const model_derived_t *d = &m->derived;
-    const model_params_t *p = &m->params;
-    /* A1 = A3 = 0 for the cam drive */
-    return d->A1 * p_pow - d->A2 * p_disp - d->A3 * p->power_overflow_pressure +
-           d->A4 * p->dispenser_overflow_pressure -
-           p->spring_rate * (p->spring_preload + x);
+    return d->A1 * p_pow - d->A2 * p_disp + d->force_fixed - m->params.spring_rate * x;
 }
 
 void dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in)
