@@ -43,7 +43,7 @@ static void bench(int drive, const char *method, double rtol)
 
 int main(void)
 {
-    static const char *const methods[] = {"dopri5", "rodas4"};
+    static const char *const methods[] = {"dopri5", "rodas4", "rodas5p"};
     static const double rtols[] = {1e-6, 1e-9};
     printf("libdose %s: one dosing cycle (the last of >= 3 cycles and >= 1 s of runs)\n", dose_version_string());
     printf("%-9s %-7s %7s %10s %10s %10s %8s %9s %10s\n", "drive", "method", "rtol", "cycles/s", "steps",

@@ -40,8 +40,9 @@
  * are not A-stable and the model's lightly damped hydraulic modes cap their steps) and up to 20
  * error-test failures per step (CVODE's 7 end the default cam cycle at rtol 1e-6, where the
  * delivery valve's sqrt law has an infinite derivative). */
-enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_CVODE, SOLVER_CVODE_TUNED, N_SOLVERS };
-static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "cvode", "cvode-t"};
+enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_RODAS5P, SOLVER_CVODE, SOLVER_CVODE_TUNED, N_SOLVERS };
+static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "rodas5p", "cvode", "cvode-t"};
+static const int libdose_methods[SOLVER_CVODE] = {DOSE_METHOD_DOPRI5, DOSE_METHOD_RODAS4, DOSE_METHOD_RODAS5P};
 enum { N_DRIVES = 2, N_RTOLS = 5, MAX_ROWS = N_DRIVES * N_SOLVERS * N_RTOLS };
 static const int drives[N_DRIVES] = {DOSE_DRIVE_HYDRAULIC, DOSE_DRIVE_CAM};
 static const char *const drive_names[N_DRIVES] = {"hydraulic", "cam"};
@@ -304,7 +305,7 @@ static int run_config(int d, int solver, double rtol, int repeat, double min_tim
         cvode_close(cv);
 #endif
     } else {
-        dose_model_t *m = libdose_open(drives[d], solver == SOLVER_DOPRI5 ? DOSE_METHOD_DOPRI5 : DOSE_METHOD_RODAS4, rtol);
+        dose_model_t *m = libdose_open(drives[d], libdose_methods[solver], rtol);
         if (m != NULL) rc = measure(libdose_cycle, m, repeat, min_time, r);
         dose_model_free(m);
     }

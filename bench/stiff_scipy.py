@@ -551,7 +551,7 @@ def main():
     print(line(head))
     if args.markdown:
         print("|" + "|".join("---" if k < 2 else "---:" for k in range(len(head))) + "|")
-    order = {"dopri5": 0, "rodas4": 1, "cvode": 2, "cvode-t": 3, "radau": 4, "rk45": 5}
+    order = {"dopri5": 0, "rodas4": 1, "rodas5p": 2, "cvode": 3, "cvode-t": 4, "radau": 5, "rk45": 6}
     for drive in ("hydraulic", "cam"):
         for r in sorted((r for r in rows if r["drive"] == drive), key=lambda r: (order.get(r["solver"], 9), -r["rtol"])):
             name = r["solver"] + ("*" if r.get("scaled") else "")
@@ -564,13 +564,28 @@ def main():
                         fmt_i(r["nfev"]), fmt_i(r["njac"]), fmt_i(r["nlu"]), fmt_i(r["events"]), fmt_e(r["err_vdel"]),
                         fmt_e(r["err_dur"]), ratio]))
 
-    # Ratios: libdose RODAS4 at each rtol against the fastest run of each other solver that is at
-    # least as accurate (max of both errors), and against the same rtol.
-    print("\nratios: libdose rodas4 cycles/s over the other's; 'matched' = the other's fastest run whose")
-    print("error max(err_vdel, err_dur) is at most rodas4's (the rtol it needed in brackets)")
-    others = [s for s in ("dopri5", "cvode", "cvode-t", "radau") if any(r["solver"] == s for r in rows)]
+    # Ratios: each libdose stiff method at each rtol against the fastest run of each other solver
+    # that is at least as accurate (max of both errors), and against the same rtol.
+    for stiff in ("rodas4", "rodas5p"):
+        ratios_and_targets(rows, stiff)
+
+    # Do the Python model and libdose agree? (Radau at its tightest tolerance against the reference)
+    print()
+    for drive in ("hydraulic", "cam") if c_rows else ():
+        tight = min((r for r in py_rows if r["drive"] == drive and r["solver"] == "radau"), key=lambda r: r["rtol"])
+        print("check %-9s: SciPy Radau rtol %.0e duration %.7f s, dose %.5f mL; libdose reference %.7f s, "
+              "%.5f mL: agree to %.1e" % (drive, tight["rtol"], tight["duration"], tight["v_delivered"] * 1e6,
+                                          refs[drive][0], refs[drive][1] * 1e6, tight["err"]))
+
+
+def ratios_and_targets(rows, stiff):
+    """The ratios of one libdose stiff method over the others, and the issue's targets."""
+    print("\nratios: libdose %s cycles/s over the other's; 'matched' = the other's fastest run whose" % stiff)
+    print("error max(err_vdel, err_dur) is at most %s's (the rtol it needed in brackets)" % stiff)
+    others = [s for s in ("dopri5", "rodas4", "rodas5p", "cvode", "cvode-t", "radau")
+              if s != stiff and any(r["solver"] == s for r in rows)]
     for drive in ("hydraulic", "cam"):
-        for ro in sorted((r for r in rows if r["drive"] == drive and r["solver"] == "rodas4"), key=lambda r: -r["rtol"]):
+        for ro in sorted((r for r in rows if r["drive"] == drive and r["solver"] == stiff), key=lambda r: -r["rtol"]):
             parts = []
             for s in others:
                 cand = [r for r in rows if r["drive"] == drive and r["solver"] == s]
@@ -586,14 +601,14 @@ def main():
             rk = [r for r in rows if r["drive"] == drive and r["solver"] == "rk45" and r["rtol"] == ro["rtol"]]
             if rk:
                 parts.append("rk45* %.0fx same" % (ro["cps"] / rk[0]["cps"]))
-            print("%-9s rodas4 %.0e (err %.1e): %s" % (drive, ro["rtol"], ro["err"], "; ".join(parts)))
+            print("%-9s %s %.0e (err %.1e): %s" % (drive, stiff, ro["rtol"], ro["err"], "; ".join(parts)))
 
-    # The issue's targets: the default hydraulic cycle, libdose RODAS4 at rtol 1e-6.
-    ro = [r for r in rows if r["drive"] == "hydraulic" and r["solver"] == "rodas4" and r["rtol"] == 1e-6]
+    # The issue's targets: the default hydraulic cycle, the libdose stiff method at rtol 1e-6.
+    ro = [r for r in rows if r["drive"] == "hydraulic" and r["solver"] == stiff and r["rtol"] == 1e-6]
     if ro:
         ro = ro[0]
-        print("\ntargets: default hydraulic cycle, libdose rodas4 at rtol 1e-6 (%.4g cycles/s, error %.1e)"
-              % (ro["cps"], ro["err"]))
+        print("\ntargets: default hydraulic cycle, libdose %s at rtol 1e-6 (%.4g cycles/s, error %.1e)"
+              % (stiff, ro["cps"], ro["err"]))
         for s, target in (("dopri5", 30.0), ("cvode", 1.5), ("cvode-t", 1.5), ("radau", 300.0)):
             cand = [r for r in rows if r["drive"] == "hydraulic" and r["solver"] == s and r["cps"] is not None]
             if not cand:
@@ -610,14 +625,6 @@ def main():
             print("  vs %-8s >= %5.1fx: %s at the same rtol, %s at matched accuracy (%s): %s" % (
                 s, target, "%.1fx" % same_x if same_x else "-", "%.1fx" % match_x if match_x else "-", match_txt,
                 "met" if shown is not None and shown >= target else "NOT met"))
-
-    # Do the Python model and libdose agree? (Radau at its tightest tolerance against the reference)
-    print()
-    for drive in ("hydraulic", "cam") if c_rows else ():
-        tight = min((r for r in py_rows if r["drive"] == drive and r["solver"] == "radau"), key=lambda r: r["rtol"])
-        print("check %-9s: SciPy Radau rtol %.0e duration %.7f s, dose %.5f mL; libdose reference %.7f s, "
-              "%.5f mL: agree to %.1e" % (drive, tight["rtol"], tight["duration"], tight["v_delivered"] * 1e6,
-                                          refs[drive][0], refs[drive][1] * 1e6, tight["err"]))
 
 
 if __name__ == "__main__":

@@ -82,7 +82,8 @@ DOSE_API const char *dose_strerror(int code);
  * Solves y' = f(t, y), y in R^n, with error control, dense output and root finding on g(t, y).
  * Methods: DOSE_METHOD_DOPRI5 (Dormand-Prince 5(4), Hairer's dopri5 step control; default),
  * DOSE_METHOD_RK4 (classic fixed-step Runge-Kutta, deterministic cost per step),
- * DOSE_METHOD_RODAS4 (L-stable Rosenbrock 4(3) with dense output, for stiff problems).
+ * DOSE_METHOD_RODAS4 (L-stable Rosenbrock 4(3) with dense output, for stiff problems),
+ * DOSE_METHOD_RODAS5P (Steinebach's L-stable Rosenbrock 5(4), dense output; tight tolerances).
  *
  * Callback contract (as SUNDIALS): return 0 on success, > 0 for a recoverable failure (the
  * step is retried with a smaller size), < 0 to stop the integration with DOSE_ECALLBACK.
@@ -95,7 +96,7 @@ typedef int (*dose_root_fn)(double t, const double *y, double *g, void *user);
 /** Jacobian J[i*n + j] = d f_i / d y_j (row-major n x n); fy = f(t, y) is given for free. */
 typedef int (*dose_jac_fn)(double t, const double *y, const double *fy, double *jac, void *user);
 
-enum { DOSE_METHOD_DOPRI5 = 0, DOSE_METHOD_RK4 = 1, DOSE_METHOD_RODAS4 = 2 };
+enum { DOSE_METHOD_DOPRI5 = 0, DOSE_METHOD_RK4 = 1, DOSE_METHOD_RODAS4 = 2, DOSE_METHOD_RODAS5P = 3 };
 
 /** The most root functions one integrator watches (storage is part of the object). */
 #define DOSE_ODE_MAX_ROOTS 32

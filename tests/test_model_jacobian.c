@@ -42,6 +42,10 @@ static int compare_at(dose_model_t *m, const double *y, const char *what)
     assert_int_equal(m->ops->rhs(0.0, y, f, m), 0);
     assert_int_equal(m->ops->jacobian(0.0, y, f, ja, m), 0);
     difference_jacobian(m, y, jd);
+    /* at rest the hydraulic drive's x and v are constants of the segment: the analytic Jacobian
+     * leaves their columns out on purpose (jacobian.c), while the right-hand side still reads them */
+    if (m->drive == DOSE_DRIVE_HYDRAULIC && m->mode != DOSE_MODE_SLIDE_FWD && m->mode != DOSE_MODE_SLIDE_BWD)
+        for (size_t i = 0; i < n; i++) jd[i * n + HYD_X] = jd[i * n + HYD_V] = 0.0;
     for (size_t i = 0; i < n; i++) {
         double row = fabs(f[i]);
         for (size_t k = 0; k < n; k++) row += fabs(ja[i * n + k]) * scale[k];

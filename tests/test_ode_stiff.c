@@ -1,6 +1,7 @@
-/* The stiff method (DOSE_METHOD_RODAS4): published reference solutions (Robertson, Van der
- * Pol), order on Prothero-Robinson, events and dense output through the method interface, the
- * user Jacobian, the singular-matrix path, and its counters. */
+/* The stiff methods (DOSE_METHOD_RODAS4, DOSE_METHOD_RODAS5P), every test for each: published
+ * reference solutions (Robertson, Van der Pol), order on Prothero-Robinson, events and dense
+ * output through the method interface, the user Jacobian, the singular-matrix path, the
+ * integral states left out of the linear algebra, and the counters. */
 #include <float.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,11 +13,23 @@
 
 #define PI 3.14159265358979323846
 
-static dose_ode_t *new_rodas(size_t n, dose_rhs_fn f, void *u)
+/* The method under test: cmocka's state of each test. */
+typedef struct stiff_method {
+    int id;
+    int order;    /* of the solution */
+    double gamma; /* the diagonal of the method */
+} stiff_method_t;
+
+static stiff_method_t rodas4 = {DOSE_METHOD_RODAS4, 4, 0.25};
+static stiff_method_t rodas5p = {DOSE_METHOD_RODAS5P, 5, 0.21193756319429014};
+
+static const stiff_method_t *method_of(void **state) { return *state; }
+
+static dose_ode_t *new_rodas(const stiff_method_t *method, size_t n, dose_rhs_fn f, void *u)
 {
     dose_ode_t *ode = dose_ode_new(n, f, u);
     assert_non_null(ode);
-    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_OK);
+    assert_int_equal(dose_ode_set_method(ode, method->id), DOSE_OK);
     return ode;
 }
 
@@ -40,10 +53,10 @@ static int robertson_jac(double t, const double *y, const double *fy, double *j,
     return 0;
 }
 
-static void run_robertson(dose_jac_fn jac, double tend, double rtol, double *y,
-                          dose_ode_stats_t *st)
+static void run_robertson(const stiff_method_t *method, dose_jac_fn jac, double tend, double rtol,
+                          double *y, dose_ode_stats_t *st)
 {
-    dose_ode_t *ode = new_rodas(3, robertson, NULL);
+    dose_ode_t *ode = new_rodas(method, 3, robertson, NULL);
     const double atol[3] = {1e-6 * rtol, 1e-12 * rtol, 1e-6 * rtol};
     double t;
     y[0] = 1.0, y[1] = 0.0, y[2] = 0.0;
@@ -58,7 +71,6 @@ static void run_robertson(dose_jac_fn jac, double tend, double rtol, double *y,
 
 static void test_robertson_reference(void **state)
 {
-    (void)state;
     /* t = 40: Hairer & Wanner II, IV.1 (to the digits given by several independent solvers) */
     const double r40[3] = {0.7158270687194, 9.1855347645578e-6, 0.28416374574583};
     /* t = 1e11: the IVP test set (Mazzia & Magherini), problem ROBER */
@@ -66,13 +78,13 @@ static void test_robertson_reference(void **state)
     double y[3];
     dose_ode_stats_t st;
 
-    run_robertson(NULL, 40.0, 1e-9, y, &st);
+    run_robertson(method_of(state), NULL, 40.0, 1e-9, y, &st);
     for (int i = 0; i < 3; i++)
         assert_close(y[i], r40[i], 1e-7);
     assert_true(st.naccept < 3000);
     assert_true(st.njac > 0 && st.ndecomp >= st.naccept);
 
-    run_robertson(NULL, 1e11, 1e-8, y, &st);
+    run_robertson(method_of(state), NULL, 1e11, 1e-8, y, &st);
     assert_close(y[0], r11[0], 1e-5);
     assert_close(y[1], r11[1], 1e-5);
     assert_close(y[2], r11[2], 1e-12);
@@ -82,11 +94,10 @@ static void test_robertson_reference(void **state)
 /* The user Jacobian and forward differences give the same answer (and cost fewer f's). */
 static void test_user_jacobian_matches_differences(void **state)
 {
-    (void)state;
     double ya[3], yd[3];
     dose_ode_stats_t sa, sd;
-    run_robertson(robertson_jac, 40.0, 1e-8, ya, &sa);
-    run_robertson(NULL, 40.0, 1e-8, yd, &sd);
+    run_robertson(method_of(state), robertson_jac, 40.0, 1e-8, ya, &sa);
+    run_robertson(method_of(state), NULL, 40.0, 1e-8, yd, &sd);
     for (int i = 0; i < 3; i++)
         assert_close(ya[i], yd[i], 1e-6);
     /* one Jacobian per accepted step (re-used after rejections), plus at most the failures */
@@ -108,9 +119,10 @@ static int vdpol(double t, const double *y, double *f, void *u)
     return 0;
 }
 
-static void run_vdpol(double y1, double rtol, double *y, dose_ode_stats_t *st)
+static void run_vdpol(const stiff_method_t *method, double y1, double rtol, double *y,
+                      dose_ode_stats_t *st)
 {
-    dose_ode_t *ode = new_rodas(2, vdpol, NULL);
+    dose_ode_t *ode = new_rodas(method, 2, vdpol, NULL);
     double t;
     y[0] = 2.0, y[1] = y1;
     assert_int_equal(dose_ode_set_tolerances(ode, rtol, rtol), DOSE_OK);
@@ -123,17 +135,16 @@ static void run_vdpol(double y1, double rtol, double *y, dose_ode_stats_t *st)
 
 static void test_van_der_pol_reference(void **state)
 {
-    (void)state;
     /* IVP test set VDPOL (mu = 1000, y0 = (2, 0), t = 2000) in Hairer's scaling */
     const double ref[2] = {1.706167732170469, -0.8928097010248125};
     double y[2];
     dose_ode_stats_t st;
-    run_vdpol(0.0, 1e-8, y, &st);
+    run_vdpol(method_of(state), 0.0, 1e-8, y, &st);
     assert_close(y[0], ref[0], 1e-7);
     assert_close(y[1], ref[1], 1e-7);
     assert_true(st.naccept < 7000);
     /* Hairer's start y0 = (2, -0.66) joins the same slow manifold within O(eps) */
-    run_vdpol(-0.66, 1e-7, y, &st);
+    run_vdpol(method_of(state), -0.66, 1e-7, y, &st);
     assert_close(y[0], ref[0], 1e-4);
     assert_close(y[1], ref[1], 1e-4);
 }
@@ -148,9 +159,9 @@ static int prothero(double t, const double *y, double *f, void *u)
 }
 
 /* Error at t = 1 with constant steps h (all accepted: a loose tolerance, hmax = h). */
-static double pr_fixed_step(double lambda, double h)
+static double pr_fixed_step(const stiff_method_t *method, double lambda, double h)
 {
-    dose_ode_t *ode = new_rodas(1, prothero, &lambda);
+    dose_ode_t *ode = new_rodas(method, 1, prothero, &lambda);
     double y = 0.0, t;
     assert_int_equal(dose_ode_set_tolerances(ode, 1e3, 1e3), DOSE_OK);
     assert_int_equal(dose_ode_set_initial_step(ode, h), DOSE_OK);
@@ -162,9 +173,9 @@ static double pr_fixed_step(double lambda, double h)
     return fabs(y - sin(1.0));
 }
 
-static double pr_adaptive(double lambda, double rtol, uint64_t *steps)
+static double pr_adaptive(const stiff_method_t *method, double lambda, double rtol, uint64_t *steps)
 {
-    dose_ode_t *ode = new_rodas(1, prothero, &lambda);
+    dose_ode_t *ode = new_rodas(method, 1, prothero, &lambda);
     double y = 0.0, t;
     assert_int_equal(dose_ode_set_tolerances(ode, rtol, rtol), DOSE_OK);
     assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
@@ -176,28 +187,31 @@ static double pr_adaptive(double lambda, double rtol, uint64_t *steps)
 
 static void test_prothero_robinson_order(void **state)
 {
-    (void)state;
-    /* nonstiff (lambda = -1): classical order 4, error ratio 2^4 on halving h */
-    double e1 = pr_fixed_step(-1.0, 0.1), e2 = pr_fixed_step(-1.0, 0.05);
+    const stiff_method_t *method = method_of(state);
+    const double order = method->order;
+    /* nonstiff (lambda = -1): the classical order, error ratio 2^order on halving h */
+    double e1 = pr_fixed_step(method, -1.0, 0.1), e2 = pr_fixed_step(method, -1.0, 0.05);
     double p = log2(e1 / e2);
-    if (!(p > 3.7 && p < 4.5))
-        fail_msg("observed order %.3f (errors %.3g, %.3g)", p, e1, e2);
+    if (!(p > order - 0.3 && p < order + 0.5))
+        fail_msg("observed order %.3f, expected %g (errors %.3g, %.3g)", p, order, e1, e2);
     /* very stiff (lambda = -1e6, h lambda = -1e5): L-stable and stiffly accurate, the error
      * stays of the size of the smooth solution's local error over lambda (no blow-up) */
-    e1 = pr_fixed_step(-1e6, 0.1), e2 = pr_fixed_step(-1e6, 0.05);
+    e1 = pr_fixed_step(method, -1e6, 0.1), e2 = pr_fixed_step(method, -1e6, 0.05);
     if (!(e1 < 1e-7 && e2 < 1e-7))
         fail_msg("stiff PR: errors %.3g, %.3g", e1, e2);
-    /* tolerance proportionality, nonstiff: steps grow like rtol^(-1/4) (1e4^(1/4) = 10) */
+    /* tolerance proportionality, nonstiff: steps grow like rtol^(-1/order) with the error
+     * estimate of order - 1 (1e5^(1/4) = 18, 1e5^(1/5) = 10) */
     uint64_t s1, s2;
-    double a1 = pr_adaptive(-1.0, 1e-6, &s1), a2 = pr_adaptive(-1.0, 1e-10, &s2);
-    assert_true(a1 < 1e-5 && a2 < 1e-9);
-    double growth = (double)s2 / (double)s1;
-    if (!(growth > 5.0 && growth < 20.0))
-        fail_msg("steps %llu -> %llu", (unsigned long long)s1, (unsigned long long)s2);
-    /* stiff (lambda = -1e4): the global error follows the tolerance. RODAS4's embedded
-     * estimate is pessimistic here (the order reduction of Rosenbrock methods on
-     * Prothero-Robinson, see docs/stiff.md): the error stays well below rtol */
-    a1 = pr_adaptive(-1e4, 1e-6, &s1), a2 = pr_adaptive(-1e4, 1e-9, &s2);
+    double a1 = pr_adaptive(method, -1.0, 1e-7, &s1), a2 = pr_adaptive(method, -1.0, 1e-12, &s2);
+    assert_true(a1 < 1e-6 && a2 < 1e-11);
+    double growth = (double)s2 / (double)s1, expected = pow(1e5, 1.0 / order);
+    if (!(growth > 0.5 * expected && growth < 2.0 * expected))
+        fail_msg("steps %llu -> %llu, expected a growth near %.3g", (unsigned long long)s1,
+                 (unsigned long long)s2, expected);
+    /* stiff (lambda = -1e4): the global error follows the tolerance. The embedded estimates
+     * are pessimistic here (the order reduction of Rosenbrock methods on Prothero-Robinson,
+     * see docs/stiff.md): the error stays well below rtol */
+    a1 = pr_adaptive(method, -1e4, 1e-6, &s1), a2 = pr_adaptive(method, -1e4, 1e-9, &s2);
     if (!(a1 < 1e-5 && a2 < 1e-8 && a2 < 1e-2 * a1))
         fail_msg("stiff PR errors %.3g (rtol 1e-6), %.3g (rtol 1e-9)", a1, a2);
 }
@@ -206,17 +220,15 @@ static void test_prothero_robinson_order(void **state)
 
 static void test_bouncing_ball(void **state)
 {
-    (void)state;
-    check_bouncing_ball(DOSE_METHOD_RODAS4, 0, 1e-10);
-    check_bouncing_ball(DOSE_METHOD_RODAS4, 1, 1e-10);
+    check_bouncing_ball(method_of(state)->id, 0, 1e-10);
+    check_bouncing_ball(method_of(state)->id, 1, 1e-10);
 }
 
 /* sin t from 0 (a root at t0: inactive until g leaves zero), each direction filter */
 static void test_sin_roots_with_directions(void **state)
 {
-    (void)state;
     for (int direction = -1; direction <= 1; direction++) {
-        dose_ode_t *ode = new_rodas(2, oscillator, NULL);
+        dose_ode_t *ode = new_rodas(method_of(state), 2, oscillator, NULL);
         double y[2] = {0.0, 1.0}, t;
         int which[1], found = 0, rc;
         assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-10), DOSE_OK);
@@ -251,9 +263,8 @@ static int parabola(double t, const double *y, double *g, void *u)
 /* Two crossings 1e-6 apart inside one step of the stiff method (y = t is exact). */
 static void test_double_crossing_inside_one_step(void **state)
 {
-    (void)state;
     double ab[2] = {0.5, 0.5 + 1e-6};
-    dose_ode_t *ode = new_rodas(1, unit_speed, ab);
+    dose_ode_t *ode = new_rodas(method_of(state), 1, unit_speed, ab);
     double y = 0.0, t;
     int which[1];
     assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
@@ -262,11 +273,13 @@ static void test_double_crossing_inside_one_step(void **state)
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
     assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
     assert_int_equal(which[0], -1);
-    assert_true(fabs(t - ab[0]) < 1e-14);
+    /* y = t is exact up to the round-off of the dense output's combinations of the stages
+     * (coefficients up to 80 for Rodas5P: a few 1e-14) */
+    assert_true(fabs(t - ab[0]) < 1e-13);
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ROOT);
     assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
     assert_int_equal(which[0], 1);
-    assert_true(fabs(t - ab[1]) < 1e-14);
+    assert_true(fabs(t - ab[1]) < 1e-13);
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
     assert_true(t == 1.0);
     assert_int_equal(stats_of(ode).naccept, 1);
@@ -274,16 +287,15 @@ static void test_double_crossing_inside_one_step(void **state)
 }
 
 /* Dense output: order 3 inside the steps, exact at their ends; switching a running integrator
- * from DOPRI5 to RODAS4 goes on from the caller's point. */
+ * from DOPRI5 to the stiff method goes on from the caller's point. */
 static void test_dense_output_and_method_switch(void **state)
 {
-    (void)state;
     dose_ode_t *ode = dose_ode_new(2, oscillator, NULL);
     double y[2] = {0.0, 1.0}, t, yd[2], maxerr = 0.0;
     assert_int_equal(dose_ode_set_tolerances(ode, 1e-8, 1e-8), DOSE_OK);
     assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, y), DOSE_OK);
-    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_OK);
+    assert_int_equal(dose_ode_set_method(ode, method_of(state)->id), DOSE_OK);
     while (t < 6.0) {
         double t0 = t;
         assert_int_equal(dose_ode_step(ode, 6.0, &t, y), DOSE_OK);
@@ -306,7 +318,12 @@ static void test_dense_output_and_method_switch(void **state)
 /* ---- singular iteration matrix ---------------------------------------------------------- */
 
 #define NSING 8
-static double sing_h0 = 1e-3;
+#define SING_H0 1e-3
+
+typedef struct singular_case {
+    int how_many;  /* diagonal entries that make E singular */
+    double gamma;  /* the method's */
+} singular_case_t;
 
 static int decay(double t, const double *y, double *f, void *u)
 {
@@ -321,23 +338,23 @@ static int decay(double t, const double *y, double *f, void *u)
 static int singular_jac(double t, const double *y, const double *fy, double *j, void *u)
 {
     (void)t, (void)y, (void)fy;
-    const int *how_many = u;
+    const singular_case_t *c = u;
     memset(j, 0, NSING * NSING * sizeof *j);
-    for (int k = 0; k < *how_many; k++)
-        j[k * NSING + k] = 1.0 / ((sing_h0 * pow(0.25, k)) * 0.25);
+    for (int k = 0; k < c->how_many; k++)
+        j[k * NSING + k] = 1.0 / ((SING_H0 * pow(0.25, k)) * c->gamma);
     return 0;
 }
 
 static void test_singular_matrix(void **state)
 {
-    (void)state;
     double y[NSING], t;
     for (int how_many = 1; how_many <= NSING; how_many += NSING - 1) {
-        dose_ode_t *ode = new_rodas(NSING, decay, &how_many);
+        singular_case_t c = {how_many, method_of(state)->gamma};
+        dose_ode_t *ode = new_rodas(method_of(state), NSING, decay, &c);
         for (int i = 0; i < NSING; i++)
             y[i] = 1.0;
         assert_int_equal(dose_ode_set_jacobian(ode, singular_jac), DOSE_OK);
-        assert_int_equal(dose_ode_set_initial_step(ode, sing_h0), DOSE_OK);
+        assert_int_equal(dose_ode_set_initial_step(ode, SING_H0), DOSE_OK);
         assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
         int rc = dose_ode_advance(ode, 1.0, &t, y);
         dose_ode_stats_t st = stats_of(ode);
@@ -358,17 +375,60 @@ static void test_singular_matrix(void **state)
     }
 }
 
+/* ---- integral states: left out of the linear algebra, same solution ---------------------- */
+
+/* y0' = lambda (y0 - sin t) + cos t (y0 = sin t), y1' = y0 (y1 = 1 - cos t): y1 is an integral
+ * state (a zero column of J). With coupling != 0, y1' also gets coupling * y1, which puts y1 back
+ * into the factored system without changing the numbers (coupling = 1e-300). */
+typedef struct quadrature_case {
+    double lambda, coupling;
+} quadrature_case_t;
+
+static int with_quadrature(double t, const double *y, double *f, void *u)
+{
+    const quadrature_case_t *c = u;
+    f[0] = c->lambda * (y[0] - sin(t)) + cos(t);
+    f[1] = y[0] + c->coupling * y[1];
+    return 0;
+}
+
+static void run_quadrature(const stiff_method_t *method, double coupling, double *y, dose_ode_stats_t *st)
+{
+    quadrature_case_t c = {-1e5, coupling};
+    dose_ode_t *ode = new_rodas(method, 2, with_quadrature, &c);
+    double t;
+    y[0] = 0.0, y[1] = 0.0;
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-8, 1e-10), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, y), DOSE_OK);
+    *st = stats_of(ode);
+    dose_ode_free(ode);
+}
+
+static void test_integral_states(void **state)
+{
+    double yq[2], yf[2];
+    dose_ode_stats_t sq, sf;
+    run_quadrature(method_of(state), 0.0, yq, &sq);
+    run_quadrature(method_of(state), 1e-300, yf, &sf);
+    assert_close(yq[0], sin(3.0), 1e-7);
+    assert_close(yq[1], 1.0 - cos(3.0), 1e-7);
+    /* the partitioned and the full factorization: the same steps, the same answer to round-off */
+    assert_int_equal(sq.nsteps, sf.nsteps);
+    assert_close(yq[0], yf[0], 1e-12);
+    assert_close(yq[1], yf[1], 1e-12);
+}
+
 /* ---- no allocation: the stiff method in caller memory ------------------------------------ */
 
 static void test_in_caller_memory(void **state)
 {
-    (void)state;
     static double block[4096];
     size_t need = dose_ode_size(3);
     assert_true(need <= sizeof block);
     dose_ode_t *ode = dose_ode_init_in(block, sizeof block, 3, robertson, NULL);
     assert_non_null(ode);
-    assert_int_equal(dose_ode_set_method(ode, DOSE_METHOD_RODAS4), DOSE_OK);
+    assert_int_equal(dose_ode_set_method(ode, method_of(state)->id), DOSE_OK);
     double y[3] = {1.0, 0.0, 0.0}, t;
     const double atol[3] = {1e-12, 1e-18, 1e-12};
     assert_int_equal(dose_ode_set_tolerances_v(ode, 1e-6, atol), DOSE_OK);
@@ -377,19 +437,23 @@ static void test_in_caller_memory(void **state)
     assert_close(y[0], 0.7158270687194, 1e-5);
 }
 
+#define FOR_BOTH(test) \
+    cmocka_unit_test_prestate(test, &rodas4), cmocka_unit_test_prestate(test, &rodas5p)
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_robertson_reference),
-        cmocka_unit_test(test_user_jacobian_matches_differences),
-        cmocka_unit_test(test_van_der_pol_reference),
-        cmocka_unit_test(test_prothero_robinson_order),
-        cmocka_unit_test(test_bouncing_ball),
-        cmocka_unit_test(test_sin_roots_with_directions),
-        cmocka_unit_test(test_double_crossing_inside_one_step),
-        cmocka_unit_test(test_dense_output_and_method_switch),
-        cmocka_unit_test(test_singular_matrix),
-        cmocka_unit_test(test_in_caller_memory),
+        FOR_BOTH(test_robertson_reference),
+        FOR_BOTH(test_user_jacobian_matches_differences),
+        FOR_BOTH(test_van_der_pol_reference),
+        FOR_BOTH(test_prothero_robinson_order),
+        FOR_BOTH(test_bouncing_ball),
+        FOR_BOTH(test_sin_roots_with_directions),
+        FOR_BOTH(test_double_crossing_inside_one_step),
+        FOR_BOTH(test_dense_output_and_method_switch),
+        FOR_BOTH(test_singular_matrix),
+        FOR_BOTH(test_integral_states),
+        FOR_BOTH(test_in_caller_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -112,8 +112,13 @@ static int roots(double t, const double *y, double *g, void *user)
     g[R_CAVITATION] = quiet_or_live(m, R_CAVITATION, y[Y_P_DISP] - p->vapor_pressure);
     g[R_TOP] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_X] - p->plunger_stroke : -1.0;
     g[R_BOTTOM] = mode == DOSE_MODE_SLIDE_BWD ? y[Y_X] : 1.0;
-    g[R_HALT_FWD] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_V] : 1.0;
-    g[R_HALT_BWD] = mode == DOSE_MODE_SLIDE_BWD ? y[Y_V] : -1.0;
+    /* A slide starts from v = 0 with an acceleration barely above 0 (the breakaway is where the
+     * force just exceeds the static friction), so for a while v is far below its absolute
+     * tolerance and the integrator's v is 0 within that tolerance, of either sign. A halt is
+     * only meaningful beyond it: v = -/+ atol_v, a shift of the halt by atol_v / |v'| (1e-9 s
+     * at rtol 1e-6), below the resolution of the halt itself (docs/model.md, "Events"). */
+    g[R_HALT_FWD] = mode == DOSE_MODE_SLIDE_FWD ? y[Y_V] + m->velocity_atol : 1.0;
+    g[R_HALT_BWD] = mode == DOSE_MODE_SLIDE_BWD ? y[Y_V] - m->velocity_atol : -1.0;
     g[R_BREAK_FWD] = mode == DOSE_MODE_STUCK || mode == DOSE_MODE_AT_BOTTOM ? force - breakaway : -1.0;
     g[R_BREAK_BWD] = mode == DOSE_MODE_STUCK || mode == DOSE_MODE_AT_TOP ? -force - breakaway : -1.0;
     return 0;

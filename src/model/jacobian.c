@@ -163,7 +163,8 @@ int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac,
     J[HYD_OMEGA][HYD_OMEGA] = (u * slope * gear * gear * p->gear_efficiency - p->shaft_viscous_friction) / d->inertia;
     J[HYD_OMEGA][HYD_P_POW] = -d->g1 / d->inertia;
     /* x' = v, v' = (P - F_fric(v) dir) / m while sliding; both 0 at rest */
-    if (m->mode == DOSE_MODE_SLIDE_FWD || m->mode == DOSE_MODE_SLIDE_BWD) {
+    int sliding = m->mode == DOSE_MODE_SLIDE_FWD || m->mode == DOSE_MODE_SLIDE_BWD;
+    if (sliding) {
         double dir = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0, mass = p->plunger_mass;
         J[HYD_X][HYD_V] = 1.0;
         J[HYD_V][HYD_X] = -p->spring_rate / mass;
@@ -192,6 +193,13 @@ int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac,
     J[HYD_V_IN][HYD_P_DISP] = q2_slope;
     /* E_m' = u M(i omega) i omega */
     J[HYD_E_MOTOR][HYD_OMEGA] = u * gear * (torque + omega_m * slope);
+    /* At rest x and v are constants of the segment (x' = v' = 0, v = 0): their columns are
+     * left out, which changes nothing in exact arithmetic (the stages' x and v parts are 0) and
+     * makes the stiff method keep them exactly, without round-off from the pressure rows
+     * that pivoting would otherwise mix into theirs. */
+    if (!sliding) {
+        for (int i = 0; i < N; i++) J[i][HYD_X] = J[i][HYD_V] = 0.0;
+    }
     return 0;
 }
 

@@ -77,6 +77,7 @@ struct dose_model {
      * (0 before the first run): a valve's kink this close to the state is not resolved, and
      * the Jacobian's valve entries treat it so (jacobian.c). */
     double pressure_atol;
+    double velocity_atol;           /* the run's absolute tolerance of v: the resolution of a halt */
 
     /* hooks */
     dose_motor_fn motor_hook;
@@ -122,6 +123,13 @@ extern const model_drive_t cam_drive;
  * segment, for the stiff method (user pointer: the model; docs/stiff.md). */
 int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
 int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
+
+/* The run uses one of the stiff (Rosenbrock) methods: the analytic Jacobian, long steps. */
+static inline int model_stiff_method(const dose_model_t *m)
+{
+    const int method = (int)m->params.solver_method;
+    return method == DOSE_METHOD_RODAS4 || method == DOSE_METHOD_RODAS5P;
+}
 
 /* The value of root function k: its live value, or the constant sign it crossed to once it has
  * fired in this segment (a constant on the far side never crosses again). */

@@ -25,7 +25,7 @@ typedef struct param_entry {
 
 static const char *const pump_labels[] = {"vane", "gear"};
 static const char *const law_labels[] = {"poly7", "poly5", "cycloidal", "harmonic", "user"};
-static const char *const method_labels[] = {"dopri5", "rk4", "rodas4"};
+static const char *const method_labels[] = {"dopri5", "rk4", "rodas4", "rodas5p"};
 
 #define AT(field) offsetof(model_params_t, field)
 #define SAME(v) (v), (v)
@@ -132,8 +132,8 @@ static const param_entry_t table[] = {
      SAME(0.05), 0, 1, REAL | LT, CAM, NULL, 0},
     {"cycle.t_max", "s", "longest a cycle may last before it is reported as stalled",
      AT(cycle_t_max), SAME(10.0), 0, INF, REAL | GT, BOTH, NULL, 0},
-    {"solver.method", "", "integration method: 0 dopri5, 1 rk4 (fixed step), 2 rodas4 (stiff; the default)",
-     AT(solver_method), SAME(2.0), 0, 2, ENUM, BOTH, method_labels, 3},
+    {"solver.method", "", "integration method: 0 dopri5, 1 rk4 (fixed step), 2 rodas4 (stiff; the default), 3 rodas5p (stiff, order 5)",
+     AT(solver_method), SAME(2.0), 0, 3, ENUM, BOTH, method_labels, 4},
     {"solver.rtol", "1", "relative tolerance of the integrator", AT(solver_rtol), SAME(1e-6), 1e-12,
      0.1, REAL, BOTH, NULL, 0},
     {"solver.max_steps", "1", "most integration steps one dose_step or dose_run_cycle may take",

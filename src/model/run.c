@@ -34,7 +34,7 @@ static void track(const dose_model_t *m, cycle_tracker_t *c)
 
 static void track_inside_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
 {
-    if ((int)m->params.solver_method != DOSE_METHOD_RODAS4) return;
+    if (!model_stiff_method(m)) return;
     plant_state_t at_step_end = m->x;
     double y[MODEL_MAX_STATES];
     for (int k = 1; k < EXTREMES_SAMPLES; k++) {
@@ -122,12 +122,16 @@ static int configure_solver(dose_model_t *m)
     /* The stiff method uses the drive's analytic Jacobian (jacobian.c, docs/stiff.md), which
      * needs to know how finely the chamber pressure is resolved. */
     if (rc == DOSE_OK)
-        rc = dose_ode_set_jacobian(m->ode, (int)p->solver_method == DOSE_METHOD_RODAS4 ? m->ops->jacobian : NULL);
+        rc = dose_ode_set_jacobian(m->ode, model_stiff_method(m) ? m->ops->jacobian : NULL);
     m->pressure_atol = atol[m->drive == DOSE_DRIVE_CAM ? CAM_P_DISP : HYD_P_DISP];
+    m->velocity_atol = m->drive == DOSE_DRIVE_CAM ? 0.0 : atol[HYD_V];
     /* The explicit methods' steps are held near 1e-5 s by stability, far below the time between
      * two events: the step's ends and the integrator's dip test at them suffice, and interior
-     * samples would quadruple the cost of a cycle. The stiff method's long steps get samples. */
-    if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, (int)p->solver_method == DOSE_METHOD_RODAS4 ? 4u : 0u);
+     * samples would quadruple the cost of a cycle. The stiff methods' steps are short in the
+     * transients, where the dip test suffices as well, but span most of a stroke elsewhere (a
+     * delivery stroke takes three): one sample at mid-step splits those, for 8% of a cycle's
+     * cost (docs/stiff.md). */
+    if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, model_stiff_method(m) ? 1u : 0u);
     if (rc != DOSE_OK)
         return model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
     return dose_ode_reset_stats(m->ode);

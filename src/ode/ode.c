@@ -3,8 +3,8 @@
  * root report and statistics. The integration loop itself is in advance.c.
  *
  * Memory: dose_ode_size(n) bytes hold the struct and every work array, including what the stiff
- * method needs (stage vectors, an n x n Jacobian and LU matrix, n pivots), so that switching
- * methods never allocates. dose_ode_new is the only allocation; dose_ode_init_in lets firmware
+ * method needs (stage vectors, an n x n Jacobian and LU matrix, n pivots and n column
+ * indices), so that switching methods never allocates. dose_ode_new is the only allocation; dose_ode_init_in lets firmware
  * provide the block instead. The object points into its own block: it must not be moved.
  *
  * Every public function checks its arguments; a call that fails changes nothing.
@@ -54,9 +54,9 @@ size_t dose_ode_size(size_t n)
     if (doubles > (SIZE_MAX / sizeof(double) - NVEC * n) / 2)
         return 0;
     doubles = 2 * doubles + NVEC * n; /* Jacobian and LU matrix, then the vectors */
-    if (doubles > (SIZE_MAX - header_size() - n * sizeof(int)) / sizeof(double))
+    if (doubles > (SIZE_MAX - header_size() - 2 * n * sizeof(int)) / sizeof(double))
         return 0;
-    return header_size() + doubles * sizeof(double) + n * sizeof(int);
+    return header_size() + doubles * sizeof(double) + 2 * n * sizeof(int);
 }
 
 dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, void *user)
@@ -90,13 +90,14 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
     ode->atol = p + 4 * n;
     ode->yroot = p + 5 * n;
     p += 6 * n;
-    for (i = 0; i < ODE_NSTAGE; i++, p += n)
+    for (i = 0; i < ODE_NSTAGE; i++, p += n) /* consecutive: the Rosenbrock methods rely on it */
         ode->stage[i] = p;
     for (i = 0; i < ODE_NCONT; i++, p += n)
         ode->cont[i] = p;
     ode->jacobian = p;
     ode->lu = p + n * n;
     ode->pivots = (int *)(void *)(p + 2 * n * n);
+    ode->active = ode->pivots + n;
     for (i = 0; i < n; i++)
         ode->atol[i] = DEFAULT_ATOL;
     return ode;
@@ -179,6 +180,7 @@ int dose_ode_set_method(dose_ode_t *ode, int method)
     case DOSE_METHOD_DOPRI5: m = &ode_method_dopri5; break;
     case DOSE_METHOD_RK4: m = &ode_method_rk4; break;
     case DOSE_METHOD_RODAS4: m = &ode_method_rodas4; break;
+    case DOSE_METHOD_RODAS5P: m = &ode_method_rodas5p; break;
     default: return DOSE_EINVAL;
     }
     if (m == ode->method)

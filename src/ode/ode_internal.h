@@ -22,8 +22,9 @@ enum {
     ODE_NONFINITE = 2  /* the right-hand side produced NaN or infinity */
 };
 
-/* Work vectors of length n shared by the methods (DOPRI5 uses 6, RK4 3, RODAS4 will use 8). */
-#define ODE_NSTAGE 8
+/* Work vectors of length n shared by the methods (DOPRI5 uses 6, RK4 3, the Rosenbrock
+ * methods 8 + 3). */
+#define ODE_NSTAGE 11
 /* Dense-output coefficient vectors of length n (DOPRI5 needs 5, RK4's Hermite cubic 4). */
 #define ODE_NCONT 5
 
@@ -39,8 +40,9 @@ struct ode_rk4_state {
     double h;       /* the fixed step (magnitude), chosen on the first advance after init */
 };
 
-struct ode_rodas4_state {
-    int jac_valid;  /* jacobian and df/dt (stage[6]) hold those of (t, y) */
+struct ode_rosenbrock_state {
+    int jac_valid;  /* jacobian and df/dt hold those of (t, y) */
+    size_t nactive; /* columns of the Jacobian not identically zero (rosenbrock.c) */
     int nsing;      /* singular iteration matrices in a row */
     uint64_t naccpt; /* accepted steps since the reset (predictive controller) */
     double hacc;    /* last accepted step and its error (Gustafsson) */
@@ -71,11 +73,14 @@ typedef struct ode_method {
     void (*accepted)(struct dose_ode *ode, double h);
     /* The interpolant of the last accepted step [t_old, t_old + h_done] at time t. */
     void (*dense)(const struct dose_ode *ode, double t, double *y);
+    /* Coefficients, for methods that share one implementation (the Rosenbrock methods). */
+    const void *tableau;
 } ode_method_t;
 
 extern const ode_method_t ode_method_dopri5;
 extern const ode_method_t ode_method_rk4;
 extern const ode_method_t ode_method_rodas4;
+extern const ode_method_t ode_method_rodas5p;
 
 /* A sign change of one g_i between lo and hi, in the direction the caller asked for. */
 struct ode_root_candidate {
@@ -152,6 +157,7 @@ struct dose_ode {
     double *jacobian;           /* n x n, reserved for the stiff method */
     double *lu;                 /* n x n, reserved for the stiff method */
     int *pivots;                /* n, reserved for the stiff method */
+    int *active;                /* n: the states f depends on, then the others (stiff method) */
 
     struct ode_roots roots;
     dose_ode_stats_t stats;
@@ -160,7 +166,7 @@ struct dose_ode {
     union {
         struct ode_dopri5_state dopri5;
         struct ode_rk4_state rk4;
-        struct ode_rodas4_state rodas4;
+        struct ode_rosenbrock_state rosenbrock;
     } ms;
 };
 

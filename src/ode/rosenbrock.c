@@ -1,80 +1,49 @@
 /*
- * rosenbrock.c - RODAS4: the Rosenbrock method of Hairer & Wanner's code "rodas" (Solving ODEs
- * II, 2nd ed., section IV.7; rodas.f of 1996, coefficients METH = 1, "see book page 452").
- * Six stages, order 4 with an embedded order-3 solution, L-stable and stiffly accurate (the
- * solution is the last stage value plus its increment, so the error estimate is the last
- * increment k6), dense output of order 3 from the stages. docs/stiff.md explains the choice.
+ * rosenbrock.c - stiffly accurate, L-stable Rosenbrock methods with dense output, driven by a
+ * tableau (rosenbrock_tableaus.c): RODAS4, order 4(3) in six stages (Hairer & Wanner, Solving
+ * ODEs II, 2nd ed., section IV.7, and their code rodas), and Rodas5P, order 5(4) in eight
+ * stages (Steinebach 2023). docs/stiff.md explains the choice.
  *
  * One step from (t, y), with J = df/dy (t, y), fx = df/dt (t, y) and the iteration matrix
- * E = I / (h gamma) - J, factored once per attempt:
+ * E = I / (h gamma) - J, factored once per attempt, stages i = 1 .. s:
  *   E k_i = f(t + alpha_i h, y + sum_{j<i} a_ij k_j) + sum_{j<i} (c_ij / h) k_j + h d_i fx
- *   y1 = y + a51 k1 + ... + a54 k4 + k5 + k6,   err = ||k6||.
+ *   y1 = y + sum_{j<s} a_sj k_j + k_s,   err = ||k_s||.
+ * Both methods are stiffly accurate: the last stages' values are the previous stage value plus
+ * its increment, so the solution is the last stage value plus k_s and the embedded solution of
+ * one order less is the last stage value itself; the error estimate is k_s.
  * The Jacobian (and fx) is that of the step's start point: after a rejection it is re-used and
  * only E is refactored; after an accepted step it is evaluated anew. J comes from the user's
  * callback (dose_ode_set_jacobian) or by forward differences, column by column, with the
  * increments of rodas, sqrt(uround max(1e-5, |y_j|)); fx always by a forward difference in t
  * (one evaluation per Jacobian; exactly 0 for an autonomous f).
  *
- * Error norm and controller are those of rodas: err = sqrt(1/n sum (k6_i / sk_i)^2) with
- * sk_i = atol_i + rtol max(|y0_i|, |y1_i|); fac = max(1/6, min(5, err^(1/4) / 0.9)), h_new =
- * h / fac, with Gustafsson's predictive controller on accepted steps. A singular E (zero or
- * non-finite pivot) makes the driver retry with a smaller step; SINGULAR_LIMIT singular
- * matrices in a row end with DOSE_ESINGULAR.
+ * States that f does not depend on (an all-zero column of J: integral states such as a
+ * delivered volume or an energy) are not part of the linear algebra. With A the other states
+ * and Q these, E = [E_AA 0; -J_QA I/(h gamma)] is block lower triangular, so each stage solves
+ * E_AA k_A = r_A with the factors of E_AA alone and then k_Q = h gamma (r_Q + J_QA k_A): the
+ * same solution, found from an m x m factorization instead of an n x n one (the hydraulic
+ * dosing model: 5 of its 9 states). The zero columns are found anew with every Jacobian.
  *
- * Workspace: all in the integrator's block (stage[0..5] = k1..k6, stage[6] = fx, stage[7] =
- * scratch; ynew holds the stage values; jacobian, lu, pivots); nothing is allocated.
+ * Error norm and controller are those of rodas: err = sqrt(1/n sum (k_s,i / sk_i)^2) with
+ * sk_i = atol_i + rtol max(|y0_i|, |y1_i|); fac = max(1/6, min(5, err^(1/q) / 0.9)), h_new =
+ * h / fac, q the order of the solution, with Gustafsson's predictive controller on accepted
+ * steps. A singular E (zero or non-finite pivot) makes the driver retry with a smaller step;
+ * SINGULAR_LIMIT singular matrices in a row end with DOSE_ESINGULAR.
+ *
+ * Dense output: y(s) = (1 - s) y0 + s (y1 + (1 - s)(w_1 + s (w_2 + s w_3 ...))), the w_r
+ * combinations of the stages given by the tableau (order 3 for both methods).
+ *
+ * Workspace: all in the integrator's block (stage[0 .. s-1] = k_1 .. k_s, then fx, a scratch
+ * vector and the A part of a stage; ynew holds the stage values; jacobian; lu holds the
+ * factors of E_AA, m x m, followed by J_QA, (n - m) x m; pivots = the state behind each row of
+ * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
  */
 #include <math.h>
 #include <string.h>
 
 #include "ode/lu.h"
 #include "ode/ode_internal.h"
-
-/* rodas.f, ROCOE, METH = 1 */
-#define GAMMA 0.25
-#define C2 0.386
-#define C3 0.21
-#define C4 0.63
-#define D1 0.25
-#define D2 (-0.1043)
-#define D3 0.1035
-#define D4 (-0.03620000000000023)
-#define A21 1.544
-#define A31 0.9466785280815826
-#define A32 0.2557011698983284
-#define A41 3.314825187068521
-#define A42 2.896124015972201
-#define A43 0.9986419139977817
-#define A51 1.221224509226641
-#define A52 6.019134481288629
-#define A53 12.53708332932087
-#define A54 (-0.6878860361058950)
-#define G21 (-5.6688)
-#define G31 (-2.430093356833875)
-#define G32 (-0.2063599157091915)
-#define G41 (-0.1073529058151375)
-#define G42 (-9.594562251023355)
-#define G43 (-20.47028614809616)
-#define G51 7.496443313967647
-#define G52 (-10.24680431464352)
-#define G53 (-33.99990352819905)
-#define G54 11.70890893206160
-#define G61 8.083246795921522
-#define G62 (-7.981132988064893)
-#define G63 (-31.52159432874371)
-#define G64 16.31930543123136
-#define G65 (-6.058818238834054)
-/* dense output */
-#define D21 10.12623508344586
-#define D22 (-7.487995877610167)
-#define D23 (-34.80091861555747)
-#define D24 (-7.992771707568823)
-#define D25 1.025137723295662
-#define D31 (-0.6762803392801253)
-#define D32 6.087714651680015
-#define D33 16.43084320892478
-#define D34 24.76722511418386
-#define D35 (-6.594389125716872)
+#include "ode/rosenbrock.h"
 
 /* Controller of rodas: 0.2 <= h_new / h <= 6 (FAC1 = 1/0.2, FAC2 = 1/6), SAFE = 0.9. */
 #define SAFE 0.9
@@ -85,11 +54,18 @@
 #define FD_UROUND 1.0e-16      /* rodas' UROUND in the difference increments */
 #define SQRT_UROUND 1.0e-8
 
-enum { K1 = 0, K2, K3, K4, K5, K6, FX, DY };
+/* The work vectors after the stages */
+enum { FX = ROS_MAX_STAGES, DY, KA };
+typedef char rosenbrock_stages_fit[KA < ODE_NSTAGE ? 1 : -1];
 
-static void rodas_reset(struct dose_ode *ode)
+static const rosenbrock_tableau_t *tableau(const struct dose_ode *ode)
 {
-    struct ode_rodas4_state *s = &ode->ms.rodas4;
+    return ode->method->tableau;
+}
+
+static void rosenbrock_reset(struct dose_ode *ode)
+{
+    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
     s->jac_valid = 0;
     s->nsing = 0;
     s->naccpt = 0;
@@ -99,14 +75,14 @@ static void rodas_reset(struct dose_ode *ode)
 
 static double sq(double x) { return x * x; }
 
-/* HINIT of Hairer's codes for a method of order 4 (hinit.c); rodas itself starts at 1e-6. */
-static int rodas_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
+/* HINIT of Hairer's codes for the method's order (hinit.c); rodas itself starts at 1e-6. */
+static int rosenbrock_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    return ode_initial_step(ode, tout, hmax, 4.0, hout);
+    return ode_initial_step(ode, tout, hmax, (double)tableau(ode)->order, hout);
 }
 
 /* J and fx at the step's start (t, y), f0 = f(t, y). */
-static int rodas_jacobian(struct dose_ode *ode)
+static int rosenbrock_jacobian(struct dose_ode *ode)
 {
     const size_t n = ode->n;
     const double t = ode->t, *y = ode->y, *f0 = ode->f;
@@ -145,128 +121,186 @@ static int rodas_jacobian(struct dose_ode *ode)
         for (i = 0; i < n; i++)
             fx[i] = (fp[i] - f0[i]) / delt;
     }
-    ode->ms.rodas4.jac_valid = 1;
+    ode->ms.rosenbrock.jac_valid = 1;
     return 0;
 }
 
-/* k = E^-1 (dy + hd fx + sum_j g_j k_j): the right-hand side is already in k. */
-#define SOLVE(k) ode_lu_solve(n, lu, piv, (k))
-
-static int rodas_attempt(struct dose_ode *ode, double h, double *errout)
+/* Sort the states into A (f depends on them: a column of J with a non-zero entry), listed
+ * first in ode->active, and Q (the rest), listed after them. */
+static void rosenbrock_partition(struct dose_ode *ode)
 {
-    struct ode_rodas4_state *s = &ode->ms.rodas4;
     const size_t n = ode->n;
-    const double t = ode->t, rtol = ode->rtol;
-    const double *restrict y = ode->y, *restrict f0 = ode->f, *restrict atol = ode->atol;
-    const double *restrict jac = ode->jacobian;
-    double *restrict k1 = ode->stage[K1], *restrict k2 = ode->stage[K2];
-    double *restrict k3 = ode->stage[K3], *restrict k4 = ode->stage[K4];
-    double *restrict k5 = ode->stage[K5], *restrict k6 = ode->stage[K6];
-    double *restrict fx = ode->stage[FX], *restrict dy = ode->stage[DY];
-    double *restrict yn = ode->ynew, *restrict lu = ode->lu;
-    int *piv = ode->pivots;
-    double fac, err = 0.0;
-    double hd1, hd2, hd3, hd4, hc21, hc31, hc32, hc41, hc42, hc43, hc51, hc52, hc53, hc54;
-    double hc61, hc62, hc63, hc64, hc65;
-    size_t i, nn = n * n;
+    const double *jac = ode->jacobian;
+    int *order = ode->active;
+    size_t i, j, m = 0, q = n;
+    for (j = 0; j < n; j++) {
+        int used = 0;
+        for (i = 0; i < n && !used; i++)
+            used = jac[i * n + j] != 0.0;
+        if (used)
+            order[m++] = (int)j;
+        else
+            order[--q] = (int)j;
+    }
+    ode->ms.rosenbrock.nactive = m;
+}
+
+/* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
+ * composed with the partition: pivots[r] is the state whose equation is row r of P E_AA. */
+static int iteration_matrix(struct dose_ode *ode, double fac)
+{
+    const size_t n = ode->n, m = ode->ms.rosenbrock.nactive;
+    const double *jac = ode->jacobian;
+    const int *order = ode->active;
+    int *rows = ode->pivots;
+    double *lu = ode->lu, *jqa = ode->lu + m * m;
+    size_t a, b, q;
+    int rc;
+    for (a = 0; a < m; a++) {
+        const double *row = jac + (size_t)order[a] * n;
+        for (b = 0; b < m; b++)
+            lu[a * m + b] = -row[order[b]];
+        lu[a * m + a] += fac;
+    }
+    for (q = m; q < n; q++) {
+        const double *row = jac + (size_t)order[q] * n;
+        for (b = 0; b < m; b++)
+            jqa[(q - m) * m + b] = row[order[b]];
+    }
+    if ((rc = ode_lu_factor(m, lu, rows)) != 0)
+        return rc;
+    for (a = 0; a < m; a++)
+        rows[a] = order[rows[a]];
+    return 0;
+}
+
+/* k = E^-1 r for one stage (r in k on entry): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A). */
+static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
+{
+    const size_t n = ode->n, m = ode->ms.rosenbrock.nactive;
+    const int *order = ode->active;
+    const double *jqa = ode->lu + m * m;
+    double *restrict ka = ode->stage[KA];
+    size_t a, q;
+    ode_lu_solve(m, ode->lu, ode->pivots, k, ka);
+    for (q = m; q < n; q++) {
+        const double *row = jqa + (q - m) * m;
+        double s = k[order[q]];
+        for (a = 0; a < m; a++)
+            s += row[a] * ka[a];
+        k[order[q]] = hgamma * s;
+    }
+    for (a = 0; a < m; a++)
+        k[order[a]] = ka[a];
+}
+
+/* The stages of one attempt, for a tableau of ns stages; E is factored. Instantiated for each
+ * method's stage count, so that the loops over the stages unroll. */
+static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_tableau_t *tab, const int ns,
+                                    double h)
+{
+    const size_t n = ode->n;
+    const double t = ode->t, hgamma = h * tab->gamma;
+    const double *restrict y = ode->y, *restrict fx = ode->stage[FX];
+    double *restrict yn = ode->ynew, *restrict dy = ode->stage[DY];
+    double *restrict kall = ode->stage[0]; /* the stages lie one after the other: k_j at j n */
+    size_t c;
+    int i, j, rc;
+
+    for (i = 0; i < ns; i++) {
+        const double hd = h * tab->d[i];
+        double gh[ROS_MAX_STAGES] = {0};
+        double *restrict ki = kall + (size_t)i * n;
+        const double *restrict fi = ode->f;
+        if (i > 0) {
+            /* component by component: the sums stay in registers */
+            for (c = 0; c < n; c++) {
+                double sum = y[c];
+                ODE_UNROLL
+                for (j = 0; j < i; j++)
+                    sum += tab->a[i][j] * kall[(size_t)j * n + c];
+                yn[c] = sum;
+            }
+            if ((rc = ode_call_rhs(ode, t + tab->alpha[i] * h, yn, dy)) != 0)
+                return rc;
+            fi = dy;
+        }
+        ODE_UNROLL
+        for (j = 0; j < i; j++)
+            gh[j] = tab->c[i][j] / h;
+        for (c = 0; c < n; c++) {
+            double sum = fi[c] + hd * fx[c];
+            ODE_UNROLL
+            for (j = 0; j < i; j++)
+                sum += gh[j] * kall[(size_t)j * n + c];
+            ki[c] = sum;
+        }
+        stage_solve(ode, hgamma, ki);
+    }
+    return 0;
+}
+
+static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
+{
+    const rosenbrock_tableau_t *tab = tableau(ode);
+    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    const size_t n = ode->n;
+    const double rtol = ode->rtol;
+    const double *restrict y = ode->y, *restrict atol = ode->atol;
+    const double *restrict klast = ode->stage[tab->stages - 1];
+    double *restrict yn = ode->ynew;
+    double err = 0.0;
+    size_t c;
     int rc;
 
-    if (!s->jac_valid && (rc = rodas_jacobian(ode)) != 0)
-        return rc;
+    if (!s->jac_valid) {
+        if ((rc = rosenbrock_jacobian(ode)) != 0)
+            return rc;
+        rosenbrock_partition(ode);
+    }
 
-    /* E = I / (h gamma) - J */
-    fac = 1.0 / (h * GAMMA);
-    for (i = 0; i < nn; i++)
-        lu[i] = -jac[i];
-    for (i = 0; i < n; i++)
-        lu[i * n + i] += fac;
     ode->stats.ndecomp++;
-    if (ode_lu_factor(n, lu, piv) != 0) {
+    if (iteration_matrix(ode, 1.0 / (h * tab->gamma)) != 0) {
         if (++s->nsing >= SINGULAR_LIMIT)
             return DOSE_ESINGULAR;
         return ODE_RECOVER;
     }
     s->nsing = 0;
 
-    hc21 = G21 / h; hc31 = G31 / h; hc32 = G32 / h;
-    hc41 = G41 / h; hc42 = G42 / h; hc43 = G43 / h;
-    hc51 = G51 / h; hc52 = G52 / h; hc53 = G53 / h; hc54 = G54 / h;
-    hc61 = G61 / h; hc62 = G62 / h; hc63 = G63 / h; hc64 = G64 / h; hc65 = G65 / h;
-    hd1 = h * D1; hd2 = h * D2; hd3 = h * D3; hd4 = h * D4;
-
-    for (i = 0; i < n; i++)
-        k1[i] = f0[i] + hd1 * fx[i];
-    SOLVE(k1);
-
-    for (i = 0; i < n; i++)
-        yn[i] = y[i] + A21 * k1[i];
-    if ((rc = ode_call_rhs(ode, t + C2 * h, yn, dy)) != 0)
+    /* rosenbrock_tableaus.c: every tableau has 6 or 8 stages */
+    rc = tab->stages == 6 ? stages(ode, tab, 6, h) : stages(ode, tab, ROS_MAX_STAGES, h);
+    if (rc != 0)
         return rc;
-    for (i = 0; i < n; i++)
-        k2[i] = dy[i] + hd2 * fx[i] + hc21 * k1[i];
-    SOLVE(k2);
 
-    for (i = 0; i < n; i++)
-        yn[i] = y[i] + A31 * k1[i] + A32 * k2[i];
-    if ((rc = ode_call_rhs(ode, t + C3 * h, yn, dy)) != 0)
-        return rc;
-    for (i = 0; i < n; i++)
-        k3[i] = dy[i] + hd3 * fx[i] + (hc31 * k1[i] + hc32 * k2[i]);
-    SOLVE(k3);
-
-    for (i = 0; i < n; i++)
-        yn[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
-    if ((rc = ode_call_rhs(ode, t + C4 * h, yn, dy)) != 0)
-        return rc;
-    for (i = 0; i < n; i++)
-        k4[i] = dy[i] + hd4 * fx[i] + (hc41 * k1[i] + hc42 * k2[i] + hc43 * k3[i]);
-    SOLVE(k4);
-
-    for (i = 0; i < n; i++)
-        yn[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
-    if ((rc = ode_call_rhs(ode, t + h, yn, dy)) != 0)
-        return rc;
-    for (i = 0; i < n; i++)
-        k5[i] = dy[i] + (hc51 * k1[i] + hc52 * k2[i] + hc53 * k3[i] + hc54 * k4[i]);
-    SOLVE(k5);
-
-    /* embedded solution (order 3): the 6th stage value */
-    for (i = 0; i < n; i++)
-        yn[i] += k5[i];
-    if ((rc = ode_call_rhs(ode, t + h, yn, dy)) != 0)
-        return rc;
-    for (i = 0; i < n; i++)
-        k6[i] = dy[i] + (hc61 * k1[i] + hc62 * k2[i] + hc63 * k3[i] + hc64 * k4[i] + hc65 * k5[i]);
-    SOLVE(k6);
-
-    /* new solution (order 4) and the error k6 */
-    for (i = 0; i < n; i++) {
+    /* the solution: the last stage value plus its increment, whose size is the error */
+    for (c = 0; c < n; c++) {
         double sk;
-        yn[i] += k6[i];
-        sk = atol[i] + rtol * fmax(fabs(y[i]), fabs(yn[i]));
+        yn[c] += klast[c];
+        sk = atol[c] + rtol * fmax(fabs(y[c]), fabs(yn[c]));
         if (sk < 1e-300)
             sk = 1e-300;
-        err += sq(k6[i] / sk);
+        err += sq(klast[c] / sk);
     }
     err = sqrt(err / (double)n);
     if (!isfinite(err)) /* the stages overflowed: retry smaller */
         return ODE_NONFINITE;
     *errout = err;
     /* f at the new point, the next step's f0: only needed when the step is accepted */
-    if (err <= 1.0 && (rc = ode_call_rhs(ode, t + h, yn, ode->fnew)) != 0)
+    if (err <= 1.0 && (rc = ode_call_rhs(ode, ode->t + h, yn, ode->fnew)) != 0)
         return rc;
     return 0;
 }
 
-static double rodas_control(struct dose_ode *ode, double h, double err)
+static double rosenbrock_control(struct dose_ode *ode, double h, double err)
 {
-    struct ode_rodas4_state *s = &ode->ms.rodas4;
-    double fac = fmax(FACR, fmin(FACL, pow(err, 0.25) / SAFE));
+    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    const double expo = 1.0 / (double)tableau(ode)->order;
+    double fac = fmax(FACR, fmin(FACL, pow(err, expo) / SAFE));
     double hnew = h / fac;
     if (err <= 1.0) {
         if (PREDICTIVE) {
             if (s->naccpt >= 1) {
-                double facgus = (s->hacc / h) * pow(err * err / s->erracc, 0.25) / SAFE;
+                double facgus = (s->hacc / h) * pow(err * err / s->erracc, expo) / SAFE;
                 facgus = fmax(FACR, fmin(FACL, facgus));
                 fac = fmax(fac, facgus);
                 hnew = h / fac;
@@ -279,36 +313,61 @@ static double rodas_control(struct dose_ode *ode, double h, double err)
     return hnew;
 }
 
-/* Dense output of rodas: y(s) = (1 - s) y0 + s (y1 + (1 - s)(c2 + s c3)). The Jacobian of the
+/* The dense coefficients: cont[0] = y0, cont[1] = y1, cont[1 + r] = w_r. The Jacobian of the
  * step's start no longer applies at its end. */
-static void rodas_accepted(struct dose_ode *ode, double h)
+static void rosenbrock_accepted(struct dose_ode *ode, double h)
 {
+    const rosenbrock_tableau_t *tab = tableau(ode);
     const size_t n = ode->n;
-    const double *k1 = ode->stage[K1], *k2 = ode->stage[K2], *k3 = ode->stage[K3];
-    const double *k4 = ode->stage[K4], *k5 = ode->stage[K5];
-    const double *y = ode->y, *yn = ode->ynew;
-    double *c0 = ode->cont[0], *c1 = ode->cont[1], *c2 = ode->cont[2], *c3 = ode->cont[3];
-    size_t i;
+    const double *restrict kall = ode->stage[0];
+    int r, j;
+    size_t c;
     (void)h;
-    for (i = 0; i < n; i++) {
-        c0[i] = y[i];
-        c1[i] = yn[i];
-        c2[i] = D21 * k1[i] + D22 * k2[i] + D23 * k3[i] + D24 * k4[i] + D25 * k5[i];
-        c3[i] = D31 * k1[i] + D32 * k2[i] + D33 * k3[i] + D34 * k4[i] + D35 * k5[i];
+    memcpy(ode->cont[0], ode->y, n * sizeof(double));
+    memcpy(ode->cont[1], ode->ynew, n * sizeof(double));
+    for (r = 0; r < tab->ndense; r++) {
+        double *restrict w = ode->cont[2 + r];
+        const double *coef = tab->dense[r];
+        for (c = 0; c < n; c++) {
+            double sum = 0.0;
+            for (j = 0; j < tab->stages; j++)
+                sum += coef[j] * kall[(size_t)j * n + c];
+            w[c] = sum;
+        }
     }
-    ode->ms.rodas4.jac_valid = 0;
+    ode->ms.rosenbrock.jac_valid = 0;
 }
 
-static void rodas_dense(const struct dose_ode *ode, double t, double *y)
+static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
 {
+    const int nd = tableau(ode)->ndense;
     const double s = (t - ode->t_old) / ode->h_done, s1 = 1.0 - s;
-    const double *c0 = ode->cont[0], *c1 = ode->cont[1], *c2 = ode->cont[2], *c3 = ode->cont[3];
-    size_t i;
-    for (i = 0; i < ode->n; i++)
-        y[i] = c0[i] * s1 + s * (c1[i] + s1 * (c2[i] + s * c3[i]));
+    const double *restrict y0 = ode->cont[0], *restrict y1 = ode->cont[1];
+    const double *restrict w1 = ode->cont[2], *restrict w2 = ode->cont[3], *restrict w3 = ode->cont[4];
+    size_t c;
+    int r;
+    if (nd == 2) {
+        for (c = 0; c < ode->n; c++)
+            y[c] = y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * w2[c]));
+    } else if (nd == 3) {
+        for (c = 0; c < ode->n; c++)
+            y[c] = y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * (w2[c] + s * w3[c])));
+    } else {
+        for (c = 0; c < ode->n; c++) {
+            double w = ode->cont[1 + nd][c];
+            for (r = nd - 1; r >= 1; r--)
+                w = ode->cont[1 + r][c] + s * w;
+            y[c] = y0[c] * s1 + s * (y1[c] + s1 * w);
+        }
+    }
 }
 
 const ode_method_t ode_method_rodas4 = {
-    "rodas4", rodas_reset, rodas_initial_step, rodas_attempt,
-    rodas_control, rodas_accepted, rodas_dense
+    "rodas4", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &rosenbrock_rodas4
+};
+
+const ode_method_t ode_method_rodas5p = {
+    "rodas5p", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &rosenbrock_rodas5p
 };

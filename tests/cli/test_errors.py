@@ -95,7 +95,7 @@ class CommandLineErrors(TempDirTestCase):
                                 "dosesim: --set: dispenser.rod = 0.03: must be smaller than dispenser.bore (0.02)")
         self.assert_usage_error(["run", "--rtol", "1"], "dosesim: --rtol: solver.rtol = 1: must be in [1e-12, 0.1]")
         self.assert_usage_error(["run", "--method", "euler"],
-                                "dosesim: --method: solver.method = 'euler': unknown label; expected dopri5, rk4, rodas4")
+                                "dosesim: --method: solver.method = 'euler': unknown label; expected dopri5, rk4, rodas4, rodas5p")
 
     def test_options(self):
         self.assert_usage_error(["run", "--cycle", "3"], "dosesim: run: unknown option '--cycle' (see 'dosesim run --help')")

@@ -52,9 +52,10 @@ class MotorHookTest(unittest.TestCase):
             stiff = dosing.Model(drive)
             stiff.set_motor(kloss_of(stiff))
             hooked = stiff.run_cycle()
-            # integrals to rtol; an extreme, sampled on the steps, to a few rtol
-            for name, rel in (("duration", 1e-6), ("v_delivered", 1e-6), ("v_intake", 1e-6),
-                              ("e_motor", 1e-6), ("motor_torque_max", 1e-5)):
+            # two solutions within the tolerance (rtol 1e-6) of one another: integrals to a few
+            # rtol, an extreme, sampled on the steps, to ten
+            for name, rel in (("duration", 3e-6), ("v_delivered", 3e-6), ("v_intake", 3e-6),
+                              ("e_motor", 3e-6), ("motor_torque_max", 1e-5)):
                 self.assertAlmostEqual(getattr(hooked, name) / getattr(stiff_built_in, name), 1.0,
                                        delta=rel, msg=(drive, name))
 
@@ -188,10 +189,13 @@ class ObserverTest(unittest.TestCase):
         self.assertEqual(len(on_grid), 11)  # 0, 0.01, ..., 0.1
         for k, t in enumerate(on_grid):
             self.assertAlmostEqual(t, k * 1e-2, delta=1e-12)
-        # the others are events: here the plunger breaking away from the bottom stop
+        # the others are events: here the plunger breaking away from the bottom stop (the event
+        # and the state after it), the supply valve closing as the stroke starts (at most: the
+        # plunger starts where p_disp sits within round-off of p_supply) and the delivery valve
+        # opening
         self.assertEqual(seen[0].mode, dosing.Mode.AT_BOTTOM)
         self.assertEqual(seen[-1].mode, dosing.Mode.SLIDE_FWD)
-        self.assertLessEqual(len(times) - len(on_grid), 3)
+        self.assertLessEqual(len(times) - len(on_grid), 4)
         # simulate suspends it and puts it back
         n = len(seen)
         m.simulate(duration=0.01, sample=1e-3)
