@@ -47,7 +47,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define DOSE_VERSION_MAJOR 1
-#define DOSE_VERSION_MINOR 0
+#define DOSE_VERSION_MINOR 1
 #define DOSE_VERSION_PATCH 0
 #define DOSE_VERSION_NUMBER (DOSE_VERSION_MAJOR * 10000 + DOSE_VERSION_MINOR * 100 + DOSE_VERSION_PATCH)
 
@@ -142,6 +142,9 @@ DOSE_API int dose_ode_set_roots(dose_ode_t *ode, size_t ng, dose_root_fn g, cons
 DOSE_API int dose_ode_set_root_samples(dose_ode_t *ode, unsigned samples);
 /** A user Jacobian for the stiff method (NULL: finite differences, the default). */
 DOSE_API int dose_ode_set_jacobian(dose_ode_t *ode, dose_jac_fn jac);
+/** autonomous = 1: f does not depend on t, and the stiff methods skip df/dt (one evaluation of
+ *  f per Jacobian). 0 (the default): df/dt by a forward difference. Since 1.1. */
+DOSE_API int dose_ode_set_autonomous(dose_ode_t *ode, int autonomous);
 
 /** (Re)start at (t0, y0): counters of the current run kept, step history and FSAL stage reset.
  *  Root functions that are exactly zero at t0 stay inactive until they move away from zero. */

@@ -73,6 +73,9 @@ static void test_setters_validate_and_change_nothing(void **state)
     assert_int_equal(dose_ode_set_method(NULL, DOSE_METHOD_RK4), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_max_steps(NULL, 5), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_jacobian(NULL, some_jacobian), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_autonomous(NULL, 1), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_autonomous(ode, 2), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_autonomous(ode, -1), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_root_samples(NULL, 4), DOSE_EINVAL);
     assert_int_equal(dose_ode_init(ode, 0.0, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_init(NULL, 0.0, &y), DOSE_EINVAL);

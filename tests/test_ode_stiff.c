@@ -109,6 +109,34 @@ static void test_user_jacobian_matches_differences(void **state)
     assert_true((double)sa.nfev / (double)sa.nsteps < (double)sd.nfev / (double)sd.nsteps - 2.5);
 }
 
+/* Declared autonomous, Robertson takes exactly the same steps without the t-difference: one
+ * evaluation fewer per Jacobian. */
+static void test_autonomous_skips_the_time_derivative(void **state)
+{
+    const stiff_method_t *method = method_of(state);
+    dose_ode_stats_t st[2];
+    double y[2][3];
+    for (int autonomous = 0; autonomous <= 1; autonomous++) {
+        dose_ode_t *ode = new_rodas(method, 3, robertson, NULL);
+        const double atol[3] = {1e-14, 1e-20, 1e-14};
+        double t;
+        y[autonomous][0] = 1.0, y[autonomous][1] = 0.0, y[autonomous][2] = 0.0;
+        assert_int_equal(dose_ode_set_tolerances_v(ode, 1e-8, atol), DOSE_OK);
+        assert_int_equal(dose_ode_set_jacobian(ode, robertson_jac), DOSE_OK);
+        assert_int_equal(dose_ode_set_autonomous(ode, autonomous), DOSE_OK);
+        assert_int_equal(dose_ode_init(ode, 0.0, y[autonomous]), DOSE_OK);
+        assert_int_equal(dose_ode_advance(ode, 40.0, &t, y[autonomous]), DOSE_OK);
+        st[autonomous] = stats_of(ode);
+        dose_ode_free(ode);
+    }
+    /* f has no t: the difference in t is exactly 0, so both runs are the same to the bit */
+    for (int i = 0; i < 3; i++)
+        assert_true(y[0][i] == y[1][i]);
+    assert_int_equal(st[0].nsteps, st[1].nsteps);
+    assert_int_equal(st[0].njac, st[1].njac);
+    assert_int_equal(st[0].nfev - st[1].nfev, st[0].njac);
+}
+
 /* ---- Van der Pol, eps = 1e-6, Hairer's scaling ------------------------------------------ */
 
 static int vdpol(double t, const double *y, double *f, void *u)
@@ -445,6 +473,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         FOR_BOTH(test_robertson_reference),
         FOR_BOTH(test_user_jacobian_matches_differences),
+        FOR_BOTH(test_autonomous_skips_the_time_derivative),
         FOR_BOTH(test_van_der_pol_reference),
         FOR_BOTH(test_prothero_robinson_order),
         FOR_BOTH(test_bouncing_ball),

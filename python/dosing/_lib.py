@@ -27,7 +27,7 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_int, c_
 from .errors import LibraryError
 
 #: The version of include/dose.h this binding was written for (DOSE_VERSION_NUMBER).
-EXPECTED_VERSION = 10000
+EXPECTED_VERSION = 10100
 SONAME = "libdose.so.1"
 
 # ---- enumerations of dose.h ------------------------------------------------------------------
@@ -231,6 +231,7 @@ FUNCTIONS = {
     "dose_ode_set_roots": (c_int, [_ode, c_size_t, ROOT_FN, POINTER(c_int)]),
     "dose_ode_set_root_samples": (c_int, [_ode, c_uint]),
     "dose_ode_set_jacobian": (c_int, [_ode, JAC_FN]),
+    "dose_ode_set_autonomous": (c_int, [_ode, c_int]),
     "dose_ode_init": (c_int, [_ode, c_double, _pdouble]),
     "dose_ode_advance": (c_int, [_ode, c_double, _pdouble, _pdouble]),
     "dose_ode_step": (c_int, [_ode, c_double, _pdouble, _pdouble]),

@@ -5,55 +5,7 @@
 #include <string.h>
 
 #include "model/model_internal.h"
-
-typedef struct cycle_tracker {
-    double t_start, v_out0, v_in0, e0;
-    double p_disp_max, p_disp_min, p_pow_max, omega_min, omega_max, torque_max, alpha_max;
-} cycle_tracker_t;
-
-static void track(const dose_model_t *m, cycle_tracker_t *c)
-{
-    const plant_state_t *s = &m->x;
-    const model_params_t *p = &m->params;
-    c->p_disp_max = fmax(c->p_disp_max, s->p_disp);
-    c->p_disp_min = fmin(c->p_disp_min, s->p_disp);
-    c->p_pow_max = fmax(c->p_pow_max, s->p_pow);
-    c->omega_min = fmin(c->omega_min, s->omega);
-    c->omega_max = fmax(c->omega_max, s->omega);
-    c->torque_max = fmax(c->torque_max, m->u * model_motor_torque(m, p->gear_ratio * s->omega));
-    if (m->drive == DOSE_DRIVE_CAM) {
-        double lift[3];
-        if (cam_profile(m, s->phi, lift) == 0)
-            c->alpha_max = fmax(c->alpha_max, fabs(cam_pressure_angle(m, lift)));
-    }
-}
-
-/* The stiff method's steps are long (a cam cycle takes under 200): its extremes are also taken
- * on the interpolant inside each step, at EXTREMES_SAMPLES - 1 interior points. */
-#define EXTREMES_SAMPLES 8
-
-static void track_inside_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
-{
-    if (!model_stiff_method(m)) return;
-    plant_state_t at_step_end = m->x;
-    double y[MODEL_MAX_STATES];
-    for (int k = 1; k < EXTREMES_SAMPLES; k++) {
-        double tk = t_prev + (t - t_prev) * (double)k / EXTREMES_SAMPLES;
-        if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) break;
-        m->ops->unpack(m, y);
-        track(m, c);
-    }
-    m->x = at_step_end;
-}
-
-static void tracker_start(const dose_model_t *m, cycle_tracker_t *c)
-{
-    c->t_start = m->t;
-    c->v_out0 = m->x.v_out, c->v_in0 = m->x.v_in, c->e0 = m->x.e_motor;
-    c->p_disp_max = c->p_pow_max = c->omega_max = c->torque_max = c->alpha_max = -HUGE_VAL;
-    c->p_disp_min = c->omega_min = HUGE_VAL;
-    track(m, c);
-}
+#include "model/tracker.h"
 
 static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
                        dose_cycle_t *out)
@@ -75,13 +27,13 @@ static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const do
     full.v_intake = m->x.v_in - c->v_in0;
     full.v_geometric = m->derived.v_geometric;
     full.volumetric_efficiency = full.v_delivered / full.v_geometric;
-    full.p_disp_max = c->p_disp_max, full.p_disp_min = c->p_disp_min;
-    full.p_pow_max = m->drive == DOSE_DRIVE_HYDRAULIC ? c->p_pow_max : 0.0;
-    full.omega_min = c->omega_min, full.omega_max = c->omega_max;
-    full.motor_torque_max = c->torque_max;
+    full.p_disp_max = c->hi[TRACK_P_DISP], full.p_disp_min = c->lo[TRACK_P_DISP];
+    full.p_pow_max = m->drive == DOSE_DRIVE_HYDRAULIC ? c->hi[TRACK_P_POW] : 0.0;
+    full.omega_min = c->lo[TRACK_OMEGA], full.omega_max = c->hi[TRACK_OMEGA];
+    full.motor_torque_max = c->hi[TRACK_TORQUE];
     full.e_motor = m->x.e_motor - c->e0;
     full.mean_power = full.duration > 0.0 ? full.e_motor / full.duration : 0.0;
-    full.pressure_angle_max = m->drive == DOSE_DRIVE_CAM ? c->alpha_max : 0.0;
+    full.pressure_angle_max = m->drive == DOSE_DRIVE_CAM ? c->hi[TRACK_ALPHA] : 0.0;
     full.nsteps = st->naccept, full.nrejected = st->nreject, full.nfev = st->nfev;
     full.nevents = run->nevents, full.njac = st->njac, full.ndecomp = st->ndecomp;
     memcpy(out, &full, full.size);
@@ -123,6 +75,8 @@ static int configure_solver(dose_model_t *m)
      * needs to know how finely the chamber pressure is resolved. */
     if (rc == DOSE_OK)
         rc = dose_ode_set_jacobian(m->ode, model_stiff_method(m) ? m->ops->jacobian : NULL);
+    /* both drives' right-hand sides read the state and the segment's mode, never t */
+    if (rc == DOSE_OK) rc = dose_ode_set_autonomous(m->ode, 1);
     m->pressure_atol = atol[m->drive == DOSE_DRIVE_CAM ? CAM_P_DISP : HYD_P_DISP];
     m->velocity_atol = m->drive == DOSE_DRIVE_CAM ? 0.0 : atol[HYD_V];
     /* The explicit methods' steps are held near 1e-5 s by stability, far below the time between
@@ -246,8 +200,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
         if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
         m->t = t;
         m->ops->unpack(m, y);
-        track(m, &tracker);
-        track_inside_step(m, &tracker, t_prev, t);
+        tracker_step(m, &tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);
@@ -258,7 +211,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
                     rc = integration_failed(m, rc, t);
                     break;
                 }
-                track(m, &tracker);
+                tracker_point(m, &tracker);
                 if ((rc = observe_now(m)) != DOSE_OK) break; /* the state after the transition */
             }
         } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
@@ -279,7 +232,7 @@ done:
         rc = model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
                         m->params.cycle_t_max, mode_name(m->mode), m->x.x);
     }
-    if (tracker.p_disp_min < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
+    if (tracker.lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
     dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
     dose_ode_get_stats(m->ode, &st);
     accumulate_stats(m, &st);

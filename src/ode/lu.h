@@ -23,10 +23,29 @@
  * column k is zero or not finite (singular: the contents of a are then unusable). */
 int ode_lu_factor(size_t n, double *a, int *rows);
 
-/* x = A^-1 (b[rows[0]], ..., b[rows[n-1]]) with the factors of ode_lu_factor: the right-hand
- * side is gathered through rows, so a caller may pass the index composition of its own
- * permutation and rows (x and b must not overlap). */
-void ode_lu_solve(size_t n, const double *restrict a, const int *restrict rows,
-                  const double *restrict b, double *restrict x);
+/* L y = x, then U x = y, in place, with the factors of ode_lu_factor (x already gathered
+ * through rows). Both substitutions in column (axpy) order: the updates of one column are
+ * independent of each other, so the chain of dependent operations is n long instead of n^2 / 2
+ * as in the dot-product order. */
+static ODE_ALWAYS_INLINE void ode_lu_substitute(const size_t n, const double *restrict a,
+                                                double *restrict x)
+{
+    size_t i, k;
+    ODE_UNROLL
+    for (k = 0; k + 1 < n; k++) {
+        const double yk = x[k];
+        ODE_UNROLL
+        for (i = k + 1; i < n; i++)
+            x[i] -= a[i * n + k] * yk;
+    }
+    ODE_UNROLL
+    for (k = n; k-- > 0;) {
+        const double xk = x[k] * a[k * n + k];
+        x[k] = xk;
+        ODE_UNROLL
+        for (i = 0; i < k; i++)
+            x[i] -= a[i * n + k] * xk;
+    }
+}
 
 #endif /* DOSE_ODE_LU_H */

@@ -287,6 +287,14 @@ int dose_ode_set_jacobian(dose_ode_t *ode, dose_jac_fn jac)
     return DOSE_OK;
 }
 
+int dose_ode_set_autonomous(dose_ode_t *ode, int autonomous)
+{
+    if (ode == NULL || (autonomous != 0 && autonomous != 1))
+        return DOSE_EINVAL;
+    ode->autonomous = autonomous; /* from the next Jacobian on */
+    return DOSE_OK;
+}
+
 int dose_ode_root_info(const dose_ode_t *ode, int *which)
 {
     if (ode == NULL || which == NULL)

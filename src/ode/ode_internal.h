@@ -117,6 +117,7 @@ struct dose_ode {
     size_t ng;
     int rootdir[DOSE_ODE_MAX_ROOTS];
     dose_jac_fn jac;            /* stored for the stiff method */
+    int autonomous;             /* f does not depend on t: the stiff methods skip df/dt */
 
     /* options (dose.h documents the defaults) */
     const ode_method_t *method;

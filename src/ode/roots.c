@@ -82,13 +82,37 @@ static int probe(struct dose_ode *ode, double t, double delta, int backward, con
     return 0;
 }
 
+/* The parabola through (0, f0), (x, fx), (1, f1), all > 0: is its minimum over [0, 1] above
+ * half the smallest of the three? */
+static int shallow_dip(double f0, double x, double fx, double f1)
+{
+    /* p(u) = f0 + b u + c u^2 through the three points */
+    const double c = ((f1 - f0) * x - (fx - f0)) / (x * (1.0 - x));
+    const double b = f1 - f0 - c;
+    double low = fmin(fmin(f0, f1), fx), bottom = low;
+    if (!(f0 > 0.0 && f1 > 0.0 && fx > 0.0))
+        return 0;
+    if (c > 0.0) {
+        const double u = -b / (2.0 * c);
+        if (u > 0.0 && u < 1.0)
+            bottom = f0 + u * (b + c * u);
+    }
+    return bottom > 0.5 * low;
+}
+
 /*
  * Brent's localmin (Algorithms for Minimization without Derivatives, 1973) for
  * phi(u) = sg * g_i(ta + u (tb - ta)) on u in (0, 1), stopped as soon as phi <= 0 (phi < 0 when
  * strict). *found = 1 and *tneg, *gneg (g_i there) when such a point exists.
+ *
+ * ends, when given, holds phi(0) and phi(1) (> 0): after the first point the parabola through
+ * the three values predicts the dip's bottom, and a bottom above half the lowest of them ends
+ * the search (no crossing). Most dips are of that kind - a pressure's trough megapascals away
+ * from the valve's threshold - and would otherwise cost a minimization to full precision; a
+ * crossing pair, however close, has a predicted bottom near or below 0.
  */
 static int seek_sign(struct dose_ode *ode, size_t i, int sg, double ta, double tb, int strict,
-                     int *found, double *tneg, double *gneg)
+                     const double *ends, int *found, double *tneg, double *gneg)
 {
     double *g = ode->roots.g_work;
     const double c = 0.5 * (3.0 - sqrt(5.0));
@@ -107,6 +131,8 @@ static int seek_sign(struct dose_ode *ode, size_t i, int sg, double ta, double t
         *found = 1, *tneg = tt, *gneg = g[i];
         return 0;
     }
+    if (ends != NULL && shallow_dip(ends[0], x, fx, ends[1]))
+        return 0;
     for (iter = 0; iter < LOCALMIN_MAX_ITER; iter++) {
         const double m = 0.5 * (a + b), tol = eps * fabs(x) + tabs, t2 = 2.0 * tol;
         double p = 0.0, q = 0.0, rr = 0.0;
@@ -182,7 +208,7 @@ static int locate(struct dose_ode *ode, struct ode_root_candidate *k)
          * where it is strictly on the sign c > 0; if it never got there it only touched 0 */
         int found;
         double tpos, gpos;
-        if ((rc = seek_sign(ode, k->i, -k->sg, lo, hi, 1, &found, &tpos, &gpos)) != 0)
+        if ((rc = seek_sign(ode, k->i, -k->sg, lo, hi, 1, NULL, &found, &tpos, &gpos)) != 0)
             return rc;
         if (!found) {
             k->root = lo + (hi > lo ? tol : -tol);
@@ -271,8 +297,11 @@ static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_e
         }
         if (s * r->dg_right[i] <= 0)
             continue;
-        if ((rc = seek_sign(ode, i, s, a, b, 0, &found, &tneg, &gneg)) != 0)
-            return rc;
+        {
+            const double ends[2] = {s * r->g_left[i], s * gb};
+            if ((rc = seek_sign(ode, i, s, a, b, 0, ends, &found, &tneg, &gneg)) != 0)
+                return rc;
+        }
         if (!found)
             continue;
         if (allowed(ode, i, -s)) { /* the first crossing, away from the sign s */

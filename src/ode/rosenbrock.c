@@ -14,8 +14,8 @@
  * The Jacobian (and fx) is that of the step's start point: after a rejection it is re-used and
  * only E is refactored; after an accepted step it is evaluated anew. J comes from the user's
  * callback (dose_ode_set_jacobian) or by forward differences, column by column, with the
- * increments of rodas, sqrt(uround max(1e-5, |y_j|)); fx always by a forward difference in t
- * (one evaluation per Jacobian; exactly 0 for an autonomous f).
+ * increments of rodas, sqrt(uround max(1e-5, |y_j|)); fx by a forward difference in t (one
+ * evaluation per Jacobian), or 0 without one for a problem declared autonomous.
  *
  * States that f does not depend on (an all-zero column of J: integral states such as a
  * delivered volume or an energy) are not part of the linear algebra. With A the other states
@@ -112,9 +112,10 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
             yp[j] = ysafe;
         }
     }
-    delt = sqrt(FD_UROUND * fmax(1.0e-5, fabs(t)));
-    {
-        double tp = t + delt;
+    if (ode->autonomous) {
+        memset(fx, 0, n * sizeof *fx);
+    } else {
+        double tp = t + sqrt(FD_UROUND * fmax(1.0e-5, fabs(t)));
         delt = tp - t;
         if ((rc = ode_call_rhs(ode, tp, y, fp)) != 0)
             return rc;
@@ -174,24 +175,53 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
     return 0;
 }
 
-/* k = E^-1 r for one stage (r in k on entry): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A). */
-static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
+/* k = E^-1 r for one stage (r in k on entry): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A).
+ * Instantiated per small m like the LU solve: the unknowns stay in registers. */
+static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size_t m, double hgamma,
+                                                double *restrict k, double *restrict v)
 {
-    const size_t n = ode->n, m = ode->ms.rosenbrock.nactive;
-    const int *order = ode->active;
-    const double *jqa = ode->lu + m * m;
-    double *restrict ka = ode->stage[KA];
+    const size_t n = ode->n;
+    const int *restrict rows = ode->pivots, *restrict order = ode->active;
+    const double *restrict lu = ode->lu, *restrict jqa = ode->lu + m * m;
     size_t a, q;
-    ode_lu_solve(m, ode->lu, ode->pivots, k, ka);
+    ODE_UNROLL
+    for (a = 0; a < m; a++)
+        v[a] = k[rows[a]];
+    ode_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
-        const double *row = jqa + (q - m) * m;
+        const double *restrict row = jqa + (q - m) * m;
         double s = k[order[q]];
+        ODE_UNROLL
         for (a = 0; a < m; a++)
-            s += row[a] * ka[a];
+            s += row[a] * v[a];
         k[order[q]] = hgamma * s;
     }
+    ODE_UNROLL
     for (a = 0; a < m; a++)
-        k[order[a]] = ka[a];
+        k[order[a]] = v[a];
+}
+
+#define SOLVE_FIXED(M)                                                                          \
+    case M: {                                                                                   \
+        double v[M];                                                                            \
+        solve_partitioned(ode, M, hgamma, k, v);                                                \
+        return;                                                                                 \
+    }
+
+static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
+{
+    switch (ode->ms.rosenbrock.nactive) {
+    SOLVE_FIXED(1)
+    SOLVE_FIXED(2)
+    SOLVE_FIXED(3)
+    SOLVE_FIXED(4)
+    SOLVE_FIXED(5)
+    SOLVE_FIXED(6)
+    SOLVE_FIXED(7)
+    SOLVE_FIXED(8)
+    default:
+        solve_partitioned(ode, ode->ms.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
+    }
 }
 
 /* The stages of one attempt, for a tableau of ns stages; E is factored. Instantiated for each
@@ -212,7 +242,11 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
         double gh[ROS_MAX_STAGES] = {0};
         double *restrict ki = kall + (size_t)i * n;
         const double *restrict fi = ode->f;
-        if (i > 0) {
+        if (i >= tab->chained) { /* the previous stage value (in yn) plus its increment */
+            const double *restrict kp = kall + (size_t)(i - 1) * n;
+            for (c = 0; c < n; c++)
+                yn[c] += kp[c];
+        } else if (i > 0) {
             /* component by component: the sums stay in registers */
             for (c = 0; c < n; c++) {
                 double sum = y[c];
@@ -221,6 +255,8 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
                     sum += tab->a[i][j] * kall[(size_t)j * n + c];
                 yn[c] = sum;
             }
+        }
+        if (i > 0) {
             if ((rc = ode_call_rhs(ode, t + tab->alpha[i] * h, yn, dy)) != 0)
                 return rc;
             fi = dy;

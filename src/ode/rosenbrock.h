@@ -10,6 +10,8 @@
 
 typedef struct rosenbrock_tableau {
     int stages;                                   /* s */
+    int chained;                                  /* stages from this one on start from the
+                                                     previous stage value plus its increment */
     int order;                                    /* of y1; the error estimate is one less */
     double gamma;                                 /* the diagonal: E = I / (h gamma) - J */
     double alpha[ROS_MAX_STAGES];                 /* stage i is evaluated at t + alpha_i h */

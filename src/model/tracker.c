@@ -1,0 +1,104 @@
+/*
+ * tracker.c - the cycle's extremes (peak pressures, speeds, torque, pressure angle).
+ *
+ * They are taken at every step end and restart. The stiff methods' steps can be long (a cam
+ * cycle takes under 200, a delivery stroke three), so their extremes are also looked for on the
+ * interpolant inside each step: one sample at mid-step shows how far the interpolant bends
+ * away from the chord between the step's ends. Only where that bend could carry a quantity
+ * past its running extreme, by more than the tolerance, are INTERIOR_SAMPLES - 1 further
+ * points sampled. Most steps (the short ones of the transients, and any step that stays away
+ * from the extremes) cost one interpolation instead of seven.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "model/tracker.h"
+
+#define INTERIOR_SAMPLES 8 /* pieces of a step sampled in full */
+
+static void values_of(const dose_model_t *m, double *q)
+{
+    const plant_state_t *s = &m->x;
+    q[TRACK_P_DISP] = s->p_disp;
+    q[TRACK_P_POW] = s->p_pow;
+    q[TRACK_OMEGA] = s->omega;
+    q[TRACK_TORQUE] = m->u * model_motor_torque(m, m->params.gear_ratio * s->omega);
+    q[TRACK_ALPHA] = -HUGE_VAL;
+    if (m->drive == DOSE_DRIVE_CAM) {
+        double lift[3];
+        if (cam_profile(m, s->phi, lift) == 0) q[TRACK_ALPHA] = fabs(cam_pressure_angle(m, lift));
+    }
+}
+
+static void record(cycle_tracker_t *c, const double *q)
+{
+    for (int k = 0; k < N_TRACKED; k++) {
+        c->hi[k] = fmax(c->hi[k], q[k]);
+        c->lo[k] = fmin(c->lo[k], q[k]);
+    }
+}
+
+void tracker_point(const dose_model_t *m, cycle_tracker_t *c)
+{
+    values_of(m, c->last);
+    record(c, c->last);
+}
+
+void tracker_start(const dose_model_t *m, cycle_tracker_t *c)
+{
+    c->t_start = m->t;
+    c->v_out0 = m->x.v_out, c->v_in0 = m->x.v_in, c->e0 = m->x.e_motor;
+    for (int k = 0; k < N_TRACKED; k++) c->hi[k] = -HUGE_VAL, c->lo[k] = HUGE_VAL;
+    c->interior_steps = 0;
+    tracker_point(m, c);
+}
+
+/* Could the interpolant, through q0 (start), qm (middle) and q1 (end), pass a running extreme
+ * by more than the tolerance inside the step? Its bend at the middle, |qm - (q0 + q1) / 2|,
+ * decides, as it does exactly for a parabola through the three points: with
+ * bend = 2 |qm - (q0 + q1) / 2| the parabola is monotone when bend <= |q1 - q0| / 2 (its
+ * extremes are the ends), and otherwise leaves the three points' range by at most bend / 2.
+ * The interpolants are cubics and quartics of a step that met its error test: the parabola's
+ * bound is taken twice. */
+static int may_pass(const cycle_tracker_t *c, const double *q0, const double *qm, const double *q1,
+                    double rtol)
+{
+    for (int k = 0; k < N_TRACKED; k++) {
+        if (!isfinite(q0[k]) || !isfinite(qm[k]) || !isfinite(q1[k])) continue;
+        double bend = 2.0 * fabs(qm[k] - 0.5 * (q0[k] + q1[k]));
+        if (bend <= rtol * fmax(fabs(q0[k]), fabs(q1[k]))) continue; /* straight */
+        if (bend <= 0.25 * fabs(q1[k] - q0[k])) continue;            /* monotone */
+        double high = fmax(fmax(q0[k], q1[k]), qm[k]), low = fmin(fmin(q0[k], q1[k]), qm[k]);
+        if (high + bend > c->hi[k] || low - bend < c->lo[k]) return 1;
+    }
+    return 0;
+}
+
+void tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
+{
+    double q0[N_TRACKED], q1[N_TRACKED];
+    memcpy(q0, c->last, sizeof q0);
+    values_of(m, q1);
+    record(c, q1);
+    memcpy(c->last, q1, sizeof q1);
+    if (!model_stiff_method(m)) return;
+
+    const plant_state_t at_step_end = m->x;
+    double y[MODEL_MAX_STATES], qm[N_TRACKED];
+    if (dose_ode_dense(m->ode, 0.5 * (t_prev + t), y) != DOSE_OK) return;
+    m->ops->unpack(m, y);
+    values_of(m, qm);
+    record(c, qm);
+    if (may_pass(c, q0, qm, q1, m->params.solver_rtol)) {
+        c->interior_steps++;
+        for (int k = 1; k < INTERIOR_SAMPLES; k++) {
+            if (2 * k == INTERIOR_SAMPLES) continue; /* the middle, done */
+            double tk = t_prev + (t - t_prev) * (double)k / INTERIOR_SAMPLES;
+            if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) break;
+            m->ops->unpack(m, y);
+            values_of(m, qm);
+            record(c, qm);
+        }
+    }
+    m->x = at_step_end;
+}

@@ -1,0 +1,28 @@
+/*
+ * tracker.h - the extremes and start values of a cycle, kept by the run loop (run.c) at every
+ * step end and restart and, for the stiff methods, inside the steps (tracker.c).
+ */
+#ifndef DOSE_MODEL_TRACKER_H
+#define DOSE_MODEL_TRACKER_H
+
+#include "model/model_internal.h"
+
+/* The quantities whose extremes a cycle reports. */
+enum { TRACK_P_DISP, TRACK_P_POW, TRACK_OMEGA, TRACK_TORQUE, TRACK_ALPHA, N_TRACKED };
+
+typedef struct cycle_tracker {
+    double t_start, v_out0, v_in0, e0;
+    double hi[N_TRACKED], lo[N_TRACKED]; /* running extremes */
+    double last[N_TRACKED];              /* the values at the last point tracked */
+    uint64_t interior_steps;             /* steps whose interior was sampled (bench, tests) */
+} cycle_tracker_t;
+
+/* A cycle starts at the model's present state. */
+void tracker_start(const dose_model_t *m, cycle_tracker_t *c);
+/* The model's present state (m->x, m->u) is a point of the cycle. */
+void tracker_point(const dose_model_t *m, cycle_tracker_t *c);
+/* The accepted step (t_prev, t] has ended at the model's present state: its end, and for the
+ * stiff methods its inside. */
+void tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t);
+
+#endif /* DOSE_MODEL_TRACKER_H */
