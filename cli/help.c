@@ -20,7 +20,7 @@ static const char overview[] =
 
 static const char run_usage[] =
     "usage: dosesim run [--drive hydraulic|cam] [--config FILE] [--set NAME=VALUE]...\n"
-    "                   [--cycles N] [--rtol R] [--method rodas4|rodas5p|dopri5|rk4]\n"
+    "                   [--cycles N] [--rtol R] [--method rodas5p|rodas4|dopri5|rk4]\n"
     "                   [--csv FILE] [--sample DT] [--svg FILE] [--report FILE] [--json]\n"
     "\n"
     "Simulate N cycles of one design and print a table of the figures of each cycle.\n"
@@ -31,7 +31,7 @@ static const char run_usage[] =
     "                   applied after the config file, in order\n"
     "  --cycles N       number of cycles (default 3)\n"
     "  --rtol R         relative tolerance of the integrator (= --set solver.rtol=R)\n"
-    "  --method M       integration method: rodas4 (default), rodas5p, dopri5, rk4 (= --set solver.method=M)\n"
+    "  --method M       integration method: rodas5p (default), rodas4, dopri5, rk4 (= --set solver.method=M)\n"
     "  --csv FILE       write the time series as CSV (sampled every DT, plus every event)\n"
     "  --sample DT      sampling interval of the time series in seconds (default 0.0005;\n"
     "                   0: every integrator step)\n"

@@ -85,7 +85,7 @@ int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
         describe_cycles(stiff, cycles, sizeof cycles);
         snprintf(stiff->message, sizeof stiff->message, "Stiffness in %s: the DOPRI5 stiffness test fired, "
                  "so the step size was held by stability, not accuracy.%s", cycles,
-                 stiff_applies(d) ? " The stiff method (--method rodas4) takes far fewer steps." : "");
+                 stiff_applies(d) ? " The stiff method (--method rodas5p) takes far fewer steps." : "");
         w->count++;
     }
 

@@ -1,6 +1,6 @@
 /*
  * lu.c - dense LU with partial pivoting (Doolittle, right-looking, as LINPACK's DGEFA and
- * Hairer's DEC), row-major, and the solve with its factors. See lu.h.
+ * Hairer's DEC), row-major; the substitutions with its factors are inline in lu.h.
  */
 #include <math.h>
 
