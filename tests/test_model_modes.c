@@ -129,6 +129,35 @@ static void test_step_reproduces_run_cycle(void **state)
     dose_model_free(reference);
 }
 
+/* A cycle's figures do not depend on the totals run before it: the same cycle from a state whose
+ * shaft angle has turned 1000 more revolutions and whose V_out, V_in and E_m hold 2000 more doses'
+ * worth (as after a long run) gives the same figures, for both drives and the stiff default.
+ * (Integrated as totals, rtol would apply to them: 1.25e-2 m^3 against a dose of 6e-6.) The
+ * state is taken inside a stroke, away from the cam's phase boundaries; the figures agree to a
+ * tenth of rtol, the angle's round-off at 6e3 rad changing a step here and there. */
+static void test_cycle_does_not_depend_on_the_totals_before_it(void **state)
+{
+    (void)state;
+    for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
+        dose_cycle_t fresh = new_cycle(), late = new_cycle();
+        dose_model_t *m = dose_model_new(drive), *n = dose_model_new(drive);
+        dose_state_t s = new_state();
+        assert_int_equal(dose_step(m, 0.1, 1.0), DOSE_OK);
+        assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+        assert_int_equal(dose_run_cycle(m, &fresh), DOSE_OK);
+        s.phi += 2000.0 * PI, s.v_out += 1.25e-2, s.v_in += 1.25e-2, s.e_motor += 1e5;
+        assert_int_equal(dose_set_state(n, &s), DOSE_OK);
+        assert_int_equal(dose_run_cycle(n, &late), DOSE_OK);
+        assert_close(late.duration, fresh.duration, 1e-7);
+        assert_close(late.v_delivered, fresh.v_delivered, 1e-7);
+        assert_close(late.v_intake, fresh.v_intake, 1e-7);
+        assert_close(late.e_motor, fresh.e_motor, 1e-7);
+        assert_close(late.p_disp_max, fresh.p_disp_max, 1e-7);
+        dose_model_free(m);
+        dose_model_free(n);
+    }
+}
+
 static void test_state_round_trip_and_validation(void **state)
 {
     (void)state;
@@ -343,6 +372,7 @@ int main(void)
         cmocka_unit_test(test_stall_returns_partial_figures_and_keeps_model_usable),
         cmocka_unit_test(test_cavitation_is_flagged_with_a_small_supply_valve),
         cmocka_unit_test(test_step_reproduces_run_cycle),
+        cmocka_unit_test(test_cycle_does_not_depend_on_the_totals_before_it),
         cmocka_unit_test(test_state_round_trip_and_validation),
         cmocka_unit_test(test_hooks_equal_to_builtins_give_the_same_results),
         cmocka_unit_test(test_observer_grid_and_stop),

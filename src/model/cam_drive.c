@@ -79,18 +79,20 @@ void cam_locate_phase(dose_model_t *m, double phi, int dir)
     m->cam_phase_start = start;
 }
 
+/* The integrator's vector: phi, V_out, V_in and E_m from the segment's origin. */
 static void pack(const dose_model_t *m, double *y)
 {
-    const plant_state_t *s = &m->x;
-    y[Y_PHI] = s->phi, y[Y_OMEGA] = s->omega, y[Y_P_DISP] = s->p_disp;
-    y[Y_V_OUT] = s->v_out, y[Y_V_IN] = s->v_in, y[Y_E_MOTOR] = s->e_motor;
+    const plant_state_t *s = &m->x, *o = &m->origin;
+    y[Y_PHI] = s->phi - o->phi, y[Y_OMEGA] = s->omega, y[Y_P_DISP] = s->p_disp;
+    y[Y_V_OUT] = s->v_out - o->v_out, y[Y_V_IN] = s->v_in - o->v_in, y[Y_E_MOTOR] = s->e_motor - o->e_motor;
 }
 
 static void unpack(dose_model_t *m, const double *y)
 {
     plant_state_t *s = &m->x;
-    s->phi = y[Y_PHI], s->omega = y[Y_OMEGA], s->p_disp = y[Y_P_DISP];
-    s->v_out = y[Y_V_OUT], s->v_in = y[Y_V_IN], s->e_motor = y[Y_E_MOTOR];
+    const plant_state_t *o = &m->origin;
+    s->phi = o->phi + y[Y_PHI], s->omega = y[Y_OMEGA], s->p_disp = y[Y_P_DISP];
+    s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
     s->p_pow = 0.0;
     double lift[3] = {0.0, 0.0, 0.0};
     (void)cam_profile(m, s->phi, lift); /* a failing hook is reported by the right-hand side */
@@ -117,7 +119,7 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
-    double phi = y[Y_PHI], omega = y[Y_OMEGA], p_disp = y[Y_P_DISP];
+    double phi = m->origin.phi + y[Y_PHI], omega = y[Y_OMEGA], p_disp = y[Y_P_DISP];
     double lift[3];
     if (cam_profile(m, phi, lift) != 0) return -1;
 
@@ -155,9 +157,11 @@ static int roots(double t, const double *y, double *g, void *user)
     g[R_VALVE_OUT] = quiet_or_live(m, R_VALVE_OUT, y[Y_P_DISP] - p->delivery_pressure);
     g[R_VALVE_IN] = quiet_or_live(m, R_VALVE_IN, p->supply_pressure - y[Y_P_DISP]);
     g[R_CAVITATION] = quiet_or_live(m, R_CAVITATION, y[Y_P_DISP] - p->vapor_pressure);
-    g[R_PHASE_END] = m->cam_direction > 0 ? y[Y_PHI] - phase_end : -1.0;
-    g[R_PHASE_BEGIN] = m->cam_direction < 0 ? y[Y_PHI] - m->cam_phase_start : 1.0;
-    g[R_CYCLE_END] = m->run.control == CONTROL_CYCLE ? y[Y_PHI] - m->run.phi_cycle_end : -1.0;
+    /* the angles from the segment's origin, as the integrator carries phi */
+    const double phi0 = m->origin.phi;
+    g[R_PHASE_END] = m->cam_direction > 0 ? y[Y_PHI] - (phase_end - phi0) : -1.0;
+    g[R_PHASE_BEGIN] = m->cam_direction < 0 ? y[Y_PHI] - (m->cam_phase_start - phi0) : 1.0;
+    g[R_CYCLE_END] = m->run.control == CONTROL_CYCLE ? y[Y_PHI] - (m->run.phi_cycle_end - phi0) : -1.0;
     g[R_OMEGA] = y[Y_OMEGA];
     return 0;
 }
@@ -233,11 +237,12 @@ static void sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     s->size = sizeof *s;
     s->mode = m->mode;
     s->t = m->t;
-    s->phi = y[Y_PHI], s->omega = y[Y_OMEGA], s->p_disp = y[Y_P_DISP];
+    const plant_state_t *o = &m->origin;
+    s->phi = o->phi + y[Y_PHI], s->omega = y[Y_OMEGA], s->p_disp = y[Y_P_DISP];
     s->p8 = p->dispenser_overflow_pressure;
-    s->v_out = y[Y_V_OUT], s->v_in = y[Y_V_IN], s->e_motor = y[Y_E_MOTOR];
+    s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
     s->u = m->u;
-    if (cam_profile(m, y[Y_PHI], lift) != 0 || rhs(m->t, y, dydt, (void *)(uintptr_t)m) != 0) return;
+    if (cam_profile(m, s->phi, lift) != 0 || rhs(m->t, y, dydt, (void *)(uintptr_t)m) != 0) return;
     s->x = lift[0];
     s->v = lift[1] * y[Y_OMEGA];
     dispenser_valve_flows(m, y[Y_P_DISP], &s->q_delivery, &s->q_supply);
@@ -265,7 +270,7 @@ static void state_scales(const dose_model_t *m, double *scale)
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
     double pressure = fmax(p->delivery_pressure, p->supply_pressure);
-    scale[Y_PHI] = 1.0;
+    scale[Y_PHI] = 6.28318530717958647692;
     scale[Y_OMEGA] = p->motor_sync_speed / p->gear_ratio;
     scale[Y_P_DISP] = pressure;
     scale[Y_V_OUT] = d->v_geometric;

@@ -31,20 +31,22 @@ static const int root_directions[N_ROOTS] = {0, 0, 0, -1, +1, -1, -1, +1, +1, +1
 
 static int is_sliding(int mode) { return mode == DOSE_MODE_SLIDE_FWD || mode == DOSE_MODE_SLIDE_BWD; }
 
+/* The integrator's vector: phi, V_out, V_in and E_m from the segment's origin. */
 static void pack(const dose_model_t *m, double *y)
 {
-    const plant_state_t *s = &m->x;
-    y[Y_PHI] = s->phi, y[Y_OMEGA] = s->omega, y[Y_X] = s->x, y[Y_V] = s->v;
+    const plant_state_t *s = &m->x, *o = &m->origin;
+    y[Y_PHI] = s->phi - o->phi, y[Y_OMEGA] = s->omega, y[Y_X] = s->x, y[Y_V] = s->v;
     y[Y_P_POW] = s->p_pow, y[Y_P_DISP] = s->p_disp;
-    y[Y_V_OUT] = s->v_out, y[Y_V_IN] = s->v_in, y[Y_E_MOTOR] = s->e_motor;
+    y[Y_V_OUT] = s->v_out - o->v_out, y[Y_V_IN] = s->v_in - o->v_in, y[Y_E_MOTOR] = s->e_motor - o->e_motor;
 }
 
 static void unpack(dose_model_t *m, const double *y)
 {
     plant_state_t *s = &m->x;
-    s->phi = y[Y_PHI], s->omega = y[Y_OMEGA], s->x = y[Y_X], s->v = y[Y_V];
+    const plant_state_t *o = &m->origin;
+    s->phi = o->phi + y[Y_PHI], s->omega = y[Y_OMEGA], s->x = y[Y_X], s->v = y[Y_V];
     s->p_pow = y[Y_P_POW], s->p_disp = y[Y_P_DISP];
-    s->v_out = y[Y_V_OUT], s->v_in = y[Y_V_IN], s->e_motor = y[Y_E_MOTOR];
+    s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
 }
 
 /* Flows of a state: delivery valve, supply valve, unloading path. */
@@ -193,10 +195,11 @@ static void sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     s->size = sizeof *s;
     s->mode = m->mode;
     s->t = m->t;
-    s->phi = y[Y_PHI], s->omega = y[Y_OMEGA], s->x = y[Y_X], s->v = y[Y_V];
+    const plant_state_t *o = &m->origin;
+    s->phi = o->phi + y[Y_PHI], s->omega = y[Y_OMEGA], s->x = y[Y_X], s->v = y[Y_V];
     s->p_pow = y[Y_P_POW], s->p_disp = y[Y_P_DISP];
     s->p7 = p->power_overflow_pressure, s->p8 = p->dispenser_overflow_pressure;
-    s->v_out = y[Y_V_OUT], s->v_in = y[Y_V_IN], s->e_motor = y[Y_E_MOTOR];
+    s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
     s->u = m->u;
     flows(m, y, &s->q_delivery, &s->q_supply, &s->q_unload);
     s->motor_torque = m->u * model_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
@@ -223,7 +226,7 @@ static void state_scales(const dose_model_t *m, double *scale)
     double omega = p->motor_sync_speed / p->gear_ratio;
     double pressure = fmax(fmax(p->delivery_pressure, p->supply_pressure), p->pump_inlet_pressure);
     double plunger_speed = d->g2 * omega / d->A1; /* the pump's flow pushing the power piston */
-    scale[Y_PHI] = 1.0;
+    scale[Y_PHI] = 6.28318530717958647692;
     scale[Y_OMEGA] = omega;
     scale[Y_X] = p->plunger_stroke;
     scale[Y_V] = plunger_speed > 0.0 ? plunger_speed : p->plunger_stroke;

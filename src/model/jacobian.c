@@ -254,7 +254,7 @@ int cam_jacobian(double t, const double *y, const double *fy, double *jac, void 
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
-    double phi = y[CAM_PHI], omega = y[CAM_OMEGA], p_disp = y[CAM_P_DISP];
+    double phi = m->origin.phi + y[CAM_PHI], omega = y[CAM_OMEGA], p_disp = y[CAM_P_DISP];
     double (*J)[N] = (double (*)[N])jac;
     memset(jac, 0, N * N * sizeof *jac);
 

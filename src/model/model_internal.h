@@ -65,6 +65,11 @@ struct dose_model {
     int mode;
     int pristine;           /* still the default initial state: follows parameter changes */
     plant_state_t x;
+    /* The shaft angle and the integrals V_out, V_in and E_m grow without bound over a run; the
+     * integrator carries their change since the segment's start, this origin (set at every
+     * restart, run.c), so that its relative tolerance applies to what a segment adds rather
+     * than to a total that grows cycle after cycle. The other fields are 0. */
+    plant_state_t origin;
     /* cam drive: the phase frozen for the current segment */
     int cam_phase;
     double cam_phase_start; /* absolute angle at which the current phase began */

@@ -132,6 +132,9 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
 static int restart(dose_model_t *m)
 {
     double y[MODEL_MAX_STATES];
+    const plant_state_t *s = &m->x;
+    memset(&m->origin, 0, sizeof m->origin);
+    m->origin.phi = s->phi, m->origin.v_out = s->v_out, m->origin.v_in = s->v_in, m->origin.e_motor = s->e_motor;
     m->ops->pack(m, y);
     return dose_ode_init(m->ode, m->t, y);
 }

@@ -192,15 +192,16 @@ class SimulateTest(unittest.TestCase):
             self.assertAlmostEqual(e[-1] - e[0], c.e_motor, delta=1e-9 * c.e_motor)
 
     def test_stiff_extremes_include_the_steps(self):
-        """RODAS4 (the default) samples its interpolant inside each step for the extremes: they
-        bound the step-end samples and exceed them by little."""
+        """The stiff default (Rodas5P) looks inside its steps for the extremes: they bound the
+        step-end samples and exceed them by little (the cam's pressure peak falls inside a step:
+        1.01e-4 above the step ends, where DOPRI5 at rtol 1e-10 puts it 1.04e-4 above them)."""
         for drive in dosing.DRIVES:
             m = dosing.Model(drive)
             traj = m.simulate(cycles=1, sample=0)
             c = traj.cycles[0]
             self.assertGreaterEqual(c.p_disp_max, traj.p_disp.max(), drive)
             self.assertLessEqual(c.p_disp_min, traj.p_disp.min(), drive)
-            self.assertLess(c.p_disp_max / traj.p_disp.max() - 1.0, 1e-4, drive)
+            self.assertLess(c.p_disp_max / traj.p_disp.max() - 1.0, 1e-3, drive)
             self.assertGreaterEqual(c.motor_torque_max, traj.motor_torque.max(), drive)
 
     def test_simulation_does_not_change_the_figures(self):
