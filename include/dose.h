@@ -83,7 +83,7 @@ DOSE_API const char *dose_strerror(int code);
  * Methods: DOSE_METHOD_DOPRI5 (Dormand-Prince 5(4), Hairer's dopri5 step control; default),
  * DOSE_METHOD_RK4 (classic fixed-step Runge-Kutta, deterministic cost per step),
  * DOSE_METHOD_RODAS4 (L-stable Rosenbrock 4(3) with dense output, for stiff problems),
- * DOSE_METHOD_RODAS5P (Steinebach's L-stable Rosenbrock 5(4), dense output; tight tolerances).
+ * DOSE_METHOD_RODAS5P (Steinebach's L-stable Rosenbrock 5(4), dense output; since 1.1).
  *
  * Callback contract (as SUNDIALS): return 0 on success, > 0 for a recoverable failure (the
  * step is retried with a smaller size), < 0 to stop the integration with DOSE_ECALLBACK.

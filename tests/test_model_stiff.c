@@ -39,6 +39,19 @@ static void compare(int drive, double cam_law)
         assert_close(s.v_delivered, r.v_delivered, rel);
         assert_close(s.v_intake, r.v_intake, rel);
         assert_close(s.e_motor, r.e_motor, rel);
+        /* the extremes, looked for inside the stiff methods' long steps (tracker.c), against
+         * DOPRI5's at its step ends, which resolve a peak to about 1e-5. (Not p_disp_min: the
+         * suction's pressure dip, at the supply valve's kink where DOPRI5 chatters, agrees to
+         * 1e-4 only.) */
+        double rel_extreme = rel > 2e-5 ? rel : 2e-5;
+        assert_close(s.p_disp_max, r.p_disp_max, rel_extreme);
+        assert_close(s.omega_min, r.omega_min, rel_extreme);
+        assert_close(s.omega_max, r.omega_max, rel_extreme);
+        assert_close(s.motor_torque_max, r.motor_torque_max, rel_extreme);
+        if (drive == DOSE_DRIVE_CAM)
+            assert_close(s.pressure_angle_max, r.pressure_angle_max, rel_extreme);
+        else
+            assert_close(s.p_pow_max, r.p_pow_max, rel_extreme);
         assert_true(s.njac > 0 && s.ndecomp >= s.njac);
         assert_true(s.nsteps * 20 < r.nsteps); /* the point of the stiff method */
         assert_true(s.nrejected * 2 < s.nsteps);

@@ -5,9 +5,10 @@
  * cycle takes under 200, a delivery stroke three), so their extremes are also looked for on the
  * interpolant inside each step: one sample at mid-step shows how far the interpolant bends
  * away from the chord between the step's ends. Only where that bend could carry a quantity
- * past its running extreme, by more than the tolerance, are INTERIOR_SAMPLES - 1 further
- * points sampled. Most steps (the short ones of the transients, and any step that stays away
- * from the extremes) cost one interpolation instead of seven.
+ * past its running extreme, by more than the tolerance, is the step sampled at all its
+ * INTERIOR_SAMPLES - 1 interior points, and a peak among them refined at the vertex of the
+ * parabola through its neighbours. Most steps (the short ones of the transients, and any step
+ * that stays away from the extremes) cost one interpolation instead of seven.
  */
 #include <math.h>
 #include <string.h>
@@ -49,7 +50,6 @@ void tracker_start(const dose_model_t *m, cycle_tracker_t *c)
     c->t_start = m->t;
     c->v_out0 = m->x.v_out, c->v_in0 = m->x.v_in, c->e0 = m->x.e_motor;
     for (int k = 0; k < N_TRACKED; k++) c->hi[k] = -HUGE_VAL, c->lo[k] = HUGE_VAL;
-    c->interior_steps = 0;
     tracker_point(m, c);
 }
 
@@ -74,9 +74,51 @@ static int may_pass(const cycle_tracker_t *c, const double *q0, const double *qm
     return 0;
 }
 
+/* The tracked values at time tk on the step's interpolant (m->x is overwritten). */
+static int values_at(dose_model_t *m, double tk, double *q)
+{
+    double y[MODEL_MAX_STATES];
+    if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) return -1;
+    m->ops->unpack(m, y);
+    values_of(m, q);
+    return 0;
+}
+
+/* The step sampled at INTERIOR_SAMPLES + 1 points; where a quantity's largest or smallest sample
+ * is inside, the vertex of the parabola through it and its neighbours is sampled too, so that a
+ * peak between two samples is found to the interpolant's accuracy. */
+static void sample_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t, const double *q0,
+                        const double *qm, const double *q1)
+{
+    double q[INTERIOR_SAMPLES + 1][N_TRACKED], dt = (t - t_prev) / INTERIOR_SAMPLES;
+    memcpy(q[0], q0, sizeof q[0]);
+    memcpy(q[INTERIOR_SAMPLES / 2], qm, sizeof q[0]);
+    memcpy(q[INTERIOR_SAMPLES], q1, sizeof q[0]);
+    for (int j = 1; j < INTERIOR_SAMPLES; j++) {
+        if (2 * j == INTERIOR_SAMPLES) continue; /* the middle, done */
+        if (values_at(m, t_prev + dt * j, q[j]) != 0) return;
+        record(c, q[j]);
+    }
+    for (int k = 0; k < N_TRACKED; k++) {
+        for (int side = -1; side <= 1; side += 2) { /* the minimum, then the maximum */
+            int best = 0;
+            for (int j = 1; j <= INTERIOR_SAMPLES; j++)
+                if (side * q[j][k] > side * q[best][k]) best = j;
+            if (best == 0 || best == INTERIOR_SAMPLES || !isfinite(q[best][k])) continue;
+            double fl = q[best - 1][k], fc = q[best][k], fr = q[best + 1][k];
+            double curvature = fl - 2.0 * fc + fr;
+            if (!(side * curvature < 0.0)) continue;
+            double offset = 0.5 * (fl - fr) / curvature; /* in samples, within (-1/2, 1/2) */
+            double qv[N_TRACKED];
+            if (values_at(m, t_prev + dt * (best + offset), qv) != 0) return;
+            record(c, qv);
+        }
+    }
+}
+
 void tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
 {
-    double q0[N_TRACKED], q1[N_TRACKED];
+    double q0[N_TRACKED], q1[N_TRACKED], qm[N_TRACKED];
     memcpy(q0, c->last, sizeof q0);
     values_of(m, q1);
     record(c, q1);
@@ -84,21 +126,9 @@ void tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
     if (!model_stiff_method(m)) return;
 
     const plant_state_t at_step_end = m->x;
-    double y[MODEL_MAX_STATES], qm[N_TRACKED];
-    if (dose_ode_dense(m->ode, 0.5 * (t_prev + t), y) != DOSE_OK) return;
-    m->ops->unpack(m, y);
-    values_of(m, qm);
-    record(c, qm);
-    if (may_pass(c, q0, qm, q1, m->params.solver_rtol)) {
-        c->interior_steps++;
-        for (int k = 1; k < INTERIOR_SAMPLES; k++) {
-            if (2 * k == INTERIOR_SAMPLES) continue; /* the middle, done */
-            double tk = t_prev + (t - t_prev) * (double)k / INTERIOR_SAMPLES;
-            if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) break;
-            m->ops->unpack(m, y);
-            values_of(m, qm);
-            record(c, qm);
-        }
+    if (values_at(m, 0.5 * (t_prev + t), qm) == 0) {
+        record(c, qm);
+        if (may_pass(c, q0, qm, q1, m->params.solver_rtol)) sample_step(m, c, t_prev, t, q0, qm, q1);
     }
     m->x = at_step_end;
 }

@@ -14,7 +14,6 @@ typedef struct cycle_tracker {
     double t_start, v_out0, v_in0, e0;
     double hi[N_TRACKED], lo[N_TRACKED]; /* running extremes */
     double last[N_TRACKED];              /* the values at the last point tracked */
-    uint64_t interior_steps;             /* steps whose interior was sampled (bench, tests) */
 } cycle_tracker_t;
 
 /* A cycle starts at the model's present state. */

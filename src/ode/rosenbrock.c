@@ -14,8 +14,9 @@
  * The Jacobian (and fx) is that of the step's start point: after a rejection it is re-used and
  * only E is refactored; after an accepted step it is evaluated anew. J comes from the user's
  * callback (dose_ode_set_jacobian) or by forward differences, column by column, with the
- * increments of rodas, sqrt(uround max(1e-5, |y_j|)); fx by a forward difference in t (one
- * evaluation per Jacobian), or 0 without one for a problem declared autonomous.
+ * increments 1e-8 max(|y_j|, atol_j / rtol) (docs/stiff.md says why not rodas' own); fx by a
+ * forward difference in t (one evaluation per Jacobian), or 0 without one for a problem
+ * declared autonomous.
  *
  * States that f does not depend on (an all-zero column of J: integral states such as a
  * delivered volume or an energy) are not part of the linear algebra. With A the other states
