@@ -3,9 +3,10 @@
  * root report and statistics. The integration loop itself is in advance.c.
  *
  * Memory: dose_ode_size(n) bytes hold the struct and every work array, including what the stiff
- * method needs (stage vectors, an n x n Jacobian and LU matrix, n pivots and n column
- * indices), so that switching methods never allocates. dose_ode_new is the only allocation; dose_ode_init_in lets firmware
- * provide the block instead. The object points into its own block: it must not be moved.
+ * methods need (stage vectors, an n x n Jacobian and LU matrix, n pivots and n column indices),
+ * so that switching methods never allocates. dose_ode_new is the only allocation;
+ * dose_ode_init_in lets firmware provide the block instead. The object points into its own
+ * block: it must not be moved.
  *
  * Every public function checks its arguments; a call that fails changes nothing.
  */
