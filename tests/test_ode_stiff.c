@@ -53,8 +53,8 @@ static int robertson_jac(double t, const double *y, const double *fy, double *j,
     return 0;
 }
 
-static void run_robertson(const stiff_method_t *method, dose_jac_fn jac, double tend, double rtol,
-                          double *y, dose_ode_stats_t *st)
+static void run_robertson(const stiff_method_t *method, dose_jac_fn jac, int autonomous, double tend,
+                          double rtol, double *y, dose_ode_stats_t *st)
 {
     dose_ode_t *ode = new_rodas(method, 3, robertson, NULL);
     const double atol[3] = {1e-6 * rtol, 1e-12 * rtol, 1e-6 * rtol};
@@ -62,6 +62,7 @@ static void run_robertson(const stiff_method_t *method, dose_jac_fn jac, double 
     y[0] = 1.0, y[1] = 0.0, y[2] = 0.0;
     assert_int_equal(dose_ode_set_tolerances_v(ode, rtol, atol), DOSE_OK);
     assert_int_equal(dose_ode_set_jacobian(ode, jac), DOSE_OK);
+    assert_int_equal(dose_ode_set_autonomous(ode, autonomous), DOSE_OK);
     assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
     assert_int_equal(dose_ode_advance(ode, tend, &t, y), DOSE_OK);
     assert_true(t == tend);
@@ -78,13 +79,13 @@ static void test_robertson_reference(void **state)
     double y[3];
     dose_ode_stats_t st;
 
-    run_robertson(method_of(state), NULL, 40.0, 1e-9, y, &st);
+    run_robertson(method_of(state), NULL, 0, 40.0, 1e-9, y, &st);
     for (int i = 0; i < 3; i++)
         assert_close(y[i], r40[i], 1e-7);
     assert_true(st.naccept < 3000);
     assert_true(st.njac > 0 && st.ndecomp >= st.naccept);
 
-    run_robertson(method_of(state), NULL, 1e11, 1e-8, y, &st);
+    run_robertson(method_of(state), NULL, 0, 1e11, 1e-8, y, &st);
     assert_close(y[0], r11[0], 1e-5);
     assert_close(y[1], r11[1], 1e-5);
     assert_close(y[2], r11[2], 1e-12);
@@ -96,8 +97,8 @@ static void test_user_jacobian_matches_differences(void **state)
 {
     double ya[3], yd[3];
     dose_ode_stats_t sa, sd;
-    run_robertson(method_of(state), robertson_jac, 40.0, 1e-8, ya, &sa);
-    run_robertson(method_of(state), NULL, 40.0, 1e-8, yd, &sd);
+    run_robertson(method_of(state), robertson_jac, 0, 40.0, 1e-8, ya, &sa);
+    run_robertson(method_of(state), NULL, 0, 40.0, 1e-8, yd, &sd);
     for (int i = 0; i < 3; i++)
         assert_close(ya[i], yd[i], 1e-6);
     /* one Jacobian per accepted step (re-used after rejections), plus at most the failures */
@@ -113,22 +114,10 @@ static void test_user_jacobian_matches_differences(void **state)
  * evaluation fewer per Jacobian. */
 static void test_autonomous_skips_the_time_derivative(void **state)
 {
-    const stiff_method_t *method = method_of(state);
     dose_ode_stats_t st[2];
     double y[2][3];
-    for (int autonomous = 0; autonomous <= 1; autonomous++) {
-        dose_ode_t *ode = new_rodas(method, 3, robertson, NULL);
-        const double atol[3] = {1e-14, 1e-20, 1e-14};
-        double t;
-        y[autonomous][0] = 1.0, y[autonomous][1] = 0.0, y[autonomous][2] = 0.0;
-        assert_int_equal(dose_ode_set_tolerances_v(ode, 1e-8, atol), DOSE_OK);
-        assert_int_equal(dose_ode_set_jacobian(ode, robertson_jac), DOSE_OK);
-        assert_int_equal(dose_ode_set_autonomous(ode, autonomous), DOSE_OK);
-        assert_int_equal(dose_ode_init(ode, 0.0, y[autonomous]), DOSE_OK);
-        assert_int_equal(dose_ode_advance(ode, 40.0, &t, y[autonomous]), DOSE_OK);
-        st[autonomous] = stats_of(ode);
-        dose_ode_free(ode);
-    }
+    for (int autonomous = 0; autonomous <= 1; autonomous++)
+        run_robertson(method_of(state), robertson_jac, autonomous, 40.0, 1e-8, y[autonomous], &st[autonomous]);
     /* f has no t: the difference in t is exactly 0, so both runs are the same to the bit */
     for (int i = 0; i < 3; i++)
         assert_true(y[0][i] == y[1][i]);
