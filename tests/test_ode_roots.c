@@ -159,6 +159,50 @@ static void test_dip_without_crossing_not_reported(void **state)
     dose_ode_free(ode);
 }
 
+struct counted_dip {
+    struct dip dip;
+    int calls;
+};
+
+static int counted_near_miss(double t, const double *y, double *g, void *u)
+{
+    struct counted_dip *d = u;
+    d->calls++;
+    return near_miss(t, y, g, &d->dip);
+}
+
+/* A dip far from zero (a pressure trough megapascals from a valve's threshold) ends the search
+ * for a sign change at its first point: the parabola through it and the piece's ends shows a
+ * bottom above half the lowest value. The dip of depth 1e-14 above goes on minimizing. */
+static void test_shallow_dip_costs_one_evaluation(void **state)
+{
+    (void)state;
+    struct counted_dip d = {{0.5, 0.1}, 0};
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, &d);
+    double y = 0.0, t;
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_root_samples(ode, 0), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, counted_near_miss, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).naccept, 1);
+    assert_int_equal(stats_of(ode).nroots, 0);
+    /* the start, the step's end, a one-sided difference at each end, one point inside */
+    assert_int_equal(d.calls, 5);
+    dose_ode_free(ode);
+
+    struct counted_dip deep = {{0.5, 1e-14}, 0};
+    ode = dose_ode_new(1, unit_speed, &deep);
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_root_samples(ode, 0), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, counted_near_miss, NULL), DOSE_OK);
+    y = 0.0;
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_true(deep.calls > d.calls + 2); /* the minimization goes on past its first point */
+    dose_ode_free(ode);
+}
+
 static int sin_near_top(double t, const double *y, double *g, void *u)
 {
     (void)t, (void)u;
@@ -341,6 +385,7 @@ int main(void)
         cmocka_unit_test(test_sin_roots_backward),
         cmocka_unit_test(test_double_crossing_inside_one_step),
         cmocka_unit_test(test_dip_without_crossing_not_reported),
+        cmocka_unit_test(test_shallow_dip_costs_one_evaluation),
         cmocka_unit_test(test_near_tangent_crossings_in_a_run),
         cmocka_unit_test(test_root_at_t0_and_at_tout),
         cmocka_unit_test(test_simultaneous_roots),
