@@ -10,6 +10,7 @@
 #include "test_util.h"
 
 #include "dose.h"
+#include "ode/rosenbrock.h"
 
 #define PI 3.14159265358979323846
 
@@ -392,6 +393,25 @@ static void test_singular_matrix(void **state)
     }
 }
 
+/* ---- the tableaus ------------------------------------------------------------------------ */
+
+/* The stages from `chained` on are computed as the previous stage value plus its increment, not
+ * from their rows of a: those rows must say the same (stiff accuracy), and d_1 = gamma. */
+static void test_tableaus_are_consistent(void **state)
+{
+    const rosenbrock_tableau_t *tab = method_of(state)->id == DOSE_METHOD_RODAS4 ? &rosenbrock_rodas4
+                                                                               : &rosenbrock_rodas5p;
+    assert_int_equal(tab->order, method_of(state)->order);
+    assert_true(tab->gamma == method_of(state)->gamma && tab->d[0] == tab->gamma);
+    assert_true(tab->chained > 1 && tab->chained < tab->stages);
+    for (int i = tab->chained; i < tab->stages; i++) {
+        for (int j = 0; j < i - 1; j++)
+            assert_true(tab->a[i][j] == tab->a[i - 1][j]);
+        assert_true(tab->a[i][i - 1] == 1.0);
+        assert_true(tab->alpha[i] == 1.0 && tab->d[i] == 0.0);
+    }
+}
+
 /* ---- integral states: left out of the linear algebra, same solution ---------------------- */
 
 /* y0' = lambda (y0 - sin t) + cos t (y0 = sin t), y1' = y0 (y1 = 1 - cos t): y1 is an integral
@@ -470,6 +490,7 @@ int main(void)
         FOR_BOTH(test_double_crossing_inside_one_step),
         FOR_BOTH(test_dense_output_and_method_switch),
         FOR_BOTH(test_singular_matrix),
+        FOR_BOTH(test_tableaus_are_consistent),
         FOR_BOTH(test_integral_states),
         FOR_BOTH(test_in_caller_memory),
     };
