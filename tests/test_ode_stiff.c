@@ -393,10 +393,65 @@ static void test_singular_matrix(void **state)
     }
 }
 
+/* A Jacobian with a NaN or an infinity in it stops at the start with DOSE_ENONFINITE and
+ * leaves the solution where it was; mended, the same integrator goes on from there (the bad
+ * Jacobian is not kept). */
+static int poisoned_jac(double t, const double *y, const double *fy, double *j, void *u)
+{
+    (void)t, (void)y, (void)fy;
+    const double *poison = u;
+    memset(j, 0, NSING * NSING * sizeof *j);
+    for (int k = 0; k < NSING; k++)
+        j[k * NSING + k] = -1.0;
+    j[NSING * NSING - 2] = *poison; /* in the last row, a column otherwise zero but its diagonal */
+    return 0;
+}
+
+static void run_poisoned(const stiff_method_t *method, double poison0, double *y, dose_ode_stats_t *st)
+{
+    double t, poison = poison0;
+    dose_ode_t *ode = new_rodas(method, NSING, decay, &poison);
+    for (int i = 0; i < NSING; i++)
+        y[i] = 1.0;
+    assert_int_equal(dose_ode_set_jacobian(ode, poisoned_jac), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    if (poison0 != 0.0) {
+        assert_int_equal(dose_ode_advance(ode, 1.0, &t, y), DOSE_ENONFINITE);
+        assert_true(t == 0.0 && y[0] == 1.0 && y[NSING - 1] == 1.0);
+        *st = stats_of(ode);
+        assert_int_equal(st->njac, 1);
+        assert_int_equal(st->naccept, 0);
+        poison = 0.0;
+    }
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, y), DOSE_OK);
+    assert_true(t == 1.0);
+    *st = stats_of(ode);
+    dose_ode_free(ode);
+}
+
+static void test_non_finite_jacobian(void **state)
+{
+    const double poisons[2] = {NAN, -INFINITY};
+    double y_fresh[NSING];
+    dose_ode_stats_t fresh;
+    run_poisoned(method_of(state), 0.0, y_fresh, &fresh);
+    assert_close(y_fresh[0], exp(-1.0), 1e-5);
+    for (int k = 0; k < 2; k++) {
+        double y[NSING];
+        dose_ode_stats_t st;
+        run_poisoned(method_of(state), poisons[k], y, &st);
+        /* exactly the run that never saw the bad Jacobian, one Jacobian more */
+        assert_true(memcmp(y, y_fresh, sizeof y) == 0);
+        assert_int_equal(st.naccept, fresh.naccept);
+        assert_int_equal(st.njac, fresh.njac + 1);
+    }
+}
+
 /* ---- the tableaus ------------------------------------------------------------------------ */
 
 /* The stages from `chained` on are computed as the previous stage value plus its increment, not
- * from their rows of a: those rows must say the same (stiff accuracy), and d_1 = gamma. */
+ * from their rows of a: those rows must say the same (stiff accuracy), and d_1 = gamma. The
+ * shapes are those the step's kernels are instantiated for. */
 static void test_tableaus_are_consistent(void **state)
 {
     const rosenbrock_tableau_t *tab = method_of(state)->id == DOSE_METHOD_RODAS4 ? &rosenbrock_rodas4
@@ -404,6 +459,8 @@ static void test_tableaus_are_consistent(void **state)
     assert_int_equal(tab->order, method_of(state)->order);
     assert_true(tab->gamma == method_of(state)->gamma && tab->d[0] == tab->gamma);
     assert_true(tab->chained > 1 && tab->chained < tab->stages);
+    /* rosenbrock.c instantiates its stage loop and dense coefficients for these shapes only */
+    assert_true((tab->stages == 6 && tab->ndense == 2) || (tab->stages == ROS_MAX_STAGES && tab->ndense == ROS_MAX_DENSE));
     for (int i = tab->chained; i < tab->stages; i++) {
         for (int j = 0; j < i - 1; j++)
             assert_true(tab->a[i][j] == tab->a[i - 1][j]);
@@ -456,6 +513,39 @@ static void test_integral_states(void **state)
     assert_close(yq[1], yf[1], 1e-12);
 }
 
+/* 35 copies of that system side by side, 70 states: the states are sorted 64 columns at a
+ * time, and the copies must take exactly the steps of the single system (the error norm of
+ * identical components is the same), which they would not if a stiff state were taken for
+ * an integral one. */
+#define NCOPIES 35
+
+static int quadrature_copies(double t, const double *y, double *f, void *u)
+{
+    for (int k = 0; k < NCOPIES; k++)
+        with_quadrature(t, y + 2 * k, f + 2 * k, u);
+    return 0;
+}
+
+static void test_integral_states_beyond_one_word(void **state)
+{
+    double y1[2], y[2 * NCOPIES], t;
+    dose_ode_stats_t s1;
+    run_quadrature(method_of(state), 0.0, y1, &s1);
+    quadrature_case_t c = {-1e5, 0.0};
+    dose_ode_t *ode = new_rodas(method_of(state), 2 * NCOPIES, quadrature_copies, &c);
+    memset(y, 0, sizeof y);
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-8, 1e-10), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 3.0, &t, y), DOSE_OK);
+    dose_ode_stats_t st = stats_of(ode);
+    assert_int_equal(st.nsteps, s1.nsteps);
+    for (int k = 0; k < NCOPIES; k++) {
+        assert_close(y[2 * k], y1[0], 1e-12);
+        assert_close(y[2 * k + 1], y1[1], 1e-12);
+    }
+    dose_ode_free(ode);
+}
+
 /* ---- no allocation: the stiff method in caller memory ------------------------------------ */
 
 static void test_in_caller_memory(void **state)
@@ -490,8 +580,10 @@ int main(void)
         FOR_BOTH(test_double_crossing_inside_one_step),
         FOR_BOTH(test_dense_output_and_method_switch),
         FOR_BOTH(test_singular_matrix),
+        FOR_BOTH(test_non_finite_jacobian),
         FOR_BOTH(test_tableaus_are_consistent),
         FOR_BOTH(test_integral_states),
+        FOR_BOTH(test_integral_states_beyond_one_word),
         FOR_BOTH(test_in_caller_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -45,8 +45,9 @@ struct ode_rosenbrock_state {
     size_t nactive; /* columns of the Jacobian not identically zero (rosenbrock.c) */
     int nsing;      /* singular iteration matrices in a row */
     uint64_t naccpt; /* accepted steps since the reset (predictive controller) */
-    double hacc;    /* last accepted step and its error (Gustafsson) */
-    double erracc;
+    double hacc;    /* last accepted step (Gustafsson) */
+    double erracc_root;  /* its error, at least 1e-2, to the power 1 / order */
+    double erracc_floor; /* 1e-2 to that power */
 };
 
 struct dose_ode;

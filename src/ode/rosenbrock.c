@@ -39,6 +39,7 @@
  * factors of E_AA, m x m, followed by J_QA, (n - m) x m; pivots = the state behind each row of
  * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -71,7 +72,8 @@ static void rosenbrock_reset(struct dose_ode *ode)
     s->nsing = 0;
     s->naccpt = 0;
     s->hacc = 0.0;
-    s->erracc = 1.0e-2;
+    s->erracc_floor = pow(1.0e-2, 1.0 / (double)tableau(ode)->order);
+    s->erracc_root = s->erracc_floor;
 }
 
 static double sq(double x) { return x * x; }
@@ -96,9 +98,6 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
     if (ode->jac != NULL) {
         if (ode->jac(t, y, f0, jac, ode->user) != 0)
             return DOSE_ECALLBACK;
-        for (i = 0; i < n * n; i++)
-            if (!isfinite(jac[i]))
-                return DOSE_ENONFINITE;
     } else {
         memcpy(yp, y, n * sizeof *yp);
         for (j = 0; j < n; j++) {
@@ -123,28 +122,42 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
         for (i = 0; i < n; i++)
             fx[i] = (fp[i] - f0[i]) / delt;
     }
-    ode->ms.rosenbrock.jac_valid = 1;
     return 0;
 }
 
-/* Sort the states into A (f depends on them: a column of J with a non-zero entry), listed
- * first in ode->active, and Q (the rest), listed after them. */
-static void rosenbrock_partition(struct dose_ode *ode)
+/* One pass over J, row by row: is it finite (a user's Jacobian may not be), and which states
+ * does f depend on (a column with a non-zero entry)? Those form A, listed first in ode->active;
+ * the rest form Q, listed after them. The columns are taken 64 at a time, each block's
+ * non-zero columns gathered as the bits of one word: no branches and no stores in the loop that
+ * reads J, which runs once per step. */
+static int rosenbrock_partition(struct dose_ode *ode)
 {
     const size_t n = ode->n;
     const double *jac = ode->jacobian;
     int *order = ode->active;
-    size_t i, j, m = 0, q = n;
-    for (j = 0; j < n; j++) {
-        int used = 0;
-        for (i = 0; i < n && !used; i++)
-            used = jac[i * n + j] != 0.0;
-        if (used)
-            order[m++] = (int)j;
-        else
-            order[--q] = (int)j;
+    size_t i, j, j0, m = 0, q = n;
+    int finite = 1;
+    for (j0 = 0; j0 < n; j0 += 64) {
+        const size_t width = n - j0 < 64 ? n - j0 : 64;
+        uint64_t used = 0;
+        for (i = 0; i < n; i++) {
+            const double *row = jac + i * n + j0;
+            for (j = 0; j < width; j++) {
+                used |= (uint64_t)(row[j] != 0.0) << j;
+                finite &= fabs(row[j]) <= DBL_MAX;
+            }
+        }
+        for (j = 0; j < width; j++) {
+            if ((used >> j) & 1u)
+                order[m++] = (int)(j0 + j);
+            else
+                order[--q] = (int)(j0 + j);
+        }
     }
+    if (!finite)
+        return DOSE_ENONFINITE;
     ode->ms.rosenbrock.nactive = m;
+    return 0;
 }
 
 /* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
@@ -238,6 +251,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
     size_t c;
     int i, j, rc;
 
+    ODE_UNROLL /* the stage index a constant: the sums over the earlier stages unroll fully */
     for (i = 0; i < ns; i++) {
         const double hd = h * tab->d[i];
         double gh[ROS_MAX_STAGES] = {0};
@@ -291,9 +305,9 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
     int rc;
 
     if (!s->jac_valid) {
-        if ((rc = rosenbrock_jacobian(ode)) != 0)
+        if ((rc = rosenbrock_jacobian(ode)) != 0 || (rc = rosenbrock_partition(ode)) != 0)
             return rc;
-        rosenbrock_partition(ode);
+        s->jac_valid = 1;
     }
 
     ode->stats.ndecomp++;
@@ -328,26 +342,49 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
     return 0;
 }
 
+/* One power per step: Gustafsson's (err^2 / erracc)^(1/q) is err_root^2 / erracc_root. */
 static double rosenbrock_control(struct dose_ode *ode, double h, double err)
 {
     struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
-    const double expo = 1.0 / (double)tableau(ode)->order;
-    double fac = fmax(FACR, fmin(FACL, pow(err, expo) / SAFE));
+    const double err_root = pow(err, 1.0 / (double)tableau(ode)->order);
+    double fac = fmax(FACR, fmin(FACL, err_root / SAFE));
     double hnew = h / fac;
     if (err <= 1.0) {
         if (PREDICTIVE) {
             if (s->naccpt >= 1) {
-                double facgus = (s->hacc / h) * pow(err * err / s->erracc, expo) / SAFE;
+                double facgus = (s->hacc / h) * (err_root * err_root / s->erracc_root) / SAFE;
                 facgus = fmax(FACR, fmin(FACL, facgus));
                 fac = fmax(fac, facgus);
                 hnew = h / fac;
             }
             s->hacc = h;
-            s->erracc = fmax(1.0e-2, err);
+            s->erracc_root = fmax(s->erracc_floor, err_root);
         }
         s->naccpt++;
     }
     return hnew;
+}
+
+/* w_r = sum_j dense_rj k_j for ns stages and nd combinations, constants where instantiated. */
+static ODE_ALWAYS_INLINE void dense_coefficients(struct dose_ode *ode, const rosenbrock_tableau_t *tab,
+                                                 const int ns, const int nd)
+{
+    const size_t n = ode->n;
+    const double *restrict kall = ode->stage[0];
+    int r, j;
+    size_t c;
+    ODE_UNROLL
+    for (r = 0; r < nd; r++) {
+        double *restrict w = ode->cont[2 + r];
+        const double *coef = tab->dense[r];
+        for (c = 0; c < n; c++) {
+            double sum = 0.0;
+            ODE_UNROLL
+            for (j = 0; j < ns; j++)
+                sum += coef[j] * kall[(size_t)j * n + c];
+            w[c] = sum;
+        }
+    }
 }
 
 /* The dense coefficients: cont[0] = y0, cont[1] = y1, cont[1 + r] = w_r. The Jacobian of the
@@ -356,22 +393,14 @@ static void rosenbrock_accepted(struct dose_ode *ode, double h)
 {
     const rosenbrock_tableau_t *tab = tableau(ode);
     const size_t n = ode->n;
-    const double *restrict kall = ode->stage[0];
-    int r, j;
-    size_t c;
     (void)h;
     memcpy(ode->cont[0], ode->y, n * sizeof(double));
     memcpy(ode->cont[1], ode->ynew, n * sizeof(double));
-    for (r = 0; r < tab->ndense; r++) {
-        double *restrict w = ode->cont[2 + r];
-        const double *coef = tab->dense[r];
-        for (c = 0; c < n; c++) {
-            double sum = 0.0;
-            for (j = 0; j < tab->stages; j++)
-                sum += coef[j] * kall[(size_t)j * n + c];
-            w[c] = sum;
-        }
-    }
+    /* rosenbrock_tableaus.c: 6 stages with 2 combinations, or 8 with 3 */
+    if (tab->stages == 6)
+        dense_coefficients(ode, tab, 6, 2);
+    else
+        dense_coefficients(ode, tab, ROS_MAX_STAGES, ROS_MAX_DENSE);
     ode->ms.rosenbrock.jac_valid = 0;
 }
 
