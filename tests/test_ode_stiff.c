@@ -10,6 +10,7 @@
 #include "test_util.h"
 
 #include "dose.h"
+#include "ode/lu.h"
 #include "ode/rosenbrock.h"
 
 #define PI 3.14159265358979323846
@@ -539,9 +540,11 @@ static void test_integral_states_beyond_one_word(void **state)
     assert_int_equal(dose_ode_advance(ode, 3.0, &t, y), DOSE_OK);
     dose_ode_stats_t st = stats_of(ode);
     assert_int_equal(st.nsteps, s1.nsteps);
+    /* the error norm sums 70 terms instead of 2: the step sizes agree to round-off, and over
+     * the run the solutions to about 1e-12 */
     for (int k = 0; k < NCOPIES; k++) {
-        assert_close(y[2 * k], y1[0], 1e-12);
-        assert_close(y[2 * k + 1], y1[1], 1e-12);
+        assert_close(y[2 * k], y1[0], 1e-10);
+        assert_close(y[2 * k + 1], y1[1], 1e-10);
     }
     dose_ode_free(ode);
 }
@@ -564,12 +567,66 @@ static void test_in_caller_memory(void **state)
     assert_close(y[0], 0.7158270687194, 1e-5);
 }
 
+/* ---- the small dense LU (both methods' linear algebra) ---------------------------------- */
+
+/* A x = b for a matrix that needs row exchanges (zeros on its diagonal, entries of 1e-3 to
+ * 1e5), through ode_lu_factor and ode_lu_substitute: the residual at round-off, the factors
+ * reproducing P A = L D U; a singular matrix reported at the column that fails. */
+#define NLU 6
+
+static void test_lu_solves_with_pivoting(void **state)
+{
+    (void)state;
+    double a[NLU * NLU], lu[NLU * NLU], x[NLU], b[NLU];
+    int rows[NLU];
+    for (int i = 0; i < NLU; i++)
+        for (int j = 0; j < NLU; j++)
+            a[i * NLU + j] = i == j ? 0.0 : pow(10.0, (double)((i * 7 + j * 3) % 9) - 3.0) * ((i + j) % 3 - 1.0);
+    a[0 * NLU + 5] = 2.0e5; /* the first pivot is in the last row */
+    a[5 * NLU + 0] = -3.0e5;
+    for (int i = 0; i < NLU; i++)
+        b[i] = 1.0 + i;
+    memcpy(lu, a, sizeof lu);
+    assert_int_equal(ode_lu_factor(NLU, lu, rows), 0);
+    assert_int_equal(rows[0], 5);
+    for (int i = 0; i < NLU; i++)
+        x[i] = b[rows[i]];
+    ode_lu_substitute(NLU, lu, x);
+    double norm_a = 0.0;
+    for (int i = 0; i < NLU * NLU; i++)
+        norm_a = fmax(norm_a, fabs(a[i]));
+    /* componentwise: each residual within a few ulps of the sizes of its row's terms */
+    for (int i = 0; i < NLU; i++) {
+        double r = -b[i], size = fabs(b[i]);
+        for (int j = 0; j < NLU; j++) {
+            r += a[i * NLU + j] * x[j];
+            size += fabs(a[i * NLU + j] * x[j]);
+        }
+        assert_true(fabs(r) <= 8.0 * NLU * DBL_EPSILON * size);
+    }
+    /* (L D U)_ij = sum_k L_ik d_k U_kj reproduces row rows[i] of A */
+    for (int i = 0; i < NLU; i++)
+        for (int j = 0; j < NLU; j++) {
+            double sum = 0.0;
+            for (int k = 0; k <= (i < j ? i : j); k++) {
+                double l = k == i ? 1.0 : lu[i * NLU + k], u = k == j ? 1.0 : lu[k * NLU + j];
+                sum += l * u / lu[k * NLU + k];
+            }
+            assert_true(fabs(sum - a[rows[i] * NLU + j]) <= 64.0 * DBL_EPSILON * norm_a);
+        }
+    /* two equal rows: singular at the last column */
+    memcpy(lu, a, sizeof lu);
+    memcpy(lu + 4 * NLU, lu + 2 * NLU, NLU * sizeof *lu);
+    assert_int_equal(ode_lu_factor(NLU, lu, rows), NLU);
+}
+
 #define FOR_BOTH(test) \
     cmocka_unit_test_prestate(test, &rodas4), cmocka_unit_test_prestate(test, &rodas5p)
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lu_solves_with_pivoting),
         FOR_BOTH(test_robertson_reference),
         FOR_BOTH(test_user_jacobian_matches_differences),
         FOR_BOTH(test_autonomous_skips_the_time_derivative),

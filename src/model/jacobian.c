@@ -16,6 +16,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "minmax.h"
 #include "model/cam_law.h"
 #include "model/elements.h"
 #include "model/model_internal.h"
@@ -73,16 +74,16 @@ static double valve_law_inverse(double conductance, double q, double transition_
 static double valve_jacobian_slope(const dose_model_t *m, double conductance, double dp, double line, double q_eq)
 {
     const double delta = m->params.transition_pressure;
-    const double floor = DBL_EPSILON * fmax(fabs(line), 1.0), tol = m->pressure_atol;
-    double tangent = dp > 0.0 ? valve_law_slope(conductance, fmax(dp, floor), delta) : 0.0;
+    const double floor = DBL_EPSILON * dose_larger(fabs(line), 1.0), tol = m->pressure_atol;
+    double tangent = dp > 0.0 ? valve_law_slope(conductance, dose_larger(dp, floor), delta) : 0.0;
     if (!(fabs(dp) < KINK_BAND * tol)) return tangent; /* the kink is resolved */
     if (!(q_eq > 0.0)) return 0.0;                     /* closing */
     double dp_eq = valve_law_inverse(conductance, q_eq, delta);
     if (dp > 0.0 && !(dp_eq < tol)) return tangent; /* open near a resolved equilibrium */
     if (dp <= 0.0) return q_eq / (dp_eq - dp);
     if (delta == 0.0) return conductance / (sqrt(dp) + sqrt(dp_eq));
-    if (fabs(dp - dp_eq) <= 1e-6 * fmax(dp, dp_eq))
-        return valve_law_slope(conductance, fmax(0.5 * (dp + dp_eq), floor), delta);
+    if (fabs(dp - dp_eq) <= 1e-6 * dose_larger(dp, dp_eq))
+        return valve_law_slope(conductance, dose_larger(0.5 * (dp + dp_eq), floor), delta);
     return (valve_flow(conductance, dp, delta) - q_eq) / (dp - dp_eq);
 }
 
@@ -104,7 +105,7 @@ static void valve_slopes(const dose_model_t *m, double p_disp, double a2v, doubl
  * that ulp). */
 static double orifice_slope(double conductance, double dp, double line)
 {
-    return 0.5 * conductance / sqrt(fmax(fabs(dp), DBL_EPSILON * fmax(fabs(line), 1.0)));
+    return 0.5 * conductance / sqrt(dose_larger(fabs(dp), DBL_EPSILON * dose_larger(fabs(line), 1.0)));
 }
 
 /* ---- shared elements ------------------------------------------------------------------------ */
@@ -128,7 +129,7 @@ static int motor_torque_slope(const dose_model_t *m, double omega_m, double *tor
         *slope = -2.0 * mk * sk * (sk * sk - s * s) / (den * den * w0);
         return 0;
     }
-    double h = CBRT_EPS * fmax(fabs(omega_m), p->motor_sync_speed);
+    double h = CBRT_EPS * dose_larger(fabs(omega_m), p->motor_sync_speed);
     double up = omega_m + h, down = omega_m - h;
     double m0 = m->motor_hook(omega_m, m->motor_user);
     double mu = m->motor_hook(up, m->motor_user), md = m->motor_hook(down, m->motor_user);
@@ -233,7 +234,7 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
         *s3 = sign == 0.0 ? 0.0 : sign * p->plunger_stroke * lift_third((int)p->cam_law, tau) / (beta * beta * beta);
         return 0;
     }
-    double h = CBRT_EPS * fmax(1.0, fabs(phi)), start = m->cam_phase_start, end = start + beta;
+    double h = CBRT_EPS * dose_larger(1.0, fabs(phi)), start = m->cam_phase_start, end = start + beta;
     double a = phi - h, b = phi + h;
     if (a < start) a = phi;
     if (b > end) b = phi;

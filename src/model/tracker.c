@@ -13,6 +13,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "minmax.h"
 #include "model/tracker.h"
 
 #define INTERIOR_SAMPLES 8 /* pieces of a step sampled in full */
@@ -31,11 +32,13 @@ static void values_of(const dose_model_t *m, double *q)
     }
 }
 
+/* Comparisons rather than fmax and fmin (minmax.h): this runs several times per step. A NaN
+ * compares false and leaves the extremes as they were. */
 static void record(cycle_tracker_t *c, const double *q)
 {
     for (int k = 0; k < N_TRACKED; k++) {
-        c->hi[k] = fmax(c->hi[k], q[k]);
-        c->lo[k] = fmin(c->lo[k], q[k]);
+        if (q[k] > c->hi[k]) c->hi[k] = q[k];
+        if (q[k] < c->lo[k]) c->lo[k] = q[k];
     }
 }
 
@@ -66,9 +69,10 @@ static int may_pass(const cycle_tracker_t *c, const double *q0, const double *qm
     for (int k = 0; k < N_TRACKED; k++) {
         if (!isfinite(q0[k]) || !isfinite(qm[k]) || !isfinite(q1[k])) continue;
         double bend = 2.0 * fabs(qm[k] - 0.5 * (q0[k] + q1[k]));
-        if (bend <= rtol * fmax(fabs(q0[k]), fabs(q1[k]))) continue; /* straight */
-        if (bend <= 0.25 * fabs(q1[k] - q0[k])) continue;            /* monotone */
-        double high = fmax(fmax(q0[k], q1[k]), qm[k]), low = fmin(fmin(q0[k], q1[k]), qm[k]);
+        if (bend <= rtol * dose_larger(fabs(q0[k]), fabs(q1[k]))) continue; /* straight */
+        if (bend <= 0.25 * fabs(q1[k] - q0[k])) continue;                   /* monotone */
+        double high = dose_larger(dose_larger(q0[k], q1[k]), qm[k]);
+        double low = dose_smaller(dose_smaller(q0[k], q1[k]), qm[k]);
         if (high + bend > c->hi[k] || low - bend < c->lo[k]) return 1;
     }
     return 0;

@@ -8,6 +8,7 @@
  */
 #include <math.h>
 
+#include "minmax.h"
 #include "ode/ode_internal.h"
 
 /* Nodes and coefficients (Hairer's CDOPRI). */
@@ -127,7 +128,7 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
     /* err = sqrt(1/n sum (e_i / sk_i)^2), sk_i = atol_i + rtol max(|y0_i|, |y1_i|) */
     for (i = 0; i < n; i++) {
         double e = (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) * h;
-        double sk = atol[i] + rtol * fmax(fabs(y[i]), fabs(y1[i]));
+        double sk = atol[i] + rtol * dose_larger(fabs(y1[i]), fabs(y[i]));
         /* atol_i = 0 with y_i = 0: only an exactly zero error passes */
         if (sk < 1e-300)
             sk = 1e-300;
@@ -147,11 +148,11 @@ static double dopri5_control(struct dose_ode *ode, double h, double err)
     double fac = fac11 / pow(s->facold, BETA);
 
     if (err <= 1.0) {
-        fac = fmax(facc2, fmin(facc1, fac / SAFE));
-        s->facold = fmax(err, 1.0e-4);
+        fac = dose_larger(dose_smaller(fac / SAFE, facc1), facc2);
+        s->facold = dose_larger(err, 1.0e-4);
         return h / fac;
     }
-    return h / fmin(facc1, fac11 / SAFE);
+    return h / dose_smaller(fac11 / SAFE, facc1);
 }
 
 /* Stiffness test: h*|lambda| estimated from the last two stages, which share the time t + h. */

@@ -36,15 +36,17 @@ int ode_lu_factor(size_t n, double *a, int *rows)
             }
         }
         pinv = 1.0 / rk[k];
+        for (j = k + 1; j < n; j++)
+            rk[j] *= pinv;
         for (i = k + 1; i < n; i++) {
             double *ri = a + i * n;
-            double m = ri[k] * pinv;
-            ri[k] = m;
-            if (m != 0.0)
+            double lik = ri[k];
+            ri[k] = lik * pinv;
+            if (lik != 0.0)
                 for (j = k + 1; j < n; j++)
-                    ri[j] -= m * rk[j];
+                    ri[j] -= lik * rk[j];
         }
-        rk[k] = pinv; /* the solves multiply: a division on their critical path costs 4x more */
+        rk[k] = pinv;
     }
     return 0;
 }

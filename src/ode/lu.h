@@ -17,16 +17,19 @@
 #define ODE_UNROLL
 #endif
 
-/* Factor the n x n row-major matrix a (a[i*n + j]) into P A = L U in place: U above the
- * diagonal and the reciprocals of its pivots on it, the multipliers of L (unit diagonal) below
- * it; rows[k] is the row of A that became row k of P A. Returns 0, or k + 1 when the pivot of
- * column k is zero or not finite (singular: the contents of a are then unusable). */
+/* Factor the n x n row-major matrix a (a[i*n + j]) into P A = L D U in place: the multipliers
+ * of L (unit diagonal) below the diagonal, the reciprocals of the pivots (D^-1) on it, U (unit
+ * diagonal: each row of the eliminated matrix divided by its pivot) above it; rows[k] is the
+ * row of A that became row k of P A. Returns 0, or k + 1 when the pivot of column k is zero or
+ * not finite (singular: the contents of a are then unusable). */
 int ode_lu_factor(size_t n, double *a, int *rows);
 
-/* L y = x, then U x = y, in place, with the factors of ode_lu_factor (x already gathered
+/* L y = x, then D U x = y, in place, with the factors of ode_lu_factor (x already gathered
  * through rows). Both substitutions in column (axpy) order: the updates of one column are
  * independent of each other, so the chain of dependent operations is n long instead of n^2 / 2
- * as in the dot-product order. */
+ * as in the dot-product order. With U of unit diagonal, D^-1 y is one independent product per
+ * component and the chain of the back substitution is one multiply-add per row, not two
+ * operations: the stiff method solves 6 to 8 times per step, each solve waiting for the last. */
 static ODE_ALWAYS_INLINE void ode_lu_substitute(const size_t n, const double *restrict a,
                                                 double *restrict x)
 {
@@ -39,9 +42,11 @@ static ODE_ALWAYS_INLINE void ode_lu_substitute(const size_t n, const double *re
             x[i] -= a[i * n + k] * yk;
     }
     ODE_UNROLL
-    for (k = n; k-- > 0;) {
-        const double xk = x[k] * a[k * n + k];
-        x[k] = xk;
+    for (k = 0; k < n; k++)
+        x[k] *= a[k * n + k];
+    ODE_UNROLL
+    for (k = n; k-- > 1;) {
+        const double xk = x[k];
         ODE_UNROLL
         for (i = 0; i < k; i++)
             x[i] -= a[i * n + k] * xk;

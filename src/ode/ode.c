@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "minmax.h"
 #include "ode/ode_internal.h"
 
 #define DEFAULT_RTOL 1e-6
@@ -318,8 +319,8 @@ int dose_ode_dense(const dose_ode_t *ode, double t, double *y)
         memcpy(y, ode->y, ode->n * sizeof *y);
         return DOSE_OK;
     }
-    lo = fmin(ode->t_old, ode->t);
-    hi = fmax(ode->t_old, ode->t);
+    lo = dose_smaller(ode->t_old, ode->t);
+    hi = dose_larger(ode->t_old, ode->t);
     if (t < lo || t > hi)
         return DOSE_EINVAL;
     ode_state_at(ode, t, y);

@@ -22,6 +22,7 @@
 #include <float.h>
 #include <math.h>
 
+#include "minmax.h"
 #include "ode/ode_internal.h"
 
 #define PROBE_FRACTION 1e-8     /* one-sided difference step, relative to the sample spacing */
@@ -38,7 +39,7 @@ static int allowed(const struct dose_ode *ode, size_t i, int dir)
 /* The location tolerance: a few ulps of max(|t|, |h|). */
 static double time_tol(const struct dose_ode *ode, double t)
 {
-    return 4.0 * DBL_EPSILON * fmax(fabs(t), fabs(ode->h_done));
+    return 4.0 * DBL_EPSILON * dose_larger(fabs(t), fabs(ode->h_done));
 }
 
 static int eval_g(struct dose_ode *ode, double t, double *g)
@@ -89,7 +90,7 @@ static int shallow_dip(double f0, double x, double fx, double f1)
     /* p(u) = f0 + b u + c u^2 through the three points */
     const double c = ((f1 - f0) * x - (fx - f0)) / (x * (1.0 - x));
     const double b = f1 - f0 - c;
-    double low = fmin(fmin(f0, f1), fx), bottom = low;
+    double low = dose_smaller(dose_smaller(f0, f1), fx), bottom = low;
     if (!(f0 > 0.0 && f1 > 0.0 && fx > 0.0))
         return 0;
     if (c > 0.0) {

@@ -43,6 +43,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "minmax.h"
 #include "ode/lu.h"
 #include "ode/ode_internal.h"
 #include "ode/rosenbrock.h"
@@ -279,12 +280,13 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
         ODE_UNROLL
         for (j = 0; j < i; j++)
             gh[j] = tab->c[i][j] / h;
+        /* f of this stage last: the sum over the earlier stages is ready before it is */
         for (c = 0; c < n; c++) {
-            double sum = fi[c] + hd * fx[c];
+            double sum = hd * fx[c];
             ODE_UNROLL
             for (j = 0; j < i; j++)
                 sum += gh[j] * kall[(size_t)j * n + c];
-            ki[c] = sum;
+            ki[c] = sum + fi[c];
         }
         stage_solve(ode, hgamma, ki);
     }
@@ -327,7 +329,7 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
     for (c = 0; c < n; c++) {
         double sk;
         yn[c] += klast[c];
-        sk = atol[c] + rtol * fmax(fabs(y[c]), fabs(yn[c]));
+        sk = atol[c] + rtol * dose_larger(fabs(yn[c]), fabs(y[c]));
         if (sk < 1e-300)
             sk = 1e-300;
         err += sq(klast[c] / sk);
@@ -347,18 +349,18 @@ static double rosenbrock_control(struct dose_ode *ode, double h, double err)
 {
     struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
     const double err_root = pow(err, 1.0 / (double)tableau(ode)->order);
-    double fac = fmax(FACR, fmin(FACL, err_root / SAFE));
+    double fac = dose_larger(dose_smaller(err_root / SAFE, FACL), FACR);
     double hnew = h / fac;
     if (err <= 1.0) {
         if (PREDICTIVE) {
             if (s->naccpt >= 1) {
                 double facgus = (s->hacc / h) * (err_root * err_root / s->erracc_root) / SAFE;
-                facgus = fmax(FACR, fmin(FACL, facgus));
-                fac = fmax(fac, facgus);
+                facgus = dose_larger(dose_smaller(facgus, FACL), FACR);
+                fac = dose_larger(facgus, fac);
                 hnew = h / fac;
             }
             s->hacc = h;
-            s->erracc_root = fmax(s->erracc_floor, err_root);
+            s->erracc_root = dose_larger(err_root, s->erracc_floor);
         }
         s->naccpt++;
     }
