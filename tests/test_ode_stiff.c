@@ -396,33 +396,46 @@ static void test_singular_matrix(void **state)
 
 /* A Jacobian with a NaN or an infinity in it stops at the start with DOSE_ENONFINITE and
  * leaves the solution where it was; mended, the same integrator goes on from there (the bad
- * Jacobian is not kept). */
+ * Jacobian is not kept). The bad entry sits in row 7, column 6 of the true Jacobian -I: next to
+ * the diagonal; alone in its column (the column is left in the factored part only by it); or
+ * in the row of a state whose own column is zero (so in the part left out of the LU). */
+typedef struct poisoned_case {
+    double poison; /* 0: the true Jacobian */
+    int placement; /* 0, 1, 2 as above */
+} poisoned_case_t;
+
 static int poisoned_jac(double t, const double *y, const double *fy, double *j, void *u)
 {
     (void)t, (void)y, (void)fy;
-    const double *poison = u;
+    const poisoned_case_t *c = u;
     memset(j, 0, NSING * NSING * sizeof *j);
     for (int k = 0; k < NSING; k++)
         j[k * NSING + k] = -1.0;
-    j[NSING * NSING - 2] = *poison; /* in the last row, a column otherwise zero but its diagonal */
+    if (c->poison != 0.0) {
+        j[7 * NSING + 6] = c->poison;
+        if (c->placement == 1)
+            j[6 * NSING + 6] = 0.0;
+        if (c->placement == 2)
+            j[7 * NSING + 7] = 0.0;
+    }
     return 0;
 }
 
-static void run_poisoned(const stiff_method_t *method, double poison0, double *y, dose_ode_stats_t *st)
+static void run_poisoned(const stiff_method_t *method, poisoned_case_t c, double *y, dose_ode_stats_t *st)
 {
-    double t, poison = poison0;
-    dose_ode_t *ode = new_rodas(method, NSING, decay, &poison);
+    double t;
+    dose_ode_t *ode = new_rodas(method, NSING, decay, &c);
     for (int i = 0; i < NSING; i++)
         y[i] = 1.0;
     assert_int_equal(dose_ode_set_jacobian(ode, poisoned_jac), DOSE_OK);
     assert_int_equal(dose_ode_init(ode, 0.0, y), DOSE_OK);
-    if (poison0 != 0.0) {
+    if (c.poison != 0.0) {
         assert_int_equal(dose_ode_advance(ode, 1.0, &t, y), DOSE_ENONFINITE);
         assert_true(t == 0.0 && y[0] == 1.0 && y[NSING - 1] == 1.0);
         *st = stats_of(ode);
         assert_int_equal(st->njac, 1);
         assert_int_equal(st->naccept, 0);
-        poison = 0.0;
+        c.poison = 0.0;
     }
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, y), DOSE_OK);
     assert_true(t == 1.0);
@@ -435,17 +448,18 @@ static void test_non_finite_jacobian(void **state)
     const double poisons[2] = {NAN, -INFINITY};
     double y_fresh[NSING];
     dose_ode_stats_t fresh;
-    run_poisoned(method_of(state), 0.0, y_fresh, &fresh);
+    run_poisoned(method_of(state), (poisoned_case_t){0.0, 0}, y_fresh, &fresh);
     assert_close(y_fresh[0], exp(-1.0), 1e-5);
-    for (int k = 0; k < 2; k++) {
-        double y[NSING];
-        dose_ode_stats_t st;
-        run_poisoned(method_of(state), poisons[k], y, &st);
-        /* exactly the run that never saw the bad Jacobian, one Jacobian more */
-        assert_true(memcmp(y, y_fresh, sizeof y) == 0);
-        assert_int_equal(st.naccept, fresh.naccept);
-        assert_int_equal(st.njac, fresh.njac + 1);
-    }
+    for (int k = 0; k < 2; k++)
+        for (int placement = 0; placement < 3; placement++) {
+            double y[NSING];
+            dose_ode_stats_t st;
+            run_poisoned(method_of(state), (poisoned_case_t){poisons[k], placement}, y, &st);
+            /* exactly the run that never saw the bad Jacobian, one Jacobian more */
+            assert_true(memcmp(y, y_fresh, sizeof y) == 0);
+            assert_int_equal(st.naccept, fresh.naccept);
+            assert_int_equal(st.njac, fresh.njac + 1);
+        }
 }
 
 /* ---- the tableaus ------------------------------------------------------------------------ */
@@ -514,10 +528,9 @@ static void test_integral_states(void **state)
     assert_close(yq[1], yf[1], 1e-12);
 }
 
-/* 35 copies of that system side by side, 70 states: the states are sorted 64 columns at a
- * time, and the copies must take exactly the steps of the single system (the error norm of
- * identical components is the same), which they would not if a stiff state were taken for
- * an integral one. */
+/* 35 copies of that system side by side, 70 states interleaved: the copies must take exactly
+ * the steps of the single system (the error norm of identical components is the same), which
+ * they would not if a stiff state were taken for an integral one or the other way round. */
 #define NCOPIES 35
 
 static int quadrature_copies(double t, const double *y, double *f, void *u)
@@ -527,7 +540,7 @@ static int quadrature_copies(double t, const double *y, double *f, void *u)
     return 0;
 }
 
-static void test_integral_states_beyond_one_word(void **state)
+static void test_integral_states_of_a_larger_system(void **state)
 {
     double y1[2], y[2 * NCOPIES], t;
     dose_ode_stats_t s1;
@@ -640,7 +653,7 @@ int main(void)
         FOR_BOTH(test_non_finite_jacobian),
         FOR_BOTH(test_tableaus_are_consistent),
         FOR_BOTH(test_integral_states),
-        FOR_BOTH(test_integral_states_beyond_one_word),
+        FOR_BOTH(test_integral_states_of_a_larger_system),
         FOR_BOTH(test_in_caller_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

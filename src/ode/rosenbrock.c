@@ -16,7 +16,7 @@
  * callback (dose_ode_set_jacobian) or by forward differences, column by column, with the
  * increments 1e-8 max(|y_j|, atol_j / rtol) (docs/stiff.md says why not rodas' own); fx by a
  * forward difference in t (one evaluation per Jacobian), or 0 without one for a problem
- * declared autonomous.
+ * declared autonomous. A J with a NaN or an infinity stops with DOSE_ENONFINITE and is not kept.
  *
  * States that f does not depend on (an all-zero column of J: integral states such as a
  * delivered volume or an energy) are not part of the linear algebra. With A the other states
@@ -39,7 +39,6 @@
  * factors of E_AA, m x m, followed by J_QA, (n - m) x m; pivots = the state behind each row of
  * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
  */
-#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -126,43 +125,32 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
     return 0;
 }
 
-/* One pass over J, row by row: is it finite (a user's Jacobian may not be), and which states
- * does f depend on (a column with a non-zero entry)? Those form A, listed first in ode->active;
- * the rest form Q, listed after them. The columns are taken 64 at a time, each block's
- * non-zero columns gathered as the bits of one word: no branches and no stores in the loop that
- * reads J, which runs once per step. */
-static int rosenbrock_partition(struct dose_ode *ode)
+/* Sort the states into A (f depends on them: a column of J with a non-zero entry), listed
+ * first in ode->active, and Q (the rest), listed after them. A column's scan stops at its first
+ * non-zero entry (a NaN counts as one): only Q's columns are read in full. */
+static void rosenbrock_partition(struct dose_ode *ode)
 {
     const size_t n = ode->n;
     const double *jac = ode->jacobian;
     int *order = ode->active;
-    size_t i, j, j0, m = 0, q = n;
-    int finite = 1;
-    for (j0 = 0; j0 < n; j0 += 64) {
-        const size_t width = n - j0 < 64 ? n - j0 : 64;
-        uint64_t used = 0;
-        for (i = 0; i < n; i++) {
-            const double *row = jac + i * n + j0;
-            for (j = 0; j < width; j++) {
-                used |= (uint64_t)(row[j] != 0.0) << j;
-                finite &= fabs(row[j]) <= DBL_MAX;
-            }
-        }
-        for (j = 0; j < width; j++) {
-            if ((used >> j) & 1u)
-                order[m++] = (int)(j0 + j);
-            else
-                order[--q] = (int)(j0 + j);
-        }
+    size_t i, j, m = 0, q = n;
+    for (j = 0; j < n; j++) {
+        int used = 0;
+        for (i = 0; i < n && !used; i++)
+            used = jac[i * n + j] != 0.0;
+        if (used)
+            order[m++] = (int)j;
+        else
+            order[--q] = (int)j;
     }
-    if (!finite)
-        return DOSE_ENONFINITE;
     ode->ms.rosenbrock.nactive = m;
-    return 0;
 }
 
 /* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
- * composed with the partition: pivots[r] is the state whose equation is row r of P E_AA. */
+ * composed with the partition: pivots[r] is the state whose equation is row r of P E_AA.
+ * Returns 0, ODE_NONFINITE when J has a NaN or an infinity (a user's Jacobian may: the copies
+ * are every entry of J outside Q's columns, which are zero, and x * 0 is 0 for every finite x
+ * and NaN otherwise), or ODE_RECOVER when E_AA is singular. */
 static int iteration_matrix(struct dose_ode *ode, double fac)
 {
     const size_t n = ode->n, m = ode->ms.rosenbrock.nactive;
@@ -170,21 +158,29 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
     const int *order = ode->active;
     int *rows = ode->pivots;
     double *lu = ode->lu, *jqa = ode->lu + m * m;
+    double finite_probe = 0.0;
     size_t a, b, q;
-    int rc;
     for (a = 0; a < m; a++) {
         const double *row = jac + (size_t)order[a] * n;
-        for (b = 0; b < m; b++)
-            lu[a * m + b] = -row[order[b]];
+        for (b = 0; b < m; b++) {
+            const double entry = row[order[b]];
+            lu[a * m + b] = -entry;
+            finite_probe += entry * 0.0;
+        }
         lu[a * m + a] += fac;
     }
     for (q = m; q < n; q++) {
         const double *row = jac + (size_t)order[q] * n;
-        for (b = 0; b < m; b++)
-            jqa[(q - m) * m + b] = row[order[b]];
+        for (b = 0; b < m; b++) {
+            const double entry = row[order[b]];
+            jqa[(q - m) * m + b] = entry;
+            finite_probe += entry * 0.0;
+        }
     }
-    if ((rc = ode_lu_factor(m, lu, rows)) != 0)
-        return rc;
+    if (finite_probe != 0.0)
+        return ODE_NONFINITE;
+    if (ode_lu_factor(m, lu, rows) != 0)
+        return ODE_RECOVER;
     for (a = 0; a < m; a++)
         rows[a] = order[rows[a]];
     return 0;
@@ -245,7 +241,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
                                     double h)
 {
     const size_t n = ode->n;
-    const double t = ode->t, hgamma = h * tab->gamma;
+    const double t = ode->t, hgamma = h * tab->gamma, inv_h = 1.0 / h;
     const double *restrict y = ode->y, *restrict fx = ode->stage[FX];
     double *restrict yn = ode->ynew, *restrict dy = ode->stage[DY];
     double *restrict kall = ode->stage[0]; /* the stages lie one after the other: k_j at j n */
@@ -255,7 +251,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
     ODE_UNROLL /* the stage index a constant: the sums over the earlier stages unroll fully */
     for (i = 0; i < ns; i++) {
         const double hd = h * tab->d[i];
-        double gh[ROS_MAX_STAGES] = {0};
+        double ch[ROS_MAX_STAGES] = {0};
         double *restrict ki = kall + (size_t)i * n;
         const double *restrict fi = ode->f;
         if (i >= tab->chained) { /* the previous stage value (in yn) plus its increment */
@@ -279,13 +275,13 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
         }
         ODE_UNROLL
         for (j = 0; j < i; j++)
-            gh[j] = tab->c[i][j] / h;
+            ch[j] = tab->c[i][j] * inv_h;
         /* f of this stage last: the sum over the earlier stages is ready before it is */
         for (c = 0; c < n; c++) {
             double sum = hd * fx[c];
             ODE_UNROLL
             for (j = 0; j < i; j++)
-                sum += gh[j] * kall[(size_t)j * n + c];
+                sum += ch[j] * kall[(size_t)j * n + c];
             ki[c] = sum + fi[c];
         }
         stage_solve(ode, hgamma, ki);
@@ -307,13 +303,19 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
     int rc;
 
     if (!s->jac_valid) {
-        if ((rc = rosenbrock_jacobian(ode)) != 0 || (rc = rosenbrock_partition(ode)) != 0)
+        if ((rc = rosenbrock_jacobian(ode)) != 0)
             return rc;
+        rosenbrock_partition(ode);
         s->jac_valid = 1;
     }
 
     ode->stats.ndecomp++;
-    if (iteration_matrix(ode, 1.0 / (h * tab->gamma)) != 0) {
+    rc = iteration_matrix(ode, 1.0 / (h * tab->gamma));
+    if (rc == ODE_NONFINITE) { /* not kept: a later call evaluates J anew */
+        s->jac_valid = 0;
+        return DOSE_ENONFINITE;
+    }
+    if (rc != 0) {
         if (++s->nsing >= SINGULAR_LIMIT)
             return DOSE_ESINGULAR;
         return ODE_RECOVER;
