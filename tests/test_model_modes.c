@@ -212,11 +212,12 @@ static void test_state_round_trip_and_validation(void **state)
     dose_model_free(cam);
 }
 
+/* Kloss with the default motor, written as elements.c evaluates it (one division) */
 static double kloss(double omega_m, void *user)
 {
     (void)user;
-    double s = (157.08 - omega_m) / 157.08;
-    return 2 * 5.7 * s * 0.36 / (s * s + 0.36 * 0.36);
+    double lag = 157.08 - omega_m, slip_speed = 0.36 * 157.08;
+    return 2.0 * 5.7 * lag * slip_speed / (lag * lag + slip_speed * slip_speed);
 }
 
 static int poly7_cam(double phi, double s[3], void *user)

@@ -61,10 +61,12 @@ def strerror(code):
 def kloss(omega_motor, sync_speed, breakdown_torque, critical_slip):
     """The Kloss law of the built-in motor: M = 2 M_k s s_k / (s^2 + s_k^2), s = (w0 - w_m)/w0.
 
-    Written in the same order of operations as the C library, so that a motor hook built on it
+    Written in the same order of operations as the C library (multiplied through by w0^2:
+    2 M_k d a / (d^2 + a^2), d = w0 - w_m, a = s_k w0), so that a motor hook built on it
     reproduces the built-in motor to the last bit."""
-    slip = (sync_speed - omega_motor) / sync_speed
-    return 2.0 * breakdown_torque * slip * critical_slip / (slip * slip + critical_slip * critical_slip)
+    lag = sync_speed - omega_motor
+    slip_speed = critical_slip * sync_speed
+    return 2.0 * breakdown_torque * lag * slip_speed / (lag * lag + slip_speed * slip_speed)
 
 
 _KINDS = {_lib.PARAM_REAL: "real", _lib.PARAM_INTEGER: "integer", _lib.PARAM_ENUM: "enum"}

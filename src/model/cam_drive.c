@@ -130,7 +130,7 @@ static int rhs(double t, const double *y, double *dydt, void *user)
         return -1;
     }
     double drive_torque = motor * p->gear_ratio * p->gear_efficiency;
-    double inertial = p->plunger_mass / (1.0 - p->cam_friction);
+    double inertial = d->cam_inertial_mass;
     double sp = lift[1], spp = lift[2];
     double rest = follower_rest_force(m, lift, omega, p_disp);
 

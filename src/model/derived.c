@@ -54,6 +54,9 @@ void model_derive(dose_model_t *m)
         d->B4 = disp->viscous;
     }
     d->inertia = p->motor_inertia * p->gear_ratio * p->gear_ratio + p->shaft_inertia;
+    d->inv_inertia = 1.0 / d->inertia;
+    d->inv_plunger_mass = 1.0 / p->plunger_mass;
+    d->cam_inertial_mass = p->plunger_mass / (1.0 - p->cam_friction);
     /* the constant overflow pressures' and the spring preload's shares of the plunger's forces
      * (A3 = B7 = 0 for the cam drive) */
     d->breakaway_fixed = p->friction_static + d->B7 * fabs(p->power_overflow_pressure) +

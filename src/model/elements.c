@@ -3,10 +3,13 @@
 
 #include <math.h>
 
+/* Kloss: M = 2 M_k s s_k / (s^2 + s_k^2), s = (w0 - w) / w0. Multiplied through by w0^2 it
+ * needs one division, not two: M = 2 M_k d a / (d^2 + a^2), d = w0 - w, a = s_k w0. Every
+ * right-hand side waits for this torque. */
 double motor_kloss(double omega_m, double sync_speed, double breakdown_torque, double critical_slip)
 {
-    double slip = (sync_speed - omega_m) / sync_speed;
-    return 2.0 * breakdown_torque * slip * critical_slip / (slip * slip + critical_slip * critical_slip);
+    const double lag = sync_speed - omega_m, slip_speed = critical_slip * sync_speed;
+    return 2.0 * breakdown_torque * lag * slip_speed / (lag * lag + slip_speed * slip_speed);
 }
 
 double valve_flow(double conductance, double dp, double transition_pressure)

@@ -75,12 +75,12 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     double pump_torque = d->g1 * (p_pow - p->pump_inlet_pressure);
 
     dydt[Y_PHI] = omega;
-    dydt[Y_OMEGA] = (drive_torque - pump_torque - p->shaft_viscous_friction * omega) / d->inertia;
+    dydt[Y_OMEGA] = (drive_torque - pump_torque - p->shaft_viscous_friction * omega) * d->inv_inertia;
     if (is_sliding(m->mode)) {
         double direction = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0;
         double force = plunger_driving_force(m, x, p_pow, p_disp);
         dydt[Y_X] = v;
-        dydt[Y_V] = (force - plunger_friction(m, v, p_pow, p_disp) * direction) / p->plunger_mass;
+        dydt[Y_V] = (force - plunger_friction(m, v, p_pow, p_disp) * direction) * d->inv_plunger_mass;
     } else {
         dydt[Y_X] = 0.0;
         dydt[Y_V] = 0.0;

@@ -275,7 +275,7 @@ int cam_jacobian(double t, const double *y, const double *fy, double *jac, void 
     double rest_p = d->A2 + sigma * d->B6 * abs_slope(p_disp, 1.0);
 
     /* omega' = N / D, N = u M i eta - s' mu s'' omega^2 - s' F_rest - b omega, D = I + mu s'^2 */
-    double mu = p->plunger_mass / (1.0 - p->cam_friction);
+    double mu = d->cam_inertial_mass;
     double den = d->inertia + mu * sp * sp;
     double num_phi = -mu * omega * omega * (spp * spp + sp * s3) - spp * rest - sp * rest_phi;
     double den_phi = 2.0 * mu * sp * spp;

@@ -16,6 +16,8 @@ typedef struct model_derived {
     double K1, K2;                  /* effective compressibilities, 1/Pa */
     double g1, g2;                  /* pump torque and delivery per radian, m^3/rad */
     double inertia;                 /* I = I_motor*i^2 + I_shaft */
+    double inv_inertia, inv_plunger_mass; /* 1/I, 1/m: the right-hand sides multiply */
+    double cam_inertial_mass;       /* m / (1 - mu_cam), the follower's mass seen by the cam */
     double breakaway_fixed;         /* F0 + B7|p7| + B8|p8|: the part of F_fric(0) no state moves */
     double force_fixed;             /* -A3 p7 + A4 p8 - c x0: the part of P no state moves */
     double v_geometric;             /* A2*L */

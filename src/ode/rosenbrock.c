@@ -135,10 +135,10 @@ static void rosenbrock_partition(struct dose_ode *ode)
     int *order = ode->active;
     size_t i, j, m = 0, q = n;
     for (j = 0; j < n; j++) {
-        int used = 0;
-        for (i = 0; i < n && !used; i++)
-            used = jac[i * n + j] != 0.0;
-        if (used)
+        const double *column = jac + j;
+        for (i = 0; i < n && column[i * n] == 0.0; i++)
+            ;
+        if (i < n)
             order[m++] = (int)j;
         else
             order[--q] = (int)j;
