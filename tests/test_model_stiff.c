@@ -1,5 +1,6 @@
 /* Both default dosing cycles with either stiff method (solver.method = rodas5p, the default,
  * and rodas4) agree with DOPRI5 at tight tolerance: the cycle figures within 10 rtol. */
+#include <math.h>
 #include <string.h>
 
 #include "test_util.h"
@@ -87,12 +88,53 @@ static void test_cam_cycle_cycloidal_law_agrees_with_dopri5(void **state)
     compare(DOSE_DRIVE_CAM, 2.0);
 }
 
+/* A cam cycle from a state whose angle lies an ulp before a phase boundary (the start of a
+ * rise: 2 pi, 2000 pi as a double rounds it), on it, or an ulp after it. The state belongs to
+ * the rise, at its start; evaluated an ulp before it, the law gave the plunger a velocity of
+ * -1e-46 m/s, the supply valve's slope read the plunger as drawing back, and the first step
+ * passed the displaced liquid back through the closed valve: the dose 8e-5 short with Rodas5P
+ * at rtol 1e-6. Each start against DOPRI5 at 1e-10 from the same state, within 10 rtol. */
+static dose_cycle_t cycle_from_angle(double method, double rtol, double phi)
+{
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_CAM);
+    dose_state_t s = new_state();
+    dose_cycle_t c = new_cycle();
+    set_or_fail(m, "solver.method", method);
+    set_or_fail(m, "solver.rtol", rtol);
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    s.phi = phi;
+    assert_int_equal(dose_set_state(m, &s), DOSE_OK);
+    assert_int_equal(dose_run_cycle(m, &c), DOSE_OK);
+    dose_model_free(m);
+    return c;
+}
+
+static void test_cam_cycle_from_an_ulp_before_a_phase_boundary(void **state)
+{
+    (void)state;
+    const double pi = 3.14159265358979323846, boundaries[2] = {2.0 * pi, 2000.0 * pi};
+    static const double methods[] = {DOSE_METHOD_RODAS4, DOSE_METHOD_RODAS5P};
+    for (int b = 0; b < 2; b++)
+        for (int side = -1; side <= 1; side++) {
+            double phi = side == 0 ? boundaries[b] : nextafter(boundaries[b], side * 1e9);
+            dose_cycle_t r = cycle_from_angle(DOSE_METHOD_DOPRI5, 1e-10, phi);
+            for (int k = 0; k < 2; k++) {
+                dose_cycle_t c = cycle_from_angle(methods[k], 1e-6, phi);
+                assert_close(c.duration, r.duration, 1e-5);
+                assert_close(c.v_delivered, r.v_delivered, 1e-5);
+                assert_close(c.v_intake, r.v_intake, 1e-5);
+                assert_close(c.e_motor, r.e_motor, 1e-5);
+            }
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hydraulic_cycle_agrees_with_dopri5),
         cmocka_unit_test(test_cam_cycle_agrees_with_dopri5),
         cmocka_unit_test(test_cam_cycle_cycloidal_law_agrees_with_dopri5),
+        cmocka_unit_test(test_cam_cycle_from_an_ulp_before_a_phase_boundary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

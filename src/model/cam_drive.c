@@ -40,10 +40,25 @@ int cam_profile(const dose_model_t *m, double phi, double s[3])
             return model_fail(m, DOSE_ECALLBACK, "cam hook returned a non-finite value at phi = %g rad", phi_rev);
         return 0;
     }
-    double beta = m->derived.phase_length[m->cam_phase];
-    cam_phase_profile((int)p->cam_law, m->cam_phase, p->plunger_stroke, beta,
-                      (phi - m->cam_phase_start) / beta, s);
+    cam_phase_profile((int)p->cam_law, m->cam_phase, p->plunger_stroke, m->derived.phase_length[m->cam_phase],
+                      cam_phase_tau(m, phi), s);
     return 0;
+}
+
+/* The segment entered its phase at the phase's start (turning forward) or its end (turning
+ * backward), and its state may lie an ulp outside on that side: cam_locate_phase takes a state
+ * within a few ulps of a boundary for the phase it turns into. There tau is held to the
+ * phase: the law continued past its end turns back, at tau = -1e-16 a velocity of -1e-46 m/s,
+ * which the stiff method's valve slopes (jacobian.c) read as the plunger drawing back (the
+ * first step then passed the displaced liquid back through the supply valve, the dose 8e-5
+ * short). Past the far end the law is continued: the stages of the step that crosses it, which
+ * the phase-end root cuts. */
+double cam_phase_tau(const dose_model_t *m, double phi)
+{
+    const double tau = (phi - m->cam_phase_start) / m->derived.phase_length[m->cam_phase];
+    if (m->cam_direction > 0 && tau < 0.0) return 0.0;
+    if (m->cam_direction < 0 && tau > 1.0) return 1.0;
+    return tau;
 }
 
 static int next_phase(const dose_model_t *m, int phase, int step)
@@ -77,6 +92,7 @@ void cam_locate_phase(dose_model_t *m, double phi, int dir)
     }
     m->cam_phase = phase;
     m->cam_phase_start = start;
+    m->cam_direction = dir > 0 ? 1 : -1; /* the side the phase is entered from (cam_phase_tau) */
 }
 
 /* The integrator's vector: phi, V_out, V_in and E_m from the segment's origin. */

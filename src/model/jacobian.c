@@ -230,7 +230,7 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
     double beta = d->phase_length[m->cam_phase];
     if (!((int)p->cam_law == CAM_USER && m->cam_hook != NULL)) { /* as cam_profile decides */
         double sign = m->cam_phase == CAM_PHASE_RISE ? 1.0 : m->cam_phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
-        double tau = (phi - m->cam_phase_start) / beta;
+        double tau = cam_phase_tau(m, phi);
         *s3 = sign == 0.0 ? 0.0 : sign * p->plunger_stroke * lift_third((int)p->cam_law, tau) / (beta * beta * beta);
         return 0;
     }

@@ -169,6 +169,8 @@ void dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, 
 double cam_pressure_angle(const dose_model_t *m, const double lift[3]);
 /* Cam profile s, s', s'' at absolute angle phi within the frozen phase; nonzero on hook failure. */
 int cam_profile(const dose_model_t *m, double phi, double s[3]);
+/* The fraction tau of the segment's phase at phi for the built-in laws (cam_drive.c). */
+double cam_phase_tau(const dose_model_t *m, double phi);
 /* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */
 void cam_locate_phase(dose_model_t *m, double phi, int dir);
 int model_validate(dose_model_t *m);
