@@ -1,6 +1,8 @@
 /* bench/cycle: the cost of one dosing cycle for both default drives, per method and tolerance.
  * Figures, not pass/fail: cycles per second, accepted steps, right-hand-side evaluations and
- * events per cycle, and the cycle's own figures so that runs can be compared for accuracy. */
+ * events per cycle, and the cycle's own figures so that runs can be compared for accuracy.
+ * Then many cycles in a row per stiff method (a sweep's view): the mean cost, the worst cycle's
+ * steps and how much the dose varies between cycles that should be alike. */
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -41,6 +43,42 @@ static void bench(int drive, const char *method, double rtol)
     dose_model_free(m);
 }
 
+/* n cycles in a row on one model: mean cycles/s and steps, the worst cycle's steps, and the
+ * spread (max - min) / max of the dose over the cycles after the first. */
+static void bench_many(int drive, const char *method, double rtol, int n)
+{
+    dose_model_t *m = dose_model_new(drive);
+    if (m == NULL || dose_set_string(m, "solver.method", method) != DOSE_OK ||
+        dose_set(m, "solver.rtol", rtol) != DOSE_OK) {
+        printf("%-9s %-7s %7.0e  (not available: %s)\n", drive ? "hydraulic" : "cam", method, rtol,
+               m ? dose_last_error(m) : "no memory");
+        dose_model_free(m);
+        return;
+    }
+    unsigned long long steps = 0, worst = 0;
+    double dose_min = 0.0, dose_max = 0.0, t0 = now();
+    int k, rc = DOSE_OK;
+    for (k = 0; k < n && rc == DOSE_OK; k++) {
+        dose_cycle_t c;
+        memset(&c, 0, sizeof c);
+        c.size = sizeof c;
+        rc = dose_run_cycle(m, &c);
+        steps += c.nsteps;
+        if (c.nsteps > worst) worst = c.nsteps;
+        if (k == 1 || (k > 1 && c.v_delivered < dose_min)) dose_min = c.v_delivered;
+        if (k == 1 || (k > 1 && c.v_delivered > dose_max)) dose_max = c.v_delivered;
+    }
+    double elapsed = now() - t0;
+    if (rc != DOSE_OK) {
+        printf("%-9s %-7s %7.0e  FAILED in cycle %d: %s\n", drive ? "hydraulic" : "cam", method, rtol, k,
+               dose_last_error(m));
+    } else {
+        printf("%-9s %-7s %7.0e %7d %10.1f %10.1f %8llu %10.1e\n", drive ? "hydraulic" : "cam", method, rtol, n,
+               n / elapsed, (double)steps / n, worst, (dose_max - dose_min) / dose_max);
+    }
+    dose_model_free(m);
+}
+
 int main(void)
 {
     static const char *const methods[] = {"dopri5", "rodas4", "rodas5p"};
@@ -51,5 +89,16 @@ int main(void)
     for (int drive = DOSE_DRIVE_HYDRAULIC; drive >= DOSE_DRIVE_CAM; drive--)
         for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++)
             for (size_t r = 0; r < sizeof rtols / sizeof rtols[0]; r++) bench(drive, methods[k], rtols[r]);
+
+    static const double sweep_rtols[] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+    printf("\nmany cycles in a row on one model\n");
+    printf("%-9s %-7s %7s %7s %10s %10s %8s %10s\n", "drive", "method", "rtol", "cycles", "cycles/s",
+           "steps", "worst", "dose spread");
+    for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++)
+        for (size_t r = 0; r < sizeof sweep_rtols / sizeof sweep_rtols[0]; r++) {
+            if (drive == DOSE_DRIVE_HYDRAULIC && r % 2 == 1) continue; /* 1e-4, 1e-6, 1e-8 */
+            for (size_t k = 1; k < sizeof methods / sizeof methods[0]; k++)
+                bench_many(drive, methods[k], sweep_rtols[r], drive == DOSE_DRIVE_CAM ? 100 : 30);
+        }
     return 0;
 }
