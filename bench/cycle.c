@@ -16,7 +16,8 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void bench(int drive, const char *method, double rtol)
+/* A model of the drive with the method and rtol, or NULL (said on the table's line). */
+static dose_model_t *new_model(int drive, const char *method, double rtol)
 {
     dose_model_t *m = dose_model_new(drive);
     if (m == NULL || dose_set_string(m, "solver.method", method) != DOSE_OK ||
@@ -24,8 +25,15 @@ static void bench(int drive, const char *method, double rtol)
         printf("%-9s %-7s %7.0e  (not available: %s)\n", drive ? "hydraulic" : "cam", method, rtol,
                m ? dose_last_error(m) : "no memory");
         dose_model_free(m);
-        return;
+        return NULL;
     }
+    return m;
+}
+
+static void bench(int drive, const char *method, double rtol)
+{
+    dose_model_t *m = new_model(drive, method, rtol);
+    if (m == NULL) return;
     dose_cycle_t c;
     int cycles = 0, rc = DOSE_OK;
     double t0 = now(), elapsed;
@@ -47,14 +55,8 @@ static void bench(int drive, const char *method, double rtol)
  * spread (max - min) / max of the dose over the cycles after the first. */
 static void bench_many(int drive, const char *method, double rtol, int n)
 {
-    dose_model_t *m = dose_model_new(drive);
-    if (m == NULL || dose_set_string(m, "solver.method", method) != DOSE_OK ||
-        dose_set(m, "solver.rtol", rtol) != DOSE_OK) {
-        printf("%-9s %-7s %7.0e  (not available: %s)\n", drive ? "hydraulic" : "cam", method, rtol,
-               m ? dose_last_error(m) : "no memory");
-        dose_model_free(m);
-        return;
-    }
+    dose_model_t *m = new_model(drive, method, rtol);
+    if (m == NULL) return;
     unsigned long long steps = 0, worst = 0;
     double dose_min = 0.0, dose_max = 0.0, t0 = now();
     int k, rc = DOSE_OK;

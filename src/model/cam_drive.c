@@ -265,8 +265,7 @@ static void sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     s->motor_torque = m->u * model_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
     s->drive_torque = s->motor_torque * p->gear_ratio * p->gear_efficiency;
     double accel = lift[2] * y[Y_OMEGA] * y[Y_OMEGA] + lift[1] * dydt[Y_OMEGA];
-    double follower = p->plunger_mass * accel / (1.0 - p->cam_friction) +
-                      follower_rest_force(m, lift, y[Y_OMEGA], y[Y_P_DISP]);
+    double follower = m->derived.cam_inertial_mass * accel + follower_rest_force(m, lift, y[Y_OMEGA], y[Y_P_DISP]);
     s->load_torque = follower * lift[1];
     s->pressure_angle = cam_pressure_angle(m, lift);
 }
