@@ -56,7 +56,7 @@ CMOCKA_LIBS := -lcmocka
 BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
-.PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
+.PHONY: all lib cli run check check-firmware check-deps check-c check-scripts check-symbols check-install check-sanitize \
         check-valgrind abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
@@ -74,6 +74,7 @@ help:
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
+	@echo "make firmware      Cortex-M7 and M4F images (firmware/); check-firmware, bench-firmware run them in QEMU"
 	@echo "make install / uninstall   PREFIX=$(PREFIX) DESTDIR= LIBDIR= INCLUDEDIR= PKGCONFIGDIR="
 
 # ---- library ---------------------------------------------------------------------------------
@@ -151,6 +152,7 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-install
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
+	@$(MAKE) --no-print-directory check-firmware
 
 SAN_FLAGS := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 check-sanitize: check-deps
@@ -188,6 +190,10 @@ $(BUILD)/bench/%: bench/%.c $(STATIC) $(LIB_HDRS) $(wildcard bench/*.h)
 
 bench: $(BENCH_BINS)
 	@for b in $(BENCH_BINS); do echo "== $$b"; ./$$b || exit 1; done
+
+# ---- firmware: Cortex-M images under QEMU (firmware/firmware.mk) -------------------------------
+
+include firmware/firmware.mk
 
 # ---- install ---------------------------------------------------------------------------------
 

@@ -20,13 +20,20 @@ command -v chromium >/dev/null 2>&1 || missing="$missing chromium"
 if command -v dpkg >/dev/null 2>&1; then  # fonts for the rendered pages, on Debian
     dpkg -s fonts-dejavu-core >/dev/null 2>&1 || missing="$missing fonts-dejavu-core"
 fi
-[ -z "$missing" ] && exit 0
+# The Cortex-M images (firmware/): installed like the rest when we can, but their check skips
+# with a message when they are absent, so that they do not stop the other tests.
+optional=""
+command -v arm-none-eabi-gcc >/dev/null 2>&1 || optional="$optional gcc-arm-none-eabi libnewlib-arm-none-eabi"
+command -v qemu-system-arm >/dev/null 2>&1 || optional="$optional qemu-system-arm"
+[ -z "$missing$optional" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-    echo "check-deps: installing$missing"
+    echo "check-deps: installing$missing$optional"
     export DEBIAN_FRONTEND=noninteractive
-    { apt-get update -qq && apt-get install -y -qq --no-install-recommends $missing; } >/dev/null 2>&1 ||
-        { echo "check-deps: apt-get could not install$missing"; exit 1; }
+    { apt-get update -qq && apt-get install -y -qq --no-install-recommends $missing $optional; } >/dev/null 2>&1 ||
+        { echo "check-deps: apt-get could not install$missing$optional"; exit 1; }
     exit 0
 fi
+[ -n "$optional" ] && echo "check-deps: the firmware check will be skipped without$optional (sudo apt-get install$optional)"
+[ -z "$missing" ] && exit 0
 echo "check-deps: the tests need$missing; install with: sudo apt-get install$missing"
 exit 1
