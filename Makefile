@@ -56,7 +56,7 @@ CMOCKA_LIBS := -lcmocka
 BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
-.PHONY: all lib cli run check check-firmware check-deps check-c check-scripts check-symbols check-install check-sanitize \
+.PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
         check-valgrind abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
@@ -146,12 +146,23 @@ check-scripts: all
 	    PYTHONPATH=$(CURDIR)/python $(PYTHON) -m unittest discover -s $$d -t $$d || exit 1; \
 	done
 
+# The controller example of examples/sil against the model on the host (the Cortex-M7 image
+# runs the same source): its response as CSV in $(BUILD)/sil_response.csv.
+SIL_HOST_SRCS := $(sort $(wildcard examples/sil/*.c))
+$(BUILD)/examples/sil_host: $(SIL_HOST_SRCS) $(wildcard examples/sil/*.h) $(STATIC) include/dose.h
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Iexamples/sil $(LDFLAGS) -o $@ $(SIL_HOST_SRCS) $(STATIC) -lm
+
+check-sil: $(BUILD)/examples/sil_host
+	@echo "== $<"; $< > $(BUILD)/sil_response.csv; rc=$$?; grep '^#' $(BUILD)/sil_response.csv; exit $$rc
+
 check: check-deps
 	@$(MAKE) --no-print-directory all
 	@$(MAKE) --no-print-directory check-symbols
 	@$(MAKE) --no-print-directory check-install
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
+	@$(MAKE) --no-print-directory check-sil
 	@$(MAKE) --no-print-directory check-firmware
 
 SAN_FLAGS := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all

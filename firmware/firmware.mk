@@ -71,10 +71,10 @@ $(FW_DIR)/$(1)/fw/%.o: firmware/%.c $(wildcard firmware/*.h) bench/tick_load.h $
 
 $(FW_DIR)/$(1)/sil/%.o: examples/sil/%.c $(SIL_HDRS) include/dose.h firmware/firmware.mk
 	@mkdir -p $$(dir $$@)
-	$(ARM_CC) $(FW_CPU_$(1)) $(FW_CFLAGS) -Iexamples/sil -Ifirmware -DSIL_TARGET -c $$< -o $$@
+	$(ARM_CC) $(FW_CPU_$(1)) $(FW_CFLAGS) -Iexamples/sil -c $$< -o $$@
 
 $(FW_DIR)/$(1)/test.elf: $(foreach f,$(FW_COMMON) cycle_figures check_cycles test_main,$(FW_DIR)/$(1)/fw/$(f).o) \
-        $(if $(filter $(1),$(FW_SIL_TARGETS)),$(patsubst examples/sil/%.c,$(FW_DIR)/$(1)/sil/%.o,$(SIL_SRCS))) \
+        $(if $(filter $(1),$(FW_SIL_TARGETS)),$(FW_DIR)/$(1)/fw/sil_output.o $(patsubst examples/sil/%.c,$(FW_DIR)/$(1)/sil/%.o,$(SIL_SRCS))) \
         $(FW_DIR)/$(1)/libdose.a firmware/cortex-m.ld
 	$(ARM_CC) $(FW_CPU_$(1)) -mthumb $(FW_LDFLAGS) -Wl,-Map=$$(@:.elf=.map) -o $$@ $$(filter %.o,$$^) $(FW_DIR)/$(1)/libdose.a -lm
 
