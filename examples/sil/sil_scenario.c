@@ -123,6 +123,7 @@ int sil_scenarios(void *mem, size_t size)
         {"set point 150 -> 200 mL/min", SIL_T_SETPOINT, SIL_T_PRESSURE, SIL_T_SETPOINT, 0.0, 0},
         {"consumer pressure 6 -> 12 MPa", SIL_T_PRESSURE, SIL_T_END, SIL_T_PRESSURE, 0.0, 0},
     };
+    sil_emit_text("# steps at t = 15 s (set point) and 35 s (consumer pressure)\n");
     sil_emit_text("t_s,setpoint_ml_min,flow_true_ml_min,flow_est_ml_min,rate_per_min,p_line_mpa\n");
 
     unsigned long n = (unsigned long)(SIL_T_END / SIL_TICK + 0.5);

@@ -12,7 +12,7 @@
 #define SIL_TICK 1e-3                 /* s: the controller's and the model's tick, 1 kHz */
 #define SIL_FLOW_1 (150e-6 / 60.0)    /* m^3/s: 150 mL/min from the start */
 #define SIL_FLOW_2 (200e-6 / 60.0)    /* 200 mL/min from SIL_T_SETPOINT */
-#define SIL_T_SETPOINT 15.0           /* s */
+#define SIL_T_SETPOINT 15.0           /* s (sil_scenario.c prints both step times) */
 #define SIL_PRESSURE_2 12e6           /* Pa: the consumer's pressure from SIL_T_PRESSURE (6 MPa before) */
 #define SIL_T_PRESSURE 35.0           /* s */
 #define SIL_T_END 55.0                /* s */
