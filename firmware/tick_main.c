@@ -43,6 +43,7 @@ static int bench(int drive, uint32_t rate)
     tick_load_t load = {0};
     dose_ode_stats_t before = {sizeof before, 0, 0, 0, 0, 0, 0, 0.0, 0, 0}, after = before;
     uint64_t fev_total = 0, fev_max = 0, insn_total = 0;
+    uint32_t worst_tick = 0;
     for (uint32_t k = 0; k < n; k++) {
         double u = tick_load_command(&load, m);
         dose_get_stats(m, &before);
@@ -61,6 +62,7 @@ static int bench(int drive, uint32_t rate)
         if (fev > fev_max) fev_max = fev;
         tick_insns[k] = (uint32_t)(insn_counter_instructions(t1 - t0) + 0.5);
         insn_total += tick_insns[k];
+        if (tick_insns[k] > tick_insns[worst_tick]) worst_tick = k;
     }
     sort_u32(tick_insns, n);
     print_str(drive == DOSE_DRIVE_CAM ? "cam       " : "hydraulic ");
@@ -73,6 +75,9 @@ static int bench(int drive, uint32_t rate)
     print_uint(tick_insns[(uint32_t)(0.99 * (double)(n - 1) + 0.5)]);
     print_str(", max ");
     print_uint(tick_insns[n - 1]);
+    print_str(" (tick ");
+    print_uint(worst_tick);
+    print_str(")");
     print_str("; rhs per tick mean ");
     print_fixed((double)fev_total / (double)n, 2);
     print_str(", max ");
