@@ -74,6 +74,7 @@ help:
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
+	@echo "make check-sil     the controller example of examples/sil against the model (CSV in $(BUILD)/sil_response.csv)"
 	@echo "make firmware      Cortex-M7 and M4F images (firmware/); check-firmware, bench-firmware run them in QEMU"
 	@echo "make install / uninstall   PREFIX=$(PREFIX) DESTDIR= LIBDIR= INCLUDEDIR= PKGCONFIGDIR="
 

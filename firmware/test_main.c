@@ -7,6 +7,7 @@
 
 #include "check_cycles.h"
 #include "dose.h"
+#include "model_memory.h"
 #include "newlib_glue.h"
 #include "print.h"
 #include "stack.h"
@@ -15,12 +16,7 @@
 #include "sil_scenario.h"
 #endif
 
-/* Caller memory for the model (dose_model_init_in): no heap for the library's objects. */
-#define MODEL_MEMORY_BYTES 8704
-static union {
-    double align;
-    unsigned char bytes[MODEL_MEMORY_BYTES];
-} model_memory;
+static firmware_model_memory_t model_memory;
 
 /* A refused parameter: the library's error message (vsnprintf with %g) is what makes newlib
  * allocate; the figure is the input for a malloc-free build (docs/firmware.md). Fails when the
@@ -56,7 +52,7 @@ int main(void)
     print_uint(need);
     print_str(" bytes (in static memory)\n");
     if (need > sizeof model_memory.bytes) {
-        print_str("FAILED: MODEL_MEMORY_BYTES is smaller than dose_model_size()\n");
+        print_str("FAILED: FIRMWARE_MODEL_BYTES (model_memory.h) is smaller than dose_model_size()\n");
         return 1;
     }
     int failed = check_cycles(model_memory.bytes, sizeof model_memory.bytes);

@@ -8,6 +8,7 @@
 
 #include "dose.h"
 #include "insn_counter.h"
+#include "model_memory.h"
 #include "print.h"
 #include "stack.h"
 #include "tick_load.h"
@@ -17,10 +18,7 @@
 #endif
 #define MAX_TICKS (10000 * TICK_SECONDS)
 
-static union {
-    double align;
-    unsigned char bytes[8704];
-} model_memory;
+static firmware_model_memory_t model_memory;
 
 static uint32_t tick_insns[MAX_TICKS];
 
