@@ -3,7 +3,7 @@
  * the motor command of bench/tick_load.h decided every tick. Per tick: host nanoseconds and
  * the integrator's right-hand-side evaluations and steps (attempted), as mean, p99 and max.
  * Figures, not pass/fail (bench/README.md, docs/firmware.md). Options: --seconds S (3),
- * --method NAME (every method when absent). */
+ * --method NAME (rodas5p, rodas4 and dopri5 when absent; rk4 on request). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,15 +88,24 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: tick [--seconds S] [--method dopri5|rk4|rodas4|rodas5p]\n");
         return 2;
     }
-    static const char *const methods[] = {"rodas5p", "rodas4", "dopri5"};
+    static const char *const methods[] = {"rodas5p", "rodas4", "dopri5", "rk4"};
     static const double rates[] = {1000.0, 10000.0};
+    /* every method but the fixed-step one unless asked for: rk4 at its default 1e-6 s step
+     * costs a thousand steps per 1 kHz tick */
+    size_t nmethods = only ? sizeof methods / sizeof methods[0] : 3;
+    int known = only == NULL;
+    for (size_t j = 0; j < nmethods; j++) known |= only != NULL && strcmp(only, methods[j]) == 0;
+    if (!known) {
+        fprintf(stderr, "tick: unknown method '%s' (dopri5, rk4, rodas4, rodas5p)\n", only);
+        return 2;
+    }
     printf("dose_step per tick over %.3g simulated s (ns: host wall time; rhs: right-hand-side evaluations;"
            " steps: attempted)\n", seconds);
     printf("%-9s %-7s %6s %7s %9s %9s %9s %7s %5s %5s %6s %5s %5s\n", "drive", "method", "Hz", "ticks", "ns_mean",
            "ns_p99", "ns_max", "rhs_avg", "p99", "max", "st_avg", "p99", "max");
     int failed = 0;
     for (int d = 0; d < 2; d++)
-        for (size_t j = 0; j < sizeof methods / sizeof methods[0]; j++)
+        for (size_t j = 0; j < nmethods; j++)
             for (size_t r = 0; r < sizeof rates / sizeof rates[0]; r++)
                 if (only == NULL || strcmp(only, methods[j]) == 0)
                     failed += bench(d == 0 ? DOSE_DRIVE_HYDRAULIC : DOSE_DRIVE_CAM, methods[j], rates[r], seconds);
