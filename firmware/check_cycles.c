@@ -74,9 +74,10 @@ static int check_run(dose_model_t *m, const reference_cycle_t *ref)
 int check_cycles(void *mem, unsigned long size)
 {
     int failed = 0;
+    dose_model_t *m = NULL;
     for (int k = 0; k < REFERENCE_RUNS; k++) {
         const reference_cycle_t *ref = &reference_cycles[k];
-        static dose_model_t *m;
+        /* each case's cycles follow on from its first, on one model */
         if (ref->index == 0 && (m = cycle_model(mem, size, ref->drive, &cycle_cases[ref->which])) == NULL) {
             print_str("cannot place the model in its memory\n");
             return failed + 1;
