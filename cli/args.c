@@ -15,7 +15,7 @@ enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4 };
 
 typedef enum {
     OPT_DRIVE, OPT_CONFIG, OPT_SET, OPT_CYCLES, OPT_RTOL, OPT_METHOD, OPT_CSV, OPT_SAMPLE,
-    OPT_SVG, OPT_REPORT, OPT_JSON, OPT_HELP
+    OPT_SVG, OPT_REPORT, OPT_JSON, OPT_STRICT, OPT_HELP
 } option_id_t;
 
 typedef struct option_spec {
@@ -37,6 +37,7 @@ static const option_spec_t specs[] = {
     {"--svg", OPT_SVG, 1, ON_RUN | ON_COMPARE},
     {"--report", OPT_REPORT, 1, ON_RUN | ON_COMPARE},
     {"--json", OPT_JSON, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
+    {"--strict", OPT_STRICT, 0, ON_RUN | ON_COMPARE},
     {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
     {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
 };
@@ -154,6 +155,7 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
     case OPT_SVG: return set_path(&o->svg_path, "--svg", value);
     case OPT_REPORT: return set_path(&o->report_path, "--report", value);
     case OPT_JSON: o->json = 1; return 0;
+    case OPT_STRICT: o->strict = 1; return 0;
     case OPT_HELP: o->help_for = o->command, o->command = COMMAND_HELP; return 0;
     }
     return 0;

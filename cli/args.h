@@ -34,6 +34,7 @@ typedef struct options {
     double sample_interval;    /* --sample DT, s (default 0.5 ms); 0 = every accepted step */
     const char *csv_path, *svg_path, *report_path;
     int json;                  /* --json */
+    int strict;                /* --strict: warnings about the design and the results are errors */
 } options_t;
 
 enum { DEFAULT_CYCLES = 3 };

@@ -73,8 +73,11 @@ int command_compare(const options_t *o)
     size_t built = 0;
     for (; built < n && rc == EXIT_DONE; built++) {
         int drive = o->nconfigs ? -1 : built == 0 ? DOSE_DRIVE_HYDRAULIC : DOSE_DRIVE_CAM;
-        rc = design_build(&designs[built], o->nconfigs ? o->configs[built] : NULL, drive, o->overrides, o->noverrides);
+        rc = design_build_checked(&designs[built], o->nconfigs ? o->configs[built] : NULL, drive, o->overrides,
+                                  o->noverrides, DESIGN_SHARED_OVERRIDES | (o->strict ? DESIGN_STRICT : 0));
     }
+    if (rc == EXIT_DONE)
+        rc = design_check_shared_overrides(designs, n, o->overrides, o->noverrides, o->strict ? DESIGN_STRICT : 0);
     number_equal_labels(designs, built);
     outputs_t out;
     memset(&out, 0, sizeof out);
@@ -120,6 +123,11 @@ int command_compare(const options_t *o)
     report_t report = {designs, results, warnings, n, 1, o->cycles, &plot};
     int io_rc = outputs_finish(&out, &plot, &report);
 
+    for (size_t k = 0; sim_rc == EXIT_DONE && o->strict && k < n; k++)
+        if (warnings_suspicious(&warnings[k]) > 0) {
+            diag_error("--strict: %s: warnings about results no real pump gives (above)", designs[k].label);
+            sim_rc = EXIT_SIMULATION;
+        }
     for (size_t k = 0; k < n; k++) {
         warnings_free(&warnings[k]);
         run_result_free(&results[k]);

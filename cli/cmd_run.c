@@ -59,7 +59,8 @@ static void print_title(const design_t *d, long cycles)
 int command_run(const options_t *o)
 {
     design_t design;
-    int rc = design_build(&design, o->nconfigs ? o->configs[0] : NULL, o->drive, o->overrides, o->noverrides);
+    int rc = design_build_checked(&design, o->nconfigs ? o->configs[0] : NULL, o->drive, o->overrides, o->noverrides,
+                                  o->strict ? DESIGN_STRICT : 0);
     if (rc != EXIT_DONE) {
         design_free(&design);
         return rc;
@@ -103,6 +104,12 @@ int command_run(const options_t *o)
     int io_rc = outputs_finish(&out, &plot, &report);
 
     if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
+    size_t suspicious = warnings_suspicious(&warnings);
+    if (sim_rc == EXIT_DONE && o->strict && suspicious > 0) {
+        diag_error("--strict: %zu warning%s about results no real pump gives (above)", suspicious,
+                   suspicious == 1 ? "" : "s");
+        sim_rc = EXIT_SIMULATION;
+    }
     free(starts);
     warnings_free(&warnings);
     run_result_free(&result);

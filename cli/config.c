@@ -56,6 +56,7 @@ typedef struct reader {
     size_t first_setting; /* settings of this file start here (duplicate check) */
     int *drive;
     long drive_line;
+    int in_bad_section; /* the last [section] line was wrong: its keys are skipped, not guessed */
 } reader_t;
 
 static int parse_section(reader_t *r, char *text)
@@ -64,6 +65,7 @@ static int parse_section(reader_t *r, char *text)
     char *rest = close != NULL ? trim(close + 1) : NULL;
     if (close == NULL || (*rest != '\0' && *rest != '#' && *rest != ';')) {
         diag_located("%s:%ld: expected '[section]'", r->path, r->line);
+        r->in_bad_section = 1;
         return -1;
     }
     *close = '\0';
@@ -71,9 +73,11 @@ static int parse_section(reader_t *r, char *text)
     if (!is_name(name) || strchr(name, '.') != NULL || strlen(name) >= sizeof r->section) {
         diag_located("%s:%ld: [%s]: a section is the first part of parameter names, e.g. [dispenser]", r->path,
                      r->line, name);
+        r->in_bad_section = 1;
         return -1;
     }
     strcpy(r->section, name);
+    r->in_bad_section = 0;
     return 0;
 }
 
@@ -110,6 +114,7 @@ static int parse_assignment(reader_t *r, char *text, settings_t *out)
         return -1;
     }
     if (r->section[0] == '\0' && strcmp(key, "drive") == 0) return parse_drive(r, value);
+    if (r->in_bad_section) return 0; /* already reported at its [section] line */
 
     char name[2 * NAME_MAX_LEN + 2];
     if (r->section[0] != '\0' && strchr(key, '.') == NULL)
@@ -137,17 +142,18 @@ int config_read(const char *path, settings_t *out, int *drive)
         diag_error("cannot read '%s': %s", path, strerror(errno));
         return EXIT_USAGE;
     }
-    reader_t r = {path, 0, "", out->count, drive, 0};
+    reader_t r = {path, 0, "", out->count, drive, 0, 0};
     char *buf = NULL;
     size_t cap = 0;
     int rc = 0;
-    while (rc == 0 && getline(&buf, &cap, f) >= 0) {
+    /* every bad line is reported, not only the first */
+    while (getline(&buf, &cap, f) >= 0) {
         r.line++;
         char *text = buf;
         if (r.line == 1 && strncmp(text, "\xef\xbb\xbf", 3) == 0) text += 3; /* UTF-8 byte-order mark */
         text = trim(text);
         if (*text == '\0' || *text == '#' || *text == ';') continue;
-        rc = *text == '[' ? parse_section(&r, text) : parse_assignment(&r, text, out);
+        if ((*text == '[' ? parse_section(&r, text) : parse_assignment(&r, text, out)) != 0) rc = -1;
     }
     if (rc == 0 && ferror(f)) {
         diag_error("cannot read '%s': %s", path, strerror(errno));

@@ -12,6 +12,8 @@
 #include "config.h"
 #include "diag.h"
 #include "drive.h"
+#include "quantity.h"
+#include "suggest.h"
 
 /* "FILE:LINE: message" for file settings (the compiler's form), "dosesim: --set: message" for
  * options, "dosesim: message" when no setting is to blame. */
@@ -64,13 +66,93 @@ static void report_rules(const design_t *d, const char *message)
     }
 }
 
+static void report_unknown(const setting_t *s)
+{
+    char message[512];
+    const char *near = suggest_parameter(s->name);
+    if (near != NULL)
+        snprintf(message, sizeof message, "unknown parameter '%s'; did you mean '%s'?", s->name, near);
+    else
+        snprintf(message, sizeof message, "unknown parameter '%s' (dosesim params lists them)", s->name);
+    report_at(s, message);
+}
+
+/* A value with a unit is converted here and set as a number; a plain number or a label goes to
+ * the library as written, so that its parsing and its messages stay the one authority. */
 static int apply(design_t *d, const setting_t *s)
 {
-    if (dose_set_string(d->model, s->name, s->value) == DOSE_OK) return 0;
+    int index = dose_param_find(s->name);
+    if (index < 0) {
+        report_unknown(s);
+        return -1;
+    }
+    dose_param_info_t info;
+    memset(&info, 0, sizeof info);
+    info.size = sizeof info;
+    dose_param_info(index, &info);
+    double value = 0.0;
+    char why[400];
+    int rc;
+    switch (quantity_read(s->value, info.unit, &value, why, sizeof why)) {
+    case QUANTITY_CONVERTED:
+        rc = dose_set(d->model, s->name, value);
+        break;
+    case QUANTITY_ERROR: {
+        char message[600];
+        snprintf(message, sizeof message, "%s = '%s': %s", s->name, s->value, why);
+        report_at(s, message);
+        return -1;
+    }
+    default:
+        rc = dose_set_string(d->model, s->name, s->value);
+        break;
+    }
+    if (rc == DOSE_OK) return 0;
     report_at(s, dose_last_error(d->model));
     return -1;
 }
 
+/* The drives that use a parameter, named: "the cam drive", "the cam and hydraulic drives". */
+static void users_of(const dose_param_info_t *info, char *out, size_t size)
+{
+    size_t used = 0;
+    int named = 0;
+    out[0] = '\0';
+    for (int drive = 0; drive < 31; drive++) {
+        if (!(info->drives & (1 << drive))) continue;
+        int n = snprintf(out + used, size - used, "%s%s", named ? " and " : "", drive_name(drive));
+        if (n > 0 && (size_t)n < size - used) used += (size_t)n;
+        named++;
+    }
+    if (used + 8 < size) snprintf(out + used, size - used, named > 1 ? " drives" : " drive");
+}
+
+/* Settings the chosen drive never reads: a warning (an error under --strict). A config file
+ * that sets no drive but only the other drive's parameters is most likely missing its
+ * "drive = ..." line, and the message says so. */
+static int check_unused(const design_t *d, int file_drive, int flags)
+{
+    int strict = (flags & DESIGN_STRICT) != 0, unused = 0;
+    for (size_t k = 0; k < d->settings.count; k++) {
+        const setting_t *s = &d->settings.items[k];
+        if (!s->in_file && (flags & DESIGN_SHARED_OVERRIDES)) continue; /* design_check_shared_overrides */
+        dose_param_info_t info;
+        int index = dose_param_find(s->name);
+        if (index < 0 || drive_param_info(index, d->drive, &info)) continue;
+        char users[96], message[600];
+        users_of(&info, users, sizeof users);
+        int hint = s->in_file && file_drive < 0 && info.drives != 0;
+        int only = 0;
+        while (only < 31 && info.drives != (1 << only)) only++;
+        snprintf(message, sizeof message, "%s%s is used only by the %s, not by the %s drive: it has no effect%s%s%s",
+                 strict ? "" : "warning: ", s->name, users, drive_name(d->drive),
+                 hint && only < 31 ? " (the file sets no drive; did you mean 'drive = " : "",
+                 hint && only < 31 ? drive_name(only) : "", hint && only < 31 ? "'?)" : "");
+        report_at(s, message);
+        unused++;
+    }
+    return strict && unused > 0 ? -1 : 0;
+}
 static void make_label(design_t *d)
 {
     if (d->config == NULL) {
@@ -86,13 +168,15 @@ static void make_label(design_t *d)
     d->label[len] = '\0';
 }
 
-int design_build(design_t *d, const char *config, int drive_option, const override_t *overrides,
-                 size_t noverrides)
+int design_build_checked(design_t *d, const char *config, int drive_option, const override_t *overrides,
+                         size_t noverrides, int flags)
 {
     memset(d, 0, sizeof *d);
     d->config = config;
     int file_drive = -1;
-    if (config != NULL && config_read(config, &d->settings, &file_drive) != EXIT_DONE) return EXIT_USAGE;
+    /* a file with bad lines still has its good lines applied below, so that their value errors
+     * are reported in the same run */
+    int file_failed = config != NULL && config_read(config, &d->settings, &file_drive) != EXIT_DONE;
     d->drive = drive_option >= 0 ? drive_option : file_drive >= 0 ? file_drive : DOSE_DRIVE_HYDRAULIC;
     make_label(d);
     for (size_t k = 0; k < noverrides; k++)
@@ -105,13 +189,39 @@ int design_build(design_t *d, const char *config, int drive_option, const overri
         diag_error("out of memory creating the model");
         return EXIT_USAGE;
     }
+    /* every bad setting is reported, not only the first: a file with four slips shows four */
+    int failed = 0;
     for (size_t k = 0; k < d->settings.count; k++)
-        if (apply(d, &d->settings.items[k]) != 0) return EXIT_USAGE;
+        if (apply(d, &d->settings.items[k]) != 0) failed++;
+    if (failed || file_failed) return EXIT_USAGE;
     if (dose_validate(d->model) != DOSE_OK) {
         report_rules(d, dose_last_error(d->model));
         return EXIT_USAGE;
     }
+    if (check_unused(d, file_drive, flags) != 0) return EXIT_USAGE;
     return EXIT_DONE;
+}
+
+int design_build(design_t *d, const char *config, int drive_option, const override_t *overrides,
+                 size_t noverrides)
+{
+    return design_build_checked(d, config, drive_option, overrides, noverrides, 0);
+}
+
+int design_check_shared_overrides(const design_t *designs, size_t n, const override_t *overrides,
+                                  size_t noverrides, int flags)
+{
+    int unused = 0;
+    for (size_t k = 0; k < noverrides; k++) {
+        int index = dose_param_find(overrides[k].name), used = 0;
+        dose_param_info_t info;
+        for (size_t j = 0; index >= 0 && j < n && !used; j++) used = drive_param_info(index, designs[j].drive, &info);
+        if (index < 0 || used) continue;
+        diag_error("%s%s: %s is used by none of the drives compared: it has no effect",
+                   flags & DESIGN_STRICT ? "" : "warning: ", overrides[k].option, overrides[k].name);
+        unused++;
+    }
+    return (flags & DESIGN_STRICT) && unused > 0 ? EXIT_USAGE : EXIT_DONE;
 }
 
 const char *design_origin(const design_t *d, const char *name)

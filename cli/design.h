@@ -20,6 +20,18 @@ typedef struct design {
 int design_build(design_t *d, const char *config, int drive_option, const override_t *overrides,
                  size_t noverrides);
 /* Where a parameter's value came from ("pump.ini:12", "--set"), or NULL for its default. */
+enum {
+    DESIGN_STRICT = 1,          /* --strict: what would be a warning is an error (EXIT_USAGE) */
+    DESIGN_SHARED_OVERRIDES = 2 /* the overrides go to several designs (compare): checked apart */
+};
+/* As design_build, and then the settings that the chosen drive does not use: a warning on
+ * stderr for each, or under DESIGN_STRICT an error for each and EXIT_USAGE. */
+int design_build_checked(design_t *d, const char *config, int drive_option, const override_t *overrides,
+                         size_t noverrides, int flags);
+/* For overrides shared by n designs: a warning (DESIGN_STRICT: an error, EXIT_USAGE) for each
+ * that none of their drives uses. */
+int design_check_shared_overrides(const design_t *designs, size_t n, const override_t *overrides,
+                                  size_t noverrides, int flags);
 const char *design_origin(const design_t *d, const char *name);
 void design_free(design_t *d);
 

@@ -22,13 +22,15 @@ static const char run_usage[] =
     "usage: dosesim run [--drive hydraulic|cam] [--config FILE] [--set NAME=VALUE]...\n"
     "                   [--cycles N] [--rtol R] [--method rodas5p|rodas4|dopri5|rk4]\n"
     "                   [--csv FILE] [--sample DT] [--svg FILE] [--report FILE] [--json]\n"
+    "                   [--strict]\n"
     "\n"
     "Simulate N cycles of one design and print a table of the figures of each cycle.\n"
     "\n"
     "  --drive D        hydraulic (default) or cam; overrides the config file's 'drive'\n"
     "  --config FILE    INI file of parameters ([section] key = value, SI units)\n"
-    "  --set NAME=VALUE set one parameter (e.g. --set dispenser.bore=0.025); repeatable,\n"
-    "                   applied after the config file, in order\n"
+    "  --set NAME=VALUE set one parameter (e.g. --set dispenser.bore=0.025 or =25mm; a unit\n"
+    "                   is checked against the parameter's); repeatable, applied after the\n"
+    "                   config file, in order\n"
     "  --cycles N       number of cycles (default 3)\n"
     "  --rtol R         relative tolerance of the integrator (= --set solver.rtol=R)\n"
     "  --method M       integration method: rodas5p (default), rodas4, dopri5, rk4 (= --set solver.method=M)\n"
@@ -37,12 +39,14 @@ static const char run_usage[] =
     "                   0: every integrator step)\n"
     "  --svg FILE       write the figure (the paper's Figure 7 panels) as SVG\n"
     "  --report FILE    write one self-contained HTML report (parameters, figures, warnings)\n"
-    "  --json           print the results as JSON instead of the table\n";
+    "  --json           print the results as JSON instead of the table\n"
+    "  --strict         warnings are errors: parameters the drive does not use (exit 2),\n"
+    "                   results no real pump gives (exit 3)\n";
 
 static const char compare_usage[] =
     "usage: dosesim compare [--config FILE]... [--set NAME=VALUE]... [--cycles N]\n"
     "                       [--rtol R] [--method M] [--sample DT] [--svg FILE]\n"
-    "                       [--report FILE] [--json]\n"
+    "                       [--report FILE] [--json] [--strict]\n"
     "\n"
     "Run several designs and show them side by side: one table (the figures of each design's\n"
     "last cycle) and one figure (each design's last cycle, time from its start). Without\n"
@@ -51,7 +55,7 @@ static const char compare_usage[] =
     "  --config FILE    one design per file (repeatable; the file's 'drive' picks its drive)\n"
     "  --set NAME=VALUE applied to every design, after its file\n"
     "  --cycles N       cycles per design (default 3; the last one is compared)\n"
-    "  --rtol, --method, --sample, --svg, --report, --json   as for 'dosesim run'\n";
+    "  --rtol, --method, --sample, --svg, --report, --json, --strict   as for 'dosesim run'\n";
 
 static const char params_usage[] =
     "usage: dosesim params [--drive hydraulic|cam] [--json]\n"

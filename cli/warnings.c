@@ -36,6 +36,65 @@ static int stiff_applies(const design_t *d)
     return (int)method == DOSE_METHOD_DOPRI5;
 }
 
+/* The liquid siphons from the tank through both check valves when the consumer's pressure is
+ * not above the tank's: no dosing pump is built to run so, and it is the typical result of a
+ * pressure typed in MPa or bar where the parameter is in Pa. */
+static void collect_siphon(const design_t *d, warnings_t *w, size_t n)
+{
+    double p_supply = 0.0, p_delivery = 0.0;
+    dose_get(d->model, "line.supply_pressure", &p_supply);
+    dose_get(d->model, "line.delivery_pressure", &p_delivery);
+    if (p_delivery > p_supply) return;
+    warning_t *item = start(w, w->storage + w->count * n, "siphon");
+    for (size_t i = 0; i < n; i++) item->cycles[item->ncycles++] = i + 1;
+    item->suspicious = 1;
+    snprintf(item->message, sizeof item->message, "line.delivery_pressure (%.4g Pa) is not above "
+             "line.supply_pressure (%.4g Pa): the liquid flows from the tank through both valves to the consumer "
+             "whatever the plunger does. Pressures are absolute, in Pa (e.g. 8e6 or 8MPa).", p_delivery, p_supply);
+    w->count++;
+}
+
+static void collect_implausible(const design_t *d, const run_result_t *r, warnings_t *w)
+{
+    size_t n = r->ncycles;
+    char cycles[96];
+    if (n == 0) return;
+    collect_siphon(d, w, n);
+
+    double eta_max = 0.0;
+    warning_t *eta = start(w, w->storage + w->count * n, "efficiency");
+    for (size_t i = 0; i < n; i++)
+        if (r->cycles[i].volumetric_efficiency > 1.0) {
+            eta->cycles[eta->ncycles++] = i + 1;
+            if (r->cycles[i].volumetric_efficiency > eta_max) eta_max = r->cycles[i].volumetric_efficiency;
+        }
+    if (eta->ncycles > 0) {
+        describe_cycles(eta, cycles, sizeof cycles);
+        eta->suspicious = 1;
+        snprintf(eta->message, sizeof eta->message, "Volumetric efficiency %.1f %% in %s: more liquid was delivered "
+                 "than the plunger swept, which a positive-displacement pump cannot do; look for a pressure or a "
+                 "size in the wrong unit.", eta_max * 100.0, cycles);
+        w->count++;
+    }
+
+    double p_min = 0.0;
+    warning_t *negative = start(w, w->storage + w->count * n, "negative_pressure");
+    for (size_t i = 0; i < n; i++)
+        if (r->cycles[i].p_disp_min < 0.0) {
+            negative->cycles[negative->ncycles++] = i + 1;
+            if (r->cycles[i].p_disp_min < p_min) p_min = r->cycles[i].p_disp_min;
+        }
+    if (negative->ncycles > 0) {
+        describe_cycles(negative, cycles, sizeof cycles);
+        negative->suspicious = 1;
+        snprintf(negative->message, sizeof negative->message, "Absolute dispenser pressure %.4g kPa in %s: below "
+                 "zero, which liquid cannot sustain; the model has no cavitation physics, so the figures of these "
+                 "cycles are not physical (a supply pressure given as gauge, or in bar or MPa?).", p_min * 1e-3,
+                 cycles);
+        w->count++;
+    }
+}
+
 int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
 {
     memset(w, 0, sizeof *w);
@@ -104,7 +163,15 @@ int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
                  "lowers it.", cycles, alpha_max, WARN_PRESSURE_ANGLE_DEG);
         w->count++;
     }
+    collect_implausible(d, r, w);
     return 0;
+}
+
+size_t warnings_suspicious(const warnings_t *w)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < w->count; k++) n += w->items[k].suspicious != 0;
+    return n;
 }
 
 void warnings_free(warnings_t *w)

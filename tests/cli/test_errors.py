@@ -46,7 +46,7 @@ class ConfigErrors(TempDirTestCase):
                             "harmonic, user")
 
     def test_unknown_key(self):
-        self.assert_refused(self.config("\n[dispenser]\nboer = 0.02\n"), "pump.ini:3: unknown parameter 'dispenser.boer'")
+        self.assert_refused(self.config("\n[dispenser]\nboer = 0.02\n"), "pump.ini:3: unknown parameter 'dispenser.boer'; did you mean 'dispenser.bore'?")
 
     def test_syntax_errors(self):
         self.assert_refused(self.config("[dispenser\n"), "pump.ini:1: expected '[section]'")
@@ -85,7 +85,7 @@ class CommandLineErrors(TempDirTestCase):
         self.assertEqual(os.listdir(self.dir), [])
 
     def test_set_of_an_unknown_name_is_refused_by_name(self):
-        self.assert_usage_error(["run", "--set", "dispenser.boer=0.02"], "dosesim: --set: unknown parameter 'dispenser.boer'")
+        self.assert_usage_error(["run", "--set", "dispenser.boer=0.02"], "dosesim: --set: unknown parameter 'dispenser.boer'; did you mean 'dispenser.bore'?")
 
     def test_set_errors(self):
         self.assert_usage_error(["run", "--set", "dispenser.bore"],
