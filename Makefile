@@ -14,6 +14,10 @@ LIBDIR ?= $(EXEC_PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
 PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 MANDIR ?= $(PREFIX)/share/man
+# Where the system Python finds the binding: its dist-packages under LIBDIR (Debian's python3
+# searches /usr/lib/python3.X/dist-packages and /usr/local/lib/python3.X/dist-packages).
+SYSTEM_PYTHON ?= $(firstword $(wildcard /usr/bin/python3) python3)
+PYTHON_SITEDIR ?= $(LIBDIR)/$(shell $(SYSTEM_PYTHON) -c 'import sys; print("python%d.%d" % sys.version_info[:2])' 2>/dev/null || echo python3)/dist-packages
 DESTDIR ?=
 
 CC ?= cc
@@ -57,7 +61,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file
+        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file print-python-sitedir
 
 all: lib cli
 
@@ -74,7 +78,7 @@ help:
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
-	@echo "make install / uninstall   PREFIX=$(PREFIX) DESTDIR= LIBDIR= INCLUDEDIR= PKGCONFIGDIR="
+	@echo "make install / uninstall   PREFIX=$(PREFIX) DESTDIR= LIBDIR= INCLUDEDIR= PKGCONFIGDIR= PYTHON_SITEDIR="
 
 # ---- library ---------------------------------------------------------------------------------
 
@@ -206,12 +210,18 @@ install: all $(BUILD)/dose.pc
 	install -m 644 $(BUILD)/dose.pc $(DESTDIR)$(PKGCONFIGDIR)/dose.pc
 	$(if $(DOSESIM),install -d $(DESTDIR)$(BINDIR) && install -m 755 $(DOSESIM) $(DESTDIR)$(BINDIR)/dosesim)
 	$(if $(wildcard docs/dosesim.1),install -d $(DESTDIR)$(MANDIR)/man1 && install -m 644 docs/dosesim.1 $(DESTDIR)$(MANDIR)/man1/dosesim.1)
+	install -d $(DESTDIR)$(PYTHON_SITEDIR)/dosing
+	install -m 644 python/dosing/*.py $(DESTDIR)$(PYTHON_SITEDIR)/dosing/
+
+print-python-sitedir:
+	@echo $(PYTHON_SITEDIR)
 
 uninstall:
 	rm -f $(DESTDIR)$(INCLUDEDIR)/dose.h $(DESTDIR)$(LIBDIR)/libdose.a \
 	    $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	    $(DESTDIR)$(LIBDIR)/libdose.so $(DESTDIR)$(PKGCONFIGDIR)/dose.pc \
 	    $(DESTDIR)$(BINDIR)/dosesim $(DESTDIR)$(MANDIR)/man1/dosesim.1
+	rm -rf $(DESTDIR)$(PYTHON_SITEDIR)/dosing
 
 clean:
 	rm -rf $(BUILD)

@@ -10,8 +10,14 @@ have_header cmocka.h || missing="$missing libcmocka-dev"
 if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
     "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
+    "$PYTHON" -c 'import pandas' >/dev/null 2>&1 || missing="$missing python3-pandas"
 else
     missing="$missing python3 python3-numpy python3-matplotlib"
+fi
+# the binding's packaging test: the system Python's venv, pip and setuptools (offline install)
+if [ -x /usr/bin/python3 ]; then
+    /usr/bin/python3 -c 'import setuptools, wheel' >/dev/null 2>&1 || missing="$missing python3-setuptools python3-wheel"
+    /usr/bin/python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || missing="$missing python3-venv"
 fi
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
@@ -24,9 +30,20 @@ fi
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
     echo "check-deps: installing$missing"
     export DEBIAN_FRONTEND=noninteractive
-    { apt-get update -qq && apt-get install -y -qq --no-install-recommends $missing; } >/dev/null 2>&1 ||
-        { echo "check-deps: apt-get could not install$missing"; exit 1; }
-    exit 0
+    log=$(mktemp)
+    # a mirror that fails for a moment (a sync, a dropped connection) gets one more try
+    for attempt in 1 2; do
+        if { apt-get update -qq && apt-get install -y -qq --no-install-recommends $missing; } >"$log" 2>&1; then
+            rm -f "$log"
+            exit 0
+        fi
+        delay=${CHECK_DEPS_RETRY_DELAY:-10}
+        [ $attempt = 1 ] && { echo "check-deps: apt-get failed; trying once more in $delay s"; sleep "$delay"; }
+    done
+    echo "check-deps: apt-get could not install$missing; its last words:"
+    tail -n 25 "$log" | sed 's/^/  apt: /'
+    rm -f "$log"
+    exit 1
 fi
 echo "check-deps: the tests need$missing; install with: sudo apt-get install$missing"
 exit 1

@@ -34,7 +34,20 @@ ${CC:-cc} $cflags "$root/app.c" -o "$root/app_shared" $libs
 LD_LIBRARY_PATH="$root/usr/lib" "$root/app_shared"
 ${CC:-cc} $cflags "$root/app.c" -o "$root/app_static" "$root/usr/lib/libdose.a" $(echo "$static" | sed 's/-ldose//')
 "$root/app_static"
+# the binding where the system Python finds it, loading the installed library, without numpy
+python=${SYSTEM_PYTHON:-/usr/bin/python3}
+if [ -x "$python" ]; then
+    site=$($make --no-print-directory -s print-python-sitedir PREFIX=/usr)
+    [ -f "$root$site/dosing/__init__.py" ] || { echo "check-install: dosing missing from $site"; exit 1; }
+    (cd "$root" && PYTHONPATH="$root$site" DOSE_LIBRARY="$root/usr/lib/libdose.so.$major" "$python" -c '
+import sys; sys.modules["numpy"] = None   # the binding needs numpy only for trajectories
+import dosing
+c = dosing.Model("cam").run_cycle()
+assert c.v_delivered > 5e-6, c
+assert dosing.library_path().startswith(sys.argv[1]), dosing.library_path()
+' "$root") || { echo "check-install: the installed binding does not run"; exit 1; }
+fi
 $make --no-print-directory uninstall DESTDIR="$root" PREFIX=/usr >/dev/null
 left=$(find "$root/usr" -type f | wc -l)
 [ "$left" -eq 0 ] || { echo "check-install: uninstall left $left files"; exit 1; }
-echo "check-install: installed tree, pkg-config build (shared and static) and uninstall all correct"
+echo "check-install: installed tree, pkg-config build (shared and static), Python binding and uninstall all correct"

@@ -1,7 +1,8 @@
 """dosing -- libdose, the dynamics of volumetric liquid dosing systems, from Python.
 
-A ctypes binding of libdose's public API (include/dose.h); numpy for the time series,
-matplotlib (optional) for the paper's Figure 7::
+A ctypes binding of libdose's public API (include/dose.h), on the standard library alone; numpy
+for the time series, pandas for ``to_pandas()``, matplotlib for the paper's Figure 7 (all three
+optional, imported when first needed)::
 
     import dosing
     m = dosing.Model("hydraulic", line__delivery_pressure=8e6)
@@ -21,7 +22,7 @@ from .errors import (CallbackError, DoseError, InconsistentParametersError, Inte
                      InvalidArgumentError, InvalidParameterError, LibraryError, OutOfMemoryError,
                      OutOfRangeError,
                      StallError, StateError, UnknownParameterError)
-from .model import (COLUMNS, DRIVES, Cycle, Mode, Model, Parameter, ParamInfo, Sample, State,
+from .model import (COLUMNS, DRIVES, Cycle, CycleTable, Mode, Model, Parameter, ParamInfo, Sample, State,
                     Trajectory, kloss, library_path, param_info, parameters, strerror, version,
                     version_number)
 
@@ -32,7 +33,7 @@ from .plotting import plot  # matplotlib itself is imported when a figure is dra
 __version__ = "1.1.0"
 
 __all__ = [
-    "Model", "Mode", "Cycle", "State", "Sample", "Trajectory", "Parameter", "ParamInfo",
+    "Model", "Mode", "Cycle", "CycleTable", "State", "Sample", "Trajectory", "Parameter", "ParamInfo",
     "COLUMNS", "DRIVES", "parameters", "param_info", "version", "version_number", "library_path",
     "strerror", "kloss", "plot", "load_library", "EXPECTED_VERSION", "errors",
     "DoseError", "InvalidArgumentError", "InvalidParameterError", "UnknownParameterError",

@@ -11,7 +11,8 @@ Where the library comes from, in this order:
    not load, that is an error -- no silent fallback to another copy);
 2. the build tree: ``build/libdose.so.1`` two directories above this package (``make`` puts it
    there);
-3. the system's ``libdose.so.1`` (the dynamic loader's search path, e.g. after ``make install``).
+3. the copy shipped inside the package (``pip install python/`` after ``make`` puts one there);
+4. the system's ``libdose.so.1`` (the dynamic loader's search path, e.g. after ``make install``).
 
 The library's ``dose_version()`` must have the major version the binding was written for and at
 least its minor version (a newer minor version only adds functions and grows structs at their
@@ -270,6 +271,8 @@ FUNCTIONS = {
 _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 #: The build tree's library, relative to this package (python/dosing -> build/).
 BUILD_TREE_LIBRARY = os.path.normpath(os.path.join(_PACKAGE_DIR, os.pardir, os.pardir, "build", SONAME))
+#: The copy a pip-installed package ships beside its modules (python/setup.py puts it there).
+SHIPPED_LIBRARY = os.path.join(_PACKAGE_DIR, SONAME)
 
 
 def version_text(number):
@@ -321,14 +324,17 @@ def load_library(environ=None):
     else:
         cdll = path = None
         tried.append("DOSE_LIBRARY (not set)")
-        if os.path.exists(BUILD_TREE_LIBRARY):
+        for candidate in (BUILD_TREE_LIBRARY, SHIPPED_LIBRARY):
+            if cdll is not None:
+                break
+            if not os.path.exists(candidate):
+                tried.append("%s (no such file)" % candidate)
+                continue
             try:
-                cdll = ctypes.CDLL(BUILD_TREE_LIBRARY)
-                path = BUILD_TREE_LIBRARY
+                cdll = ctypes.CDLL(candidate)
+                path = candidate
             except OSError as e:
-                tried.append("%s (%s)" % (BUILD_TREE_LIBRARY, e))
-        else:
-            tried.append("%s (no such file)" % BUILD_TREE_LIBRARY)
+                tried.append("%s (%s)" % (candidate, e))
         if cdll is None:
             try:
                 cdll = ctypes.CDLL(SONAME)

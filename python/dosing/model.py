@@ -12,8 +12,6 @@ import math
 import threading
 from collections.abc import Mapping
 
-import numpy as np
-
 from . import _lib
 from .errors import (EINVAL, ERANGE, ESTALL, EUNKNOWN, DoseError,
                      InvalidParameterError, StallError, UnknownParameterError, error_class)
@@ -236,6 +234,30 @@ class Cycle:
 _CYCLE_FIELDS = _struct_fields(_lib.Cycle)
 
 
+def _pandas():
+    try:
+        import pandas
+    except ImportError:
+        raise ImportError("dosing: to_pandas() needs pandas: apt-get install python3-pandas, or pip install "
+                          "pandas") from None
+    return pandas
+
+
+class CycleTable(list):
+    """A list of :class:`Cycle` (what ``Model.run`` returns and ``Trajectory.cycles`` holds),
+    which pandas users can turn into a DataFrame."""
+
+    def to_pandas(self):
+        """A pandas DataFrame: one row per cycle (index ``cycle``, from 1), one column per figure
+        of dose_cycle_t (SI units) plus the flags as the booleans stalled, cavitation, stiff."""
+        pd = _pandas()
+        rows = [dict(dataclasses.asdict(c), stalled=c.stalled, cavitation=c.cavitation, stiff=c.stiff)
+                for c in self]
+        frame = pd.DataFrame(rows, columns=_CYCLE_FIELDS + ["stalled", "cavitation", "stiff"])
+        frame.index = pd.RangeIndex(1, len(rows) + 1, name="cycle")
+        return frame
+
+
 @dataclasses.dataclass
 class State:
     """The model's state (dose_state_t). ``m.state`` returns one; assigning one sets the state
@@ -345,8 +367,24 @@ UNITS = {"t": "s", "phi": "rad", "omega": "rad/s", "x": "m", "v": "m/s", "p_pow"
          "p_disp": "Pa", "Q1": "m^3/s", "Q2": "m^3/s", "drive_torque": "N*m",
          "motor_torque": "N*m", "u": "1", "mode": ""}
 _COLUMN_SOURCE = {"Q1": "q_delivery", "Q2": "q_supply"}
-#: numpy's view of dose_sample_t (the same layout, from the ctypes declaration).
-SAMPLE_DTYPE = np.dtype(_lib.Sample)
+
+
+def _numpy():
+    """numpy, which only trajectories need: the rest of the binding runs on any Python 3."""
+    try:
+        import numpy
+    except ImportError:
+        raise ImportError("dosing: trajectories (Model.simulate) need numpy: apt-get install python3-numpy, "
+                          "or pip install numpy") from None
+    return numpy
+
+
+def __getattr__(name):
+    # SAMPLE_DTYPE: numpy's view of dose_sample_t (the same layout, from the ctypes declaration),
+    # made when first asked for, so that importing dosing does not need numpy
+    if name == "SAMPLE_DTYPE":
+        return _numpy().dtype(_lib.Sample)
+    raise AttributeError("module %r has no attribute %r" % (__name__, name))
 
 
 class Trajectory(Mapping):
@@ -364,8 +402,9 @@ class Trajectory(Mapping):
 
     def __init__(self, samples, cycles=(), drive=None):
         self.samples = samples
-        self.cycles = list(cycles)
+        self.cycles = CycleTable(cycles)
         self.drive = drive
+        np = _numpy()
         self._columns = {name: np.ascontiguousarray(samples[_COLUMN_SOURCE.get(name, name)])
                          for name in COLUMNS}
 
@@ -392,6 +431,19 @@ class Trajectory(Mapping):
         """Number of samples (rows)."""
         return len(self.samples)
 
+    def to_pandas(self, all_fields=False):
+        """A pandas DataFrame of the columns (:data:`COLUMNS`, SI units; ``attrs["units"]`` maps
+        each to its unit), or with ``all_fields`` every field of dose_sample_t. Rows in time order;
+        at an event the time repeats (before and after the switch), so the index is a plain range."""
+        pd = _pandas()
+        if all_fields:
+            names = [name for name in self.samples.dtype.names if name != "size"]
+            frame = pd.DataFrame({name: self.samples[name] for name in names})
+        else:
+            frame = pd.DataFrame({name: self._columns[name] for name in COLUMNS})
+            frame.attrs["units"] = dict(UNITS)
+        return frame
+
     def __repr__(self):
         t = self._columns["t"]
         span = " t = %.6g .. %.6g s" % (t[0], t[-1]) if len(t) else ""
@@ -402,7 +454,8 @@ class Trajectory(Mapping):
 def _recorder(callbacks, first=8192):
     """An observer that copies each dose_sample_t into growing numpy chunks (one memmove per
     sample), and the function that joins them."""
-    dtype = SAMPLE_DTYPE
+    np = _numpy()
+    dtype = np.dtype(_lib.Sample)
     size = dtype.itemsize
     memmove = ctypes.memmove
     chunks = []
@@ -661,12 +714,12 @@ class Model:
         """``cycles`` cycles in a row, each starting where the last ended; a list of
         :class:`Cycle`. A stall raises StallError with ``.cycle`` (the partial figures) and
         ``.cycles`` (the cycles completed before it)."""
-        done = []
+        done = CycleTable()
         for _ in range(int(cycles)):
             try:
                 done.append(self.run_cycle())
             except StallError as err:
-                err.cycles = list(done)
+                err.cycles = CycleTable(done)
                 raise
         return done
 

@@ -7,8 +7,6 @@ threads and saved with ``fig.savefig("figure7.png")``.
 
 from collections.abc import Mapping
 
-import numpy as np
-
 __all__ = ["plot", "PANELS"]
 
 #: The panels, in the paper's order: (column, scale to the plotted unit, axis label, title).
@@ -68,6 +66,7 @@ def _summary(items, names):
 
 def _far_apart(items, column):
     """Two series whose magnitudes differ more than fivefold."""
+    import numpy as np
     if len(items) != 2 or not items[0].n or not items[1].n:
         return False
     a, b = (float(np.max(np.abs(item[column]))) for item in items)
@@ -75,6 +74,7 @@ def _far_apart(items, column):
 
 
 def _pad(ax, values):
+    import numpy as np
     low, high = float(np.min(values)), float(np.max(values))
     margin = 0.08 * (high - low) if high > low else max(abs(high) * 0.05, 1e-12)
     ax.set_ylim(low - margin, high + margin)
@@ -89,6 +89,7 @@ def plot(result, *more, labels=None, title=None, figsize=(12.0, 12.5), dpi=100):
     dispenser pressure, delivery and supply flows, motor torque; the eighth cell lists each cycle's
     figures. Returns a ``matplotlib.figure.Figure``.
     """
+    import numpy as np
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
