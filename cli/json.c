@@ -1,5 +1,5 @@
-/* JSON output. Numbers are printed with 17 significant digits, so that a script reads back the
- * very doubles dose_run_cycle returned; non-finite numbers (unbounded parameters) are null. */
+/* JSON output. Numbers are printed so that a script reads back the very doubles dose_run_cycle
+ * returned (number_text.h); non-finite numbers (unbounded parameters) are null. */
 #include "json.h"
 
 #include <math.h>
@@ -8,11 +8,12 @@
 #include "drive.h"
 #include "escape.h"
 #include "figures.h"
+#include "number_text.h"
 
 static void number(FILE *f, double v)
 {
     if (isfinite(v))
-        fprintf(f, "%.17g", v);
+        number_print(f, v);
     else
         fputs("null", f);
 }
@@ -25,7 +26,9 @@ static void string_or_null(FILE *f, const char *s)
         fputs("null", f);
 }
 
-static void cycle_object(FILE *f, size_t index, const dose_cycle_t *c, int failed)
+/* A figure the drive does not have (p_pow_max of the cam, pressure_angle_max of the hydraulic
+ * drive) is null rather than a 0 that reads as a measurement. */
+static void cycle_object(FILE *f, size_t index, const dose_cycle_t *c, int failed, int drive)
 {
     size_t n;
     const figure_t *list = figures_list(&n);
@@ -42,7 +45,9 @@ static void cycle_object(FILE *f, size_t index, const dose_cycle_t *c, int faile
     fprintf(f, "], \"flag_bits\": %d", c->flags);
     for (size_t k = 0; k < n; k++) {
         fprintf(f, ", \"%s\": ", list[k].key);
-        if (list[k].is_count)
+        if (!figure_applies(&list[k], drive))
+            fputs("null", f);
+        else if (list[k].is_count)
             fprintf(f, "%.0f", figure_value(&list[k], c));
         else
             number(f, figure_value(&list[k], c));
@@ -53,6 +58,23 @@ static void cycle_object(FILE *f, size_t index, const dose_cycle_t *c, int faile
 static const char *status_word(const run_result_t *r)
 {
     return r->status == DOSE_OK ? "ok" : r->status == DOSE_ESTALL ? "stalled" : "failed";
+}
+
+/* "value": the number the model holds (SI, after any unit conversion; an enumeration's index,
+ * with its "label"), and "text": the value as written. */
+static void setting_value(FILE *f, const design_t *d, const setting_t *s)
+{
+    double value = NAN;
+    dose_get(d->model, s->name, &value);
+    fputs(", \"value\": ", f), number(f, value);
+    dose_param_info_t info;
+    memset(&info, 0, sizeof info);
+    info.size = sizeof info;
+    int index = dose_param_find(s->name);
+    if (index >= 0 && dose_param_info(index, &info) == DOSE_OK && info.nlabels > 0 && value >= 0.0 &&
+        value < (double)info.nlabels)
+        fputs(", \"label\": ", f), escape_json(f, info.labels[(int)value]);
+    fputs(", \"text\": ", f), escape_json(f, s->value);
 }
 
 /* The members of a design (no braces), indented for the top level or inside "designs". */
@@ -66,7 +88,7 @@ static void design_members(FILE *f, const design_t *d, const run_result_t *r, co
         const setting_t *s = &d->settings.items[k];
         fprintf(f, "%s{\"name\": ", k ? ", " : "");
         escape_json(f, s->name);
-        fputs(", \"value\": ", f), escape_json(f, s->value);
+        setting_value(f, d, s);
         fputs(", \"where\": ", f), escape_json(f, s->where);
         fputc('}', f);
     }
@@ -75,7 +97,7 @@ static void design_members(FILE *f, const design_t *d, const run_result_t *r, co
     fprintf(f, ",\n%s\"cycles\": [\n", in);
     for (size_t i = 0; i < r->ncycles; i++) {
         fputs(in, f);
-        cycle_object(f, i, &r->cycles[i], run_result_failed_at(r, i));
+        cycle_object(f, i, &r->cycles[i], run_result_failed_at(r, i), d->drive);
         fputs(i + 1 < r->ncycles ? ",\n" : "\n", f);
     }
     fprintf(f, "%s]", in);

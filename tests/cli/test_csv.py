@@ -72,6 +72,20 @@ class CsvSampling(TempDirTestCase):
         delivered = sum(0.5 * (a[cols["Q1"]] + b[cols["Q1"]]) * (b[0] - a[0]) for a, b in zip(rows, rows[1:]))
         self.assertAlmostEqual(delivered / doc["cycles"][0]["v_delivered"], 1.0, delta=0.01)
 
+    def test_numbers_are_the_shortest_text_of_the_exact_double(self):
+        def significant(text):
+            mantissa = text.lower().lstrip("-").split("e")[0].replace(".", "")
+            return mantissa.strip("0") or "0"
+
+        self.run_csv("--cycles", "1", "--sample", "0")
+        with open(self.path("series.csv")) as f:
+            rows = [line.split(",")[:-1] for line in f.read().splitlines()[1:]]
+        self.assertGreater(len(rows), 100)
+        for row in rows:
+            for text in row:
+                # Python's repr is the shortest text that reads back as the same double
+                self.assertEqual(significant(text), significant(repr(float(text))), text)
+
     def test_no_temporary_file_is_left(self):
         self.run_csv("--cycles", "1")
         self.assertEqual(sorted(os.listdir(self.dir)), ["series.csv"])

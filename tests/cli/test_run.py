@@ -10,6 +10,10 @@ from cli_support import (CYCLE_COUNTS, CYCLE_REALS, DRIVE_CAM, DRIVE_HYDRAULIC, 
 
 def assert_cycle_equal(test, got, want, where):
     for name in CYCLE_REALS:
+        if got[name] is None:  # a figure the drive does not have: the library reports 0
+            test.assertIn(name, ("p_pow_max", "pressure_angle_max"), where)
+            test.assertEqual(getattr(want, name), 0.0, f"{where}: {name}")
+            continue
         test.assertTrue(math.isclose(got[name], getattr(want, name), rel_tol=1e-12, abs_tol=1e-300),
                         f"{where}: {name} = {got[name]!r}, dose_run_cycle gives {getattr(want, name)!r}")
     for name in CYCLE_COUNTS:
@@ -109,9 +113,20 @@ class RunOptions(TempDirTestCase):
         doc = json.loads(r.stdout)
         direct, _ = run_cycles_directly(DRIVE_HYDRAULIC, 1, settings)
         assert_cycle_equal(self, doc["cycles"][0], direct[0], "rodas4 cycle")
-        self.assertEqual([(s["name"], s["value"], s["where"]) for s in doc["settings"]],
-                         [("line.delivery_pressure", "4e6", "--set"), ("solver.rtol", "1e-5", "--rtol"),
-                          ("solver.method", "rodas4", "--method")])
+        # value: the number the model holds; text: as written; an enumeration also has its label
+        self.assertEqual([(s["name"], s["value"], s["text"], s["where"]) for s in doc["settings"]],
+                         [("line.delivery_pressure", 4e6, "4e6", "--set"), ("solver.rtol", 1e-5, "1e-5", "--rtol"),
+                          ("solver.method", 2, "rodas4", "--method")])
+        self.assertEqual(doc["settings"][2]["label"], "rodas4")
+        self.assertNotIn("label", doc["settings"][0])
+
+    def test_figures_a_drive_does_not_have_are_null(self):
+        for drive, absent, present in (("cam", "p_pow_max", "pressure_angle_max"),
+                                       ("hydraulic", "pressure_angle_max", "p_pow_max")):
+            r = self.dosesim("run", "--drive", drive, "--cycles", "1", "--json")
+            cycle = json.loads(r.stdout)["cycles"][0]
+            self.assertIsNone(cycle[absent], drive)
+            self.assertGreater(cycle[present], 0.0, drive)
 
     def test_config_file_then_set_overrides(self):
         cfg = self.write("pump.ini", "drive = cam\n[line]\ndelivery_pressure = 5e6\n[cam]\nlaw = poly5\n")
