@@ -61,7 +61,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file print-python-sitedir
+        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file print-python-sitedir docs-check docs-update
 
 all: lib cli
 
@@ -126,6 +126,13 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tes
 
 check-deps:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh
+
+# The documents against the program: computed numbers, runnable examples, references (tools/docs_check.py).
+docs-check: all
+	@DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) $(PYTHON) tools/docs_check.py
+
+docs-update: all
+	@DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) $(PYTHON) tools/docs_check.py --update
 
 # Each C test program prints cmocka's summary; the loop goes on after a failure and fails at the end.
 check-c: $(TEST_BINS)
