@@ -100,12 +100,13 @@ $(BUILD)/libdose.so: $(BUILD)/$(SONAME)
 
 # dosesim sees only the public header (no -Isrc), and links the static library so that it runs
 # from the build tree and once installed without a library search path.
+# dosesim sweep runs designs on threads (cli/study_pool.c): -pthread.
 $(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) -pthread -c $< -o $@
 
 $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC) -lm
+	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) -lm
 
 run: $(DOSESIM)
 	$(BUILD)/dosesim run

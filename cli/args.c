@@ -11,11 +11,12 @@
 #include "diag.h"
 #include "drive.h"
 
-enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4 };
+enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4, ON_SWEEP = 8, ON_MERGE = 16 };
 
 typedef enum {
     OPT_DRIVE, OPT_CONFIG, OPT_SET, OPT_CYCLES, OPT_RTOL, OPT_METHOD, OPT_CSV, OPT_SAMPLE,
-    OPT_SVG, OPT_REPORT, OPT_JSON, OPT_HELP
+    OPT_SVG, OPT_REPORT, OPT_JSON, OPT_HELP,
+    OPT_VARY, OPT_LHS, OPT_SEED, OPT_DESIGNS, OPT_OUT, OPT_JOBS, OPT_SHARD, OPT_RESUME, OPT_QUIET, OPT_MAX_STEPS
 } option_id_t;
 
 typedef struct option_spec {
@@ -26,19 +27,29 @@ typedef struct option_spec {
 } option_spec_t;
 
 static const option_spec_t specs[] = {
-    {"--drive", OPT_DRIVE, 1, ON_RUN | ON_PARAMS},
-    {"--config", OPT_CONFIG, 1, ON_RUN | ON_COMPARE},
-    {"--set", OPT_SET, 1, ON_RUN | ON_COMPARE},
-    {"--cycles", OPT_CYCLES, 1, ON_RUN | ON_COMPARE},
-    {"--rtol", OPT_RTOL, 1, ON_RUN | ON_COMPARE},
-    {"--method", OPT_METHOD, 1, ON_RUN | ON_COMPARE},
+    {"--drive", OPT_DRIVE, 1, ON_RUN | ON_PARAMS | ON_SWEEP},
+    {"--config", OPT_CONFIG, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
+    {"--set", OPT_SET, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
+    {"--cycles", OPT_CYCLES, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
+    {"--rtol", OPT_RTOL, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
+    {"--method", OPT_METHOD, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
     {"--csv", OPT_CSV, 1, ON_RUN},
     {"--sample", OPT_SAMPLE, 1, ON_RUN | ON_COMPARE},
     {"--svg", OPT_SVG, 1, ON_RUN | ON_COMPARE},
     {"--report", OPT_REPORT, 1, ON_RUN | ON_COMPARE},
     {"--json", OPT_JSON, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
-    {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
-    {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
+    {"--vary", OPT_VARY, 1, ON_SWEEP},
+    {"--lhs", OPT_LHS, 1, ON_SWEEP},
+    {"--seed", OPT_SEED, 1, ON_SWEEP},
+    {"--designs", OPT_DESIGNS, 1, ON_SWEEP},
+    {"--out", OPT_OUT, 1, ON_SWEEP | ON_MERGE},
+    {"--jobs", OPT_JOBS, 1, ON_SWEEP},
+    {"--shard", OPT_SHARD, 1, ON_SWEEP},
+    {"--resume", OPT_RESUME, 0, ON_SWEEP},
+    {"--quiet", OPT_QUIET, 0, ON_SWEEP | ON_MERGE},
+    {"--max-steps", OPT_MAX_STEPS, 1, ON_SWEEP},
+    {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_SWEEP | ON_MERGE},
+    {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_SWEEP | ON_MERGE},
 };
 
 const char *args_command_name(command_t c)
@@ -47,6 +58,8 @@ const char *args_command_name(command_t c)
     case COMMAND_RUN: return "run";
     case COMMAND_COMPARE: return "compare";
     case COMMAND_PARAMS: return "params";
+    case COMMAND_SWEEP: return "sweep";
+    case COMMAND_MERGE: return "merge";
     default: return "";
     }
 }
@@ -56,12 +69,20 @@ static command_t command_from_name(const char *name)
     if (strcmp(name, "run") == 0) return COMMAND_RUN;
     if (strcmp(name, "compare") == 0) return COMMAND_COMPARE;
     if (strcmp(name, "params") == 0) return COMMAND_PARAMS;
+    if (strcmp(name, "sweep") == 0) return COMMAND_SWEEP;
+    if (strcmp(name, "merge") == 0) return COMMAND_MERGE;
     return COMMAND_NONE;
 }
 
 static int command_bit(command_t c)
 {
-    return c == COMMAND_RUN ? ON_RUN : c == COMMAND_COMPARE ? ON_COMPARE : ON_PARAMS;
+    switch (c) {
+    case COMMAND_RUN: return ON_RUN;
+    case COMMAND_COMPARE: return ON_COMPARE;
+    case COMMAND_SWEEP: return ON_SWEEP;
+    case COMMAND_MERGE: return ON_MERGE;
+    default: return ON_PARAMS;
+    }
 }
 
 static int parse_cycles(const char *text, long *out)
@@ -86,6 +107,50 @@ static int parse_sample(const char *text, double *out)
         return -1;
     }
     *out = dt;
+    return 0;
+}
+
+/* A whole number in [lo, hi] for option `option`. */
+static int parse_count(const char *option, const char *text, unsigned long long lo, unsigned long long hi,
+                       unsigned long long *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long long n = strtoull(text, &end, 10);
+    if (end == text || *end != '\0' || errno != 0 || text[0] == '-' || n < lo || n > hi) {
+        diag_error("%s '%s': expected a whole number from %llu to %llu", option, text, lo, hi);
+        return -1;
+    }
+    *out = n;
+    return 0;
+}
+
+static int parse_long(const char *option, const char *text, long lo, long hi, long *out)
+{
+    unsigned long long n;
+    if (parse_count(option, text, (unsigned long long)lo, (unsigned long long)hi, &n) != 0) return -1;
+    *out = (long)n;
+    return 0;
+}
+
+/* --shard K/M: part K (1-based) of M. */
+static int parse_shard(const char *text, options_t *o)
+{
+    char *end;
+    errno = 0;
+    long k = strtol(text, &end, 10);
+    long m = 0;
+    int ok = end != text && *end == '/' && errno == 0;
+    if (ok) {
+        const char *m_text = end + 1;
+        m = strtol(m_text, &end, 10);
+        ok = end != m_text && *end == '\0' && errno == 0 && m >= 1 && m <= 1000000L && k >= 1 && k <= m;
+    }
+    if (!ok) {
+        diag_error("--shard '%s': expected K/M with 1 <= K <= M (e.g. --shard 2/4)", text);
+        return -1;
+    }
+    o->shard_k = k, o->shard_m = m;
     return 0;
 }
 
@@ -135,8 +200,8 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
         }
         return 0;
     case OPT_CONFIG:
-        if (o->command == COMMAND_RUN && o->nconfigs == 1) {
-            diag_error("run takes one --config (compare takes several)");
+        if (o->command != COMMAND_COMPARE && o->nconfigs == 1) {
+            diag_error("%s takes one --config (compare takes several)", args_command_name(o->command));
             return -1;
         }
         if (*value == '\0') {
@@ -146,7 +211,7 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
         o->configs[o->nconfigs++] = value;
         return 0;
     case OPT_SET: return add_set(o, value);
-    case OPT_CYCLES: return parse_cycles(value, &o->cycles);
+    case OPT_CYCLES: o->cycles_given = 1; return parse_cycles(value, &o->cycles);
     case OPT_RTOL: o->overrides[o->noverrides++] = (override_t){"--rtol", "solver.rtol", value, NULL}; return 0;
     case OPT_METHOD: o->overrides[o->noverrides++] = (override_t){"--method", "solver.method", value, NULL}; return 0;
     case OPT_SAMPLE: return parse_sample(value, &o->sample_interval);
@@ -155,6 +220,16 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
     case OPT_REPORT: return set_path(&o->report_path, "--report", value);
     case OPT_JSON: o->json = 1; return 0;
     case OPT_HELP: o->help_for = o->command, o->command = COMMAND_HELP; return 0;
+    case OPT_VARY: o->varies[o->nvaries++] = value; return 0;
+    case OPT_LHS: return parse_long("--lhs", value, 1, 100000000L, &o->lhs);
+    case OPT_SEED: return parse_count("--seed", value, 0, ~0ULL, &o->seed);
+    case OPT_DESIGNS: return set_path(&o->designs_path, "--designs", value);
+    case OPT_OUT: return set_path(&o->out_path, "--out", value);
+    case OPT_JOBS: return parse_long("--jobs", value, 1, 4096, &o->jobs);
+    case OPT_SHARD: return parse_shard(value, o);
+    case OPT_RESUME: o->resume = 1; return 0;
+    case OPT_QUIET: o->quiet = 1; return 0;
+    case OPT_MAX_STEPS: return parse_count("--max-steps", value, 1, 1000000000000ULL, &o->max_steps);
     }
     return 0;
 }
@@ -184,6 +259,10 @@ static int parse_command_options(int argc, char **argv, options_t *o)
         for (size_t k = 0; k < sizeof specs / sizeof specs[0]; k++)
             if (strlen(specs[k].name) == name_len && strncmp(specs[k].name, arg, name_len) == 0)
                 spec = &specs[k];
+        if (spec == NULL && command == COMMAND_MERGE && arg[0] != '-') {
+            o->parts[o->nparts++] = arg; /* merge PARTS... */
+            continue;
+        }
         if (spec == NULL) {
             if (arg[0] == '-')
                 diag_error("%s: unknown option '%.*s' (see 'dosesim %s --help')", args_command_name(command),
@@ -224,8 +303,11 @@ int args_parse(int argc, char **argv, options_t *o)
     o->drive = -1;
     o->cycles = DEFAULT_CYCLES;
     o->sample_interval = DEFAULT_SAMPLE_INTERVAL;
+    o->seed = 1;
+    o->shard_k = o->shard_m = 1;
+    o->max_steps = DEFAULT_SWEEP_MAX_STEPS;
     if (argc < 2) {
-        diag_error("no command given (run, compare or params; see 'dosesim --help')");
+        diag_error("no command given (run, compare, params, sweep or merge; see 'dosesim --help')");
         return EXIT_USAGE;
     }
     const char *first = argv[1];
@@ -240,20 +322,22 @@ int args_parse(int argc, char **argv, options_t *o)
     if (strcmp(first, "help") == 0) {
         o->command = COMMAND_HELP;
         if (argc > 2 && (o->help_for = command_from_name(argv[2])) == COMMAND_NONE) {
-            diag_error("help: unknown command '%s' (run, compare or params)", argv[2]);
+            diag_error("help: unknown command '%s' (run, compare, params, sweep or merge)", argv[2]);
             return EXIT_USAGE;
         }
         return EXIT_DONE;
     }
     o->command = command_from_name(first);
     if (o->command == COMMAND_NONE) {
-        diag_error("unknown command '%s' (run, compare or params; see 'dosesim --help')", first);
+        diag_error("unknown command '%s' (run, compare, params, sweep or merge; see 'dosesim --help')", first);
         return EXIT_USAGE;
     }
     /* Every option could be a --config or a --set: argc bounds both lists. */
     o->configs = calloc((size_t)argc, sizeof *o->configs);
     o->overrides = calloc((size_t)argc, sizeof *o->overrides);
-    if (o->configs == NULL || o->overrides == NULL) {
+    o->varies = calloc((size_t)argc, sizeof *o->varies);
+    o->parts = calloc((size_t)argc, sizeof *o->parts);
+    if (o->configs == NULL || o->overrides == NULL || o->varies == NULL || o->parts == NULL) {
         diag_error("out of memory");
         return EXIT_USAGE;
     }
@@ -265,6 +349,8 @@ void args_free(options_t *o)
     for (size_t k = 0; k < o->noverrides; k++) free(o->overrides[k].owned);
     free(o->overrides);
     free((void *)o->configs);
-    o->overrides = NULL, o->configs = NULL;
+    free((void *)o->varies);
+    free((void *)o->parts);
+    o->overrides = NULL, o->configs = NULL, o->varies = NULL, o->parts = NULL;
     o->noverrides = o->nconfigs = 0;
 }

@@ -9,6 +9,8 @@ typedef enum {
     COMMAND_RUN,
     COMMAND_COMPARE,
     COMMAND_PARAMS,
+    COMMAND_SWEEP,   /* dosesim sweep: a parameter study (docs/dosesim.md, "sweep") */
+    COMMAND_MERGE,   /* dosesim merge: the shards of a study into one file */
     COMMAND_HELP,    /* dosesim --help, dosesim help [COMMAND] */
     COMMAND_VERSION  /* dosesim --version */
 } command_t;
@@ -34,7 +36,25 @@ typedef struct options {
     double sample_interval;    /* --sample DT, s (default 0.5 ms); 0 = every accepted step */
     const char *csv_path, *svg_path, *report_path;
     int json;                  /* --json */
+    /* sweep and merge (cli/cmd_sweep.c, cli/cmd_merge.c) */
+    const char **varies;       /* --vary NAME=SPEC, in order (checked by cli/study_design.c) */
+    size_t nvaries;
+    long lhs;                  /* --lhs N (0: none, the full grid of the --vary axes) */
+    unsigned long long seed;   /* --seed S (default 1) */
+    const char *designs_path;  /* --designs FILE.csv */
+    const char *out_path;      /* --out FILE.csv or FILE.jsonl */
+    long jobs;                 /* --jobs N (0: one per core) */
+    long shard_k, shard_m;     /* --shard K/M (default 1/1) */
+    unsigned long long max_steps; /* --max-steps N: integration steps one design may take */
+    int resume, quiet;         /* --resume, --quiet */
+    int cycles_given;          /* --cycles was on the command line */
+    const char **parts;        /* merge: the part files, in order */
+    size_t nparts;
 } options_t;
+
+/* The per-design step cap of a sweep (docs/dosesim.md, "sweep"): some 800 cycles of the default
+ * designs, so only a design that has lost its way reaches it. */
+#define DEFAULT_SWEEP_MAX_STEPS 500000ULL
 
 enum { DEFAULT_CYCLES = 3 };
 #define DEFAULT_SAMPLE_INTERVAL 0.5e-3

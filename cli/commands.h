@@ -7,5 +7,7 @@
 int command_run(const options_t *o);
 int command_compare(const options_t *o);
 int command_params(const options_t *o);
+int command_sweep(const options_t *o);
+int command_merge(const options_t *o);
 
 #endif

@@ -108,10 +108,10 @@ class CommandLineErrors(TempDirTestCase):
         self.assert_usage_error(["compare", "--drive", "cam"],
                                 "dosesim: compare does not take --drive (see 'dosesim compare --help')")
         self.assert_usage_error(["run", "extra"], "dosesim: run: unexpected argument 'extra' (see 'dosesim run --help')")
-        self.assert_usage_error(["frobnicate"], "dosesim: unknown command 'frobnicate' (run, compare or params; see 'dosesim --help')")
-        self.assert_usage_error([], "dosesim: no command given (run, compare or params; see 'dosesim --help')",
+        self.assert_usage_error(["frobnicate"], "dosesim: unknown command 'frobnicate' (run, compare, params, sweep or merge; see 'dosesim --help')")
+        self.assert_usage_error([], "dosesim: no command given (run, compare, params, sweep or merge; see 'dosesim --help')",
                                 outputs=False)
-        self.assert_usage_error(["--csv", "x"], "dosesim: unknown command '--csv' (run, compare or params; see "
+        self.assert_usage_error(["--csv", "x"], "dosesim: unknown command '--csv' (run, compare, params, sweep or merge; see "
                                 "'dosesim --help')", outputs=False)
 
     def test_outputs_to_one_file(self):
