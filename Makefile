@@ -44,6 +44,10 @@ LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h)
 CLI_SRCS := $(sort $(wildcard cli/*.c))
 CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/cli/%.o,$(CLI_SRCS))
 DOSESIM := $(if $(CLI_SRCS),$(BUILD)/dosesim)
+# dosesim-mpi (mpi/dosesim_mpi.c): dosesim sweep across MPI ranks, built when mpicc is found.
+MPICC ?= mpicc
+HAVE_MPICC := $(shell command -v $(MPICC) >/dev/null 2>&1 && echo 1)
+DOSESIM_MPI := $(if $(HAVE_MPICC),$(BUILD)/dosesim-mpi)
 
 # One test program per area: tests/test_AREA.c -> $(BUILD)/tests/test_AREA.
 # Tests link the static library (they may test internals through src/ headers), except
@@ -63,7 +67,7 @@ all: lib cli
 
 lib: $(STATIC) $(BUILD)/libdose.so $(BUILD)/$(SONAME)
 
-cli: $(DOSESIM)
+cli: $(DOSESIM) $(DOSESIM_MPI)
 
 help:
 	@echo "make               build $(STATIC), $(SHARED) and the programs"
@@ -108,6 +112,14 @@ $(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
 $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
 	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) -lm
 
+# The MPI program shares every object of dosesim but its main.
+$(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile
+	@mkdir -p $(dir $@)
+	$(MPICC) $(ALL_CFLAGS) -Icli -pthread -c $< -o $@
+
+$(BUILD)/dosesim-mpi: $(BUILD)/mpi/dosesim_mpi.o $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJS)) $(STATIC)
+	$(MPICC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $^ -lm
+
 run: $(DOSESIM)
 	$(BUILD)/dosesim run
 
@@ -143,6 +155,7 @@ check-scripts: all
 	@for d in $(SCRIPT_TEST_DIRS); do \
 	    echo "== $$d"; \
 	    DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) DOSESIM=$(CURDIR)/$(BUILD)/dosesim \
+	    DOSESIM_MPI=$(if $(DOSESIM_MPI),$(CURDIR)/$(DOSESIM_MPI)) \
 	    PYTHONPATH=$(CURDIR)/python $(PYTHON) -m unittest discover -s $$d -t $$d || exit 1; \
 	done
 
@@ -206,13 +219,14 @@ install: all $(BUILD)/dose.pc
 	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libdose.so
 	install -m 644 $(BUILD)/dose.pc $(DESTDIR)$(PKGCONFIGDIR)/dose.pc
 	$(if $(DOSESIM),install -d $(DESTDIR)$(BINDIR) && install -m 755 $(DOSESIM) $(DESTDIR)$(BINDIR)/dosesim)
+	$(if $(DOSESIM_MPI),install -m 755 $(DOSESIM_MPI) $(DESTDIR)$(BINDIR)/dosesim-mpi)
 	$(if $(wildcard docs/dosesim.1),install -d $(DESTDIR)$(MANDIR)/man1 && install -m 644 docs/dosesim.1 $(DESTDIR)$(MANDIR)/man1/dosesim.1)
 
 uninstall:
 	rm -f $(DESTDIR)$(INCLUDEDIR)/dose.h $(DESTDIR)$(LIBDIR)/libdose.a \
 	    $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	    $(DESTDIR)$(LIBDIR)/libdose.so $(DESTDIR)$(PKGCONFIGDIR)/dose.pc \
-	    $(DESTDIR)$(BINDIR)/dosesim $(DESTDIR)$(MANDIR)/man1/dosesim.1
+	    $(DESTDIR)$(BINDIR)/dosesim $(DESTDIR)$(BINDIR)/dosesim-mpi $(DESTDIR)$(MANDIR)/man1/dosesim.1
 
 clean:
 	rm -rf $(BUILD)
