@@ -11,6 +11,8 @@ static const char overview[] =
     "  run       simulate cycles of one design: table of cycle figures, CSV, SVG, HTML report\n"
     "  compare   run several designs (both drives by default) and show them side by side\n"
     "  params    list every parameter: name, unit, default, bounds, description\n"
+    "  sweep     a parameter study: many designs on every core, one row each, resumable\n"
+    "  merge     join the shards of a study (sweep --shard K/M) into one file\n"
     "\n"
     "  dosesim --version      the program's and the library's version\n"
     "  dosesim COMMAND --help the options of a command\n"
@@ -62,12 +64,45 @@ static const char params_usage[] =
     "  --drive D   only the parameters drive D uses, with its defaults\n"
     "  --json      print the list as JSON\n";
 
+static const char sweep_usage[] =
+    "usage: dosesim sweep [--drive D] [--config FILE] [--set NAME=VALUE]... [--rtol R] [--method M]\n"
+    "                     (--vary NAME=SPEC... [--lhs N [--seed S]] | --designs FILE.csv)\n"
+    "                     [--cycles C] --out FILE.csv|FILE.jsonl [--jobs N] [--shard K/M]\n"
+    "                     [--max-steps N] [--resume] [--quiet]\n"
+    "\n"
+    "Run every design of a study and write one row a design, sorted by design index: the\n"
+    "varied parameters, status (ok, invalid, stalled, step_cap, failed), message, cycles done,\n"
+    "the last cycle's figures and the first's (prefixed first.), in SI units (listed with the\n"
+    "study in FILE.meta.json). A design that fails is a row; the sweep goes on.\n"
+    "\n"
+    "  --vary NAME=LO:HI:N      a grid axis of N values (NAME=LO:HI:N:log: logarithmic);\n"
+    "  --vary NAME=a,b,c        listed values; several --vary make the full grid\n"
+    "  --lhs N                  N designs of a Latin hypercube over --vary NAME=LO:HI[:log] ranges\n"
+    "  --seed S                 the hypercube's random seed (default 1)\n"
+    "  --designs FILE.csv       one design a row, columns named by parameter\n"
+    "  --cycles C               cycles per design from its initial state (default 3)\n"
+    "  --out FILE               .csv or .jsonl; written at the end, atomically\n"
+    "  --jobs N                 threads (default: one per core)\n"
+    "  --shard K/M              only designs K-1, K-1+M, K-1+2M, ... (join with dosesim merge)\n"
+    "  --max-steps N            integration steps one design may take (default 500000)\n"
+    "  --resume                 go on with the journal FILE.journal of an interrupted sweep\n"
+    "  --quiet                  no progress line and no summary on stderr\n"
+    "  --drive, --config, --set, --rtol, --method   the base design, as for 'dosesim run'\n";
+
+static const char merge_usage[] =
+    "usage: dosesim merge PART... --out FILE\n"
+    "\n"
+    "Join the parts of one study (dosesim sweep --shard K/M) into the file one run of the whole\n"
+    "study writes. The parts must belong to one study and hold every design.\n";
+
 void help_print(FILE *f, command_t command)
 {
     switch (command) {
     case COMMAND_RUN: fputs(run_usage, f); break;
     case COMMAND_COMPARE: fputs(compare_usage, f); break;
     case COMMAND_PARAMS: fputs(params_usage, f); break;
+    case COMMAND_SWEEP: fputs(sweep_usage, f); break;
+    case COMMAND_MERGE: fputs(merge_usage, f); break;
     default: fputs(overview, f); break;
     }
 }

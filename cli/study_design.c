@@ -1,6 +1,6 @@
-/* Designs from --vary axes. A grid axis NAME=LO:HI:N has the N values lo + (hi - lo) * k/(N-1)
- * (the last one exactly hi), a logarithmic one NAME=LO:HI:N:log exp(log lo + (log hi - log lo)
- * * k/(N-1)); NAME=a,b,c lists values as they are written. Several axes make the full grid, the
+/* Designs from --vary axes. A grid axis NAME=LO:HI:N has the N values
+ * ((N-1-k) lo + k hi) / (N-1), k = 0 .. N-1, a logarithmic one NAME=LO:HI:N:log
+ * exp(((N-1-k) log lo + k log hi) / (N-1)); NAME=a,b,c lists values as they are written. Several axes make the full grid, the
  * first axis varying slowest (as nested loops in the order the options were given).
  *
  * --lhs N draws a Latin hypercube over the LO:HI ranges: each axis is cut into N strata of equal
@@ -219,9 +219,11 @@ static double grid_value(const axis_t *a, size_t k)
 {
     if (a->n == 1) return a->lo;
     if (k + 1 == a->n) return a->hi;
-    double t = (double)k / (double)(a->n - 1);
-    if (a->log) return exp(log(a->lo) + (log(a->hi) - log(a->lo)) * t);
-    return a->lo + (a->hi - a->lo) * t;
+    /* weights of the two ends rather than lo + (hi - lo) * t: 0.01:0.03:3 gives 0.02, not
+     * 0.019999999999999997 */
+    double below = (double)(a->n - 1 - k), above = (double)k, span = (double)(a->n - 1);
+    if (a->log) return exp((below * log(a->lo) + above * log(a->hi)) / span);
+    return (below * a->lo + above * a->hi) / span;
 }
 
 static const char *list_value(const axis_t *a, size_t k)
