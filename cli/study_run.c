@@ -1,7 +1,7 @@
 /* Running one design. The step cap counts the integration steps of all cycles of the design:
  * each cycle's budget (solver.max_steps, a budget check in the library that leaves the steps
  * themselves alone) is what remains of the cap, or the base design's own solver.max_steps when
- * that is smaller. */
+ * that is smaller. Steps are those attempted, accepted or rejected, as the library counts them. */
 #include "study_run.h"
 
 #include <stdio.h>
@@ -84,7 +84,7 @@ void study_run_design(const study_t *s, size_t index, void *model_mem, study_res
         memset(&c, 0, sizeof c);
         c.size = sizeof c;
         int rc = dose_run_cycle(m, &c);
-        used += c.nsteps;
+        used += c.nsteps + c.nrejected; /* the library's budget counts every step attempted */
         if (i == 0) r->first = c, r->have_first = 1;
         r->last = c, r->have_last = 1;
         if (rc < 0) {

@@ -27,6 +27,7 @@ from .model import (COLUMNS, DRIVES, Cycle, Mode, Model, Parameter, ParamInfo, S
 
 
 from .plotting import plot  # matplotlib itself is imported when a figure is drawn
+from .study import sweep
 
 
 __version__ = "1.1.0"
@@ -34,7 +35,7 @@ __version__ = "1.1.0"
 __all__ = [
     "Model", "Mode", "Cycle", "State", "Sample", "Trajectory", "Parameter", "ParamInfo",
     "COLUMNS", "DRIVES", "parameters", "param_info", "version", "version_number", "library_path",
-    "strerror", "kloss", "plot", "load_library", "EXPECTED_VERSION", "errors",
+    "strerror", "kloss", "plot", "sweep", "load_library", "EXPECTED_VERSION", "errors",
     "DoseError", "InvalidArgumentError", "InvalidParameterError", "UnknownParameterError",
     "InconsistentParametersError", "StallError", "IntegrationError", "CallbackError",
     "StateError", "OutOfMemoryError", "OutOfRangeError", "LibraryError",

@@ -157,7 +157,9 @@ class FailingDesigns(TempDirTestCase):
         self.assertEqual(row["status"], "step_cap")
         self.assertIn("step cap of 900 steps", row["message"])
         self.assertEqual(row["cycles"], 1, "the first cycle takes some 600 steps, the second hits the cap")
-        self.assertLessEqual(row["first.nsteps"] + row["nsteps"], 900)
+        attempted = row["first.nsteps"] + row["first.nrejected"] + row["nsteps"] + row["nrejected"]
+        self.assertLessEqual(attempted, 900)
+        self.assertGreater(attempted, 850, "the second cycle ran until the cap")
 
 
 class Journal(TempDirTestCase):
