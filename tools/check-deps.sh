@@ -10,9 +10,15 @@ have_header cmocka.h || missing="$missing libcmocka-dev"
 if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
     "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
+    # dosing.sweep returns a DataFrame, and is tested with a Dask cluster's executor
+    "$PYTHON" -c 'import pandas' >/dev/null 2>&1 || missing="$missing python3-pandas"
+    "$PYTHON" -c 'import distributed' >/dev/null 2>&1 || missing="$missing python3-distributed"
 else
-    missing="$missing python3 python3-numpy python3-matplotlib"
+    missing="$missing python3 python3-numpy python3-matplotlib python3-pandas python3-distributed"
 fi
+# dosesim-mpi and its tests (dosesim sweep across MPI ranks)
+command -v mpicc >/dev/null 2>&1 || missing="$missing libopenmpi-dev"
+command -v mpirun >/dev/null 2>&1 || missing="$missing openmpi-bin"
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
 # the command-line tests render the report and the figure in a headless browser
