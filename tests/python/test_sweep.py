@@ -146,6 +146,22 @@ class Running(unittest.TestCase):
         self.assertEqual(df["status"].tolist(), ["ok"])
 
 
+class WorkedExample(unittest.TestCase):
+    def test_the_efficiency_loss_is_the_chambers_compression(self):
+        """examples/sweep_hydraulic.py: the fitted loss of volumetric efficiency per MPa against
+        the compressibility estimate (1 + V_dead/V_geo)/K, for each bore."""
+        script = os.path.join(ROOT, "examples", "sweep_hydraulic.py")
+        r = subprocess.run([sys.executable, script], capture_output=True, text=True, timeout=600)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("112 designs, 112 ran all their cycles", r.stdout)
+        rows = [line.split() for line in r.stdout.splitlines() if line.startswith("      ") and "e-04" in line]
+        self.assertEqual(len(rows), 4, r.stdout)
+        for bore, _, _, fitted, estimate, r2 in rows:
+            self.assertAlmostEqual(float(fitted) / float(estimate), 1.0, delta=0.01, msg=bore)
+            self.assertGreater(float(r2), 0.9999)
+        self.assertGreater(float(rows[0][3]), float(rows[-1][3]), "a small bore loses more")
+
+
 class Executors(unittest.TestCase):
     VARY = {"dispenser.bore": (0.018, 0.022, 4)}
 
