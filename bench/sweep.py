@@ -10,10 +10,13 @@
 
 Run from the repository after `make` and `make build/bench/sweep_loop`:
     python3 bench/sweep.py [N_BORE N_PRESSURE CYCLES]     (default 20 20 2: 400 designs)
-Each figure is the best of REPEAT runs (the machine may be shared).
+Each figure is the best of REPEAT runs, the runs of the compared programs interleaved. Beside the
+wall-clock time, the CPU time (user + system of the process and its threads) is given: on a
+shared machine it is the steadier measure of the work a runner adds, while the scaling needs the
+wall clock and idle cores.
 """
 import os
-import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -25,7 +28,7 @@ BUILD = os.path.join(ROOT, "build")
 DOSESIM = os.path.join(BUILD, "dosesim")
 DOSESIM_MPI = os.path.join(BUILD, "dosesim-mpi")
 LOOP = os.path.join(BUILD, "bench", "sweep_loop")
-REPEAT = 3
+REPEAT = 5
 sys.path.insert(0, os.path.join(ROOT, "python"))
 os.environ.setdefault("DOSE_LIBRARY", os.path.join(BUILD, "libdose.so.1"))
 
@@ -35,9 +38,25 @@ def best(fn):
 
 
 def timed(cmd, cwd):
+    """(wall, cpu) seconds of one run of cmd."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
     subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return time.monotonic() - t0
+    wall = time.monotonic() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def best_interleaved(commands, cwd):
+    """The least wall and the least CPU time of each command, over REPEAT rounds of all of them."""
+    walls = [[] for _ in commands]
+    cpus = [[] for _ in commands]
+    for _ in range(REPEAT):
+        for k, cmd in enumerate(commands):
+            wall, cpu = timed(cmd, cwd)
+            walls[k].append(wall)
+            cpus[k].append(cpu)
+    return [(min(w), min(c)) for w, c in zip(walls, cpus)]
 
 
 def main():
@@ -47,32 +66,32 @@ def main():
              "--cycles", str(cycles), "--quiet"]
     tmp = tempfile.mkdtemp(prefix="bench-sweep-")
     print("%d designs x %d cycles, best of %d, %d cores" % (n, cycles, REPEAT, os.cpu_count() or 1))
-    print("%-10s %-26s %10s %10s" % ("drive", "runner", "time, s", "designs/s"))
+    print("%-10s %-26s %8s %10s %12s" % ("drive", "runner", "wall, s", "designs/s", "CPU ms/design"))
+    line = "%-10s %-26s %8.3f %10.1f %12.3f"
     try:
         for drive in ("hydraulic", "cam"):
             args = ["--drive", drive] + study
             out = os.path.join(tmp, "s.csv")
-            loop = best(lambda: float(re.search(r"in ([0-9.]+) s", subprocess.run(
-                [LOOP, drive, str(nb), str(np_), str(cycles)], capture_output=True, text=True,
-                check=True).stdout).group(1)))
-            rates = {}
-            for jobs in (1, 2):
-                t = best(lambda: timed([DOSESIM, "sweep", *args, "--jobs", str(jobs), "--out", out], tmp))
-                rates[jobs] = n / t
-                print("%-10s %-26s %10.3f %10.1f" % (drive, "dosesim sweep --jobs %d" % jobs, t, n / t))
-            print("%-10s %-26s %10.3f %10.1f" % (drive, "bare C loop (sweep_loop)", loop, n / loop))
+            commands = [[LOOP, drive, str(nb), str(np_), str(cycles)]] + [
+                [DOSESIM, "sweep", *args, "--jobs", str(jobs), "--out", out] for jobs in (1, 2)]
+            (loop_wall, loop_cpu), (w1, c1), (w2, c2) = best_interleaved(commands, tmp)
+            print(line % (drive, "bare C loop (sweep_loop)", loop_wall, n / loop_wall, 1e3 * loop_cpu / n))
+            print(line % (drive, "dosesim sweep --jobs 1", w1, n / w1, 1e3 * c1 / n))
+            print(line % (drive, "dosesim sweep --jobs 2", w2, n / w2, 1e3 * c2 / n))
             if os.path.exists(DOSESIM_MPI) and shutil.which("mpirun"):
                 # mpirun's start of the job is timed on a study of one design and set apart
                 for ranks in (1, 2, 3):
                     mpi = ["mpirun", "-np", str(ranks), "--oversubscribe", "--allow-run-as-root", DOSESIM_MPI, "sweep"]
-                    t = best(lambda: timed([*mpi, *args, "--out", out], tmp))
-                    t0 = best(lambda: timed([*mpi, "--drive", drive, "--vary", "dispenser.bore=0.02", "--cycles", "1",
-                                             "--quiet", "--out", out], tmp))
-                    print("%-10s %-26s %10.3f %10.1f   (%.1f/s after the job's start of %.2f s)" % (
-                        drive, "dosesim-mpi, %d rank%s" % (ranks, "s" * (ranks > 1)), t, n / t, n / max(t - t0, 1e-9),
-                        t0))
-            print("%-10s scaling efficiency on 2 cores: %.2f; overhead of --jobs 1 over the bare loop: %+.1f%%" % (
-                drive, rates[2] / (2 * rates[1]), 100.0 * (n / rates[1] - loop) / loop))
+                    (t, _), (t0, _) = best_interleaved([[*mpi, *args, "--out", out],
+                                                        [*mpi, "--drive", drive, "--vary", "dispenser.bore=0.02",
+                                                         "--cycles", "1", "--quiet", "--out", out]], tmp)
+                    print("%-10s %-26s %8.3f %10.1f   (%.1f/s after the job's start of %.2f s)" % (
+                        drive, "dosesim-mpi, %d rank%s" % (ranks, "s" * (ranks > 1)), t, n / t,
+                        n / max(t - t0, 1e-9), t0))
+            print("%-10s scaling efficiency on 2 cores, wall: %.2f (CPU per design, jobs 1 / jobs 2: %.2f); "
+                  "overhead of --jobs 1 over the bare loop: wall %+.1f%%, CPU %+.1f%%" % (
+                      drive, w1 / (2 * w2), c1 / c2, 100.0 * (w1 - loop_wall) / loop_wall,
+                      100.0 * (c1 - loop_cpu) / loop_cpu))
         python_threads(nb, np_, cycles)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -97,13 +116,14 @@ def python_threads(nb, np_, cycles):
         return time.monotonic() - t0
 
     n = len(designs)
-    t_loop = best(plain_loop)
-    print("%-10s %-26s %10.3f %10.1f" % ("hydraulic", "Python plain loop", t_loop, n / t_loop))
+    times = {"loop": [], 1: [], 2: []}
+    for _ in range(REPEAT):  # interleaved, as above
+        times["loop"].append(plain_loop())
+        for jobs in (1, 2):
+            times[jobs].append(threads(jobs))
+    t_loop = min(times["loop"])
+    print("%-10s %-26s %8.3f %10.1f" % ("hydraulic", "Python plain loop", t_loop, n / t_loop))
     for jobs in (1, 2):
-        t = best(lambda: threads(jobs))
-        print("%-10s %-26s %10.3f %10.1f   (%.2f x the plain loop)" % (
+        t = min(times[jobs])
+        print("%-10s %-26s %8.3f %10.1f   (%.2f x the plain loop)" % (
             "hydraulic", "dosing.sweep, %d thread%s" % (jobs, "s" * (jobs > 1)), t, n / t, t_loop / t))
-
-
-if __name__ == "__main__":
-    main()

@@ -79,11 +79,13 @@ static void csv_text(FILE *f, const char *text)
     fputc('"', f);
 }
 
+/* Figures with 17 significant digits, as `dosesim run --json` writes them: one snprintf, which
+ * reads back as the same double (the shortest form would cost three times as much per row). */
 static void number(FILE *f, double v, study_format_t format)
 {
     char text[40];
     if (isfinite(v))
-        study_number_text(v, text, sizeof text);
+        snprintf(text, sizeof text, "%.17g", v);
     else if (format == STUDY_JSONL)
         snprintf(text, sizeof text, "null");
     else

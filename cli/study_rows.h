@@ -1,7 +1,8 @@
 /* The rows of a study's output: the columns (index, the varied parameters, status, message,
  * cycles, the last cycle's figures, the first cycle's prefixed "first."), their SI units, and
- * one design's row as a line of CSV or JSON Lines. Numbers are written as the shortest text that
- * reads back as the same double, so that a row is the same bit for bit wherever it was made. */
+ * one design's row as a line of CSV or JSON Lines. The figures are written with 17 significant
+ * digits, which read back as the same double, so that a row is the same bit for bit wherever it
+ * was made; the design's values as they were applied. */
 #ifndef DOSESIM_STUDY_ROWS_H
 #define DOSESIM_STUDY_ROWS_H
 

@@ -63,7 +63,6 @@ void session_store_text(sweep_session_t *ss, size_t index, char *text, int faile
             free(text);
         }
     }
-    pthread_cond_broadcast(&ss->changed);
     pthread_mutex_unlock(&ss->lock);
 }
 
