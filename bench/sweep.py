@@ -5,7 +5,9 @@
     for the default hydraulic and cam designs: designs per second, and the scaling efficiency
     rate(jobs 2) / (2 rate(jobs 1));
   - the sweep's overhead at --jobs 1 over bench/sweep_loop (a bare C loop of dose_run_cycle on
-    the same designs): the program's start, the rows, the journal and the file included;
+    the same designs): the program's start, the rows, the journal and the file included; in time,
+    and (when valgrind is installed) in instructions executed, counted by callgrind on a study of
+    100 designs, which no other load on the machine disturbs;
   - dosing.sweep with threads against the same designs in a plain Python loop.
 
 Run from the repository after `make` and `make build/bench/sweep_loop`:
@@ -16,6 +18,7 @@ shared machine it is the steadier measure of the work a runner adds, while the s
 wall clock and idle cores.
 """
 import os
+import re
 import resource
 import shutil
 import subprocess
@@ -92,9 +95,28 @@ def main():
                   "overhead of --jobs 1 over the bare loop: wall %+.1f%%, CPU %+.1f%%" % (
                       drive, w1 / (2 * w2), c1 / c2, 100.0 * (w1 - loop_wall) / loop_wall,
                       100.0 * (c1 - loop_cpu) / loop_cpu))
+        if shutil.which("valgrind"):
+            instructions(tmp)
         python_threads(nb, np_, cycles)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def callgrind_instructions(cmd, cwd):
+    r = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *cmd], cwd=cwd,
+                       capture_output=True, text=True, check=True)
+    return int(re.search(r"Collected : (\d+)", r.stderr).group(1))
+
+
+def instructions(tmp):
+    """Instructions of the bare loop and of dosesim sweep --jobs 1 on 10 x 10 designs, 2 cycles."""
+    study = ["--vary", "dispenser.bore=0.016:0.024:10", "--vary", "line.delivery_pressure=3e6:8e6:10",
+             "--cycles", "2", "--quiet", "--jobs", "1", "--out", os.path.join(tmp, "i.csv")]
+    for drive in ("hydraulic", "cam"):
+        loop = callgrind_instructions([LOOP, drive, "10", "10", "2"], tmp)
+        sweep = callgrind_instructions([DOSESIM, "sweep", "--drive", drive, *study], tmp)
+        print("%-10s instructions for 100 designs (callgrind): bare loop %.4g, dosesim sweep --jobs 1 %.4g: "
+              "overhead %+.1f%%" % (drive, loop, sweep, 100.0 * (sweep - loop) / loop))
 
 
 def python_threads(nb, np_, cycles):
@@ -127,3 +149,7 @@ def python_threads(nb, np_, cycles):
         t = min(times[jobs])
         print("%-10s %-26s %8.3f %10.1f   (%.2f x the plain loop)" % (
             "hydraulic", "dosing.sweep, %d thread%s" % (jobs, "s" * (jobs > 1)), t, n / t, t_loop / t))
+
+
+if __name__ == "__main__":
+    main()
