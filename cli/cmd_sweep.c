@@ -20,7 +20,11 @@ int command_sweep(const options_t *o)
         rc = session_open(&ss, &study, o->resume, o->quiet);
         opened = 1;
     }
-    if (rc == EXIT_DONE) rc = study_pool_run(&ss, o->jobs);
+    if (rc == EXIT_DONE && ss.complete) {
+        if (!o->quiet) diag_error("sweep: '%s' holds this study complete already; nothing to do", study.out_path);
+    } else if (rc == EXIT_DONE) {
+        rc = study_pool_run(&ss, o->jobs);
+    }
     if (rc == EXIT_DONE) rc = session_finish(&ss);
     if (rc == EXIT_DONE && !o->quiet && ss.failed > 0)
         diag_error("sweep: %zu of %zu designs did not run to the end (see the status column of '%s')", ss.failed,

@@ -105,12 +105,12 @@ static const char *member(const char *text, const char *key)
     return at != NULL ? at + strlen(start) : NULL;
 }
 
-int study_meta_read(const char *path, study_meta_t *m)
+static int meta_read(const char *path, study_meta_t *m, int quiet)
 {
     memset(m, 0, sizeof *m);
     m->text = read_all(path);
     if (m->text == NULL) {
-        diag_error("cannot read '%s': %s", path, strerror(errno));
+        if (!quiet) diag_error("cannot read '%s': %s", path, strerror(errno));
         return -1;
     }
     const char *study = member(m->text, "study"), *format = member(m->text, "format");
@@ -123,12 +123,28 @@ int study_meta_read(const char *path, study_meta_t *m)
              rows != NULL && sscanf(rows, "%llu", &nr) == 1 && k >= 1 && k <= mm &&
              strstr(m->text, "\"program\": \"dosesim\"") != NULL && strstr(m->text, "\"command\": \"sweep\"") != NULL;
     if (!ok) {
-        diag_error("'%s' is not the side file of a dosesim sweep", path);
+        if (!quiet) diag_error("'%s' is not the side file of a dosesim sweep", path);
         study_meta_free(m);
         return -1;
     }
     m->designs = (size_t)nd, m->rows = (size_t)nr, m->shard_k = (size_t)k, m->shard_m = (size_t)mm;
     return 0;
+}
+
+int study_meta_read(const char *path, study_meta_t *m) { return meta_read(path, m, 0); }
+
+int study_output_complete(const study_t *s)
+{
+    char *path = study_meta_path(s->out_path);
+    study_meta_t m;
+    int complete = 0;
+    if (path != NULL && meta_read(path, &m, 1) == 0) {
+        complete = strcmp(m.study, s->fingerprint) == 0 && m.shard_k == s->shard_k + 1 && m.shard_m == s->shard_m &&
+                   m.rows == s->npositions;
+        study_meta_free(&m);
+    }
+    free(path);
+    return complete;
 }
 
 void study_meta_rewrite(FILE *f, const study_meta_t *m, size_t shard_k, size_t shard_m, size_t rows)

@@ -25,6 +25,9 @@ char *study_meta_path(const char *out_path);
 void study_meta_write(FILE *f, const study_t *s, size_t shard_k, size_t shard_m, size_t rows);
 /* Read a side file. Returns 0, or -1 after a message naming the file. */
 int study_meta_read(const char *path, study_meta_t *m);
+/* Whether s's output file is in place already, complete: its side file names this study and
+ * shard and counts all its rows (what --resume finds after a sweep that ended). */
+int study_output_complete(const study_t *s);
 /* m's text with its shard and rows replaced, to f. */
 void study_meta_rewrite(FILE *f, const study_meta_t *m, size_t shard_k, size_t shard_m, size_t rows);
 void study_meta_free(study_meta_t *m);

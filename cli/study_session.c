@@ -2,14 +2,27 @@
  * the journal never lacks a row the final file has. */
 #include "study_session.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "diag.h"
 #include "outfile.h"
 #include "study_meta.h"
 #include "study_rows.h"
+
+static int access_journal_missing(const study_t *s)
+{
+    size_t n = strlen(s->out_path) + sizeof ".journal";
+    char *path = malloc(n);
+    if (path == NULL) return 0;
+    snprintf(path, n, "%s.journal", s->out_path);
+    int missing = access(path, F_OK) != 0 && errno == ENOENT;
+    free(path);
+    return missing;
+}
 
 static size_t position_of(const study_t *s, size_t index) { return (index - s->shard_k) / s->shard_m; }
 
@@ -38,6 +51,10 @@ int session_open(sweep_session_t *ss, const study_t *s, int resume, int quiet)
     if (ss->rows == NULL || ss->todo == NULL) {
         diag_error("out of memory for %zu designs", s->npositions);
         return EXIT_IO;
+    }
+    if (resume && study_output_complete(s) && access_journal_missing(s)) {
+        ss->complete = 1; /* the sweep had ended: nothing to compute, nothing to write */
+        return EXIT_DONE;
     }
     int rc = journal_open(&ss->journal, s, resume, take_journal_row, ss);
     if (rc != EXIT_DONE) return rc;
@@ -85,6 +102,7 @@ static int write_rows(sweep_session_t *ss, outfile_t *out)
 int session_finish(sweep_session_t *ss)
 {
     const study_t *s = ss->study;
+    if (ss->complete) return EXIT_DONE;
     progress_update(&ss->progress, ss->done, ss->failed, 1);
     progress_end(&ss->progress);
     if (ss->out_of_memory || ss->done != s->npositions) {

@@ -22,6 +22,7 @@ typedef struct sweep_session {
     size_t ntodo;
     size_t done, failed;    /* rows in hand; rows of this run whose status is not "ok" */
     int out_of_memory;
+    int complete;           /* --resume found the file of this study in place: nothing to do */
     pthread_mutex_t lock;
     pthread_cond_t changed; /* signalled when a worker of cli/study_pool.c runs out of work */
     progress_t progress;

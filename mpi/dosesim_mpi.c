@@ -180,7 +180,12 @@ static int run_sweep(const options_t *o, int rank, int size)
     sweep_session_t ss;
     if (rank == 0) rc = session_open(&ss, &study, o->resume, o->quiet);
     MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (rc == EXIT_DONE) {
+    int complete = rank == 0 && rc == EXIT_DONE && ss.complete;
+    MPI_Bcast(&complete, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (rc == EXIT_DONE && complete) {
+        if (rank == 0 && !o->quiet)
+            diag_error("sweep: '%s' holds this study complete already; nothing to do", study.out_path);
+    } else if (rc == EXIT_DONE) {
         if (size == 1)
             rc = study_pool_run(&ss, 1);
         else if (rank == 0)

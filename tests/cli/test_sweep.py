@@ -205,6 +205,18 @@ class Journal(TempDirTestCase):
             self.assertEqual(read_bytes(journal), before, "a refused resume leaves the journal alone")
         self.assertFalse(os.path.exists(self.path("s.csv")))
 
+    def test_resume_of_a_finished_sweep_does_nothing(self):
+        self.assertEqual(self.dosesim("sweep", *self.ARGS, "--out", "done.csv", "--quiet").returncode, 0)
+        before = os.stat(self.path("done.csv")).st_mtime_ns
+        r = self.dosesim("sweep", *self.ARGS, "--out", "done.csv", "--resume")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("holds this study complete already; nothing to do", r.stderr)
+        self.assertEqual(os.stat(self.path("done.csv")).st_mtime_ns, before)
+        self.assertEqual(sorted(os.listdir(self.dir)), ["done.csv", "done.csv.meta.json"])
+        r = self.dosesim("sweep", *self.ARGS[:-1], "2", "--out", "done.csv", "--resume", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertNotEqual(os.stat(self.path("done.csv")).st_mtime_ns, before, "another study is computed")
+
     def test_a_foreign_file_in_the_journals_place_is_not_touched(self):
         self.write("x.csv.journal", "my notes\n")
         r = self.dosesim("sweep", *self.ARGS, "--out", "x.csv", "--resume")
