@@ -31,7 +31,7 @@ static int row_index(const char *row, int format, size_t *index)
     char *end;
     errno = 0;
     unsigned long long i = strtoull(p, &end, 10);
-    if (end == p || errno != 0 || *end != (format == STUDY_JSONL ? ',' : ',')) return -1;
+    if (end == p || errno != 0 || *end != ',') return -1;
     *index = (size_t)i;
     return 0;
 }
