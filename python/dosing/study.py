@@ -296,6 +296,14 @@ def units(names):
     return out
 
 
+def _cores():
+    """The cores this process may run on (a container or taskset may allow fewer than exist)."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
 def sweep(base="hydraulic", vary=None, lhs=None, seed=1, designs=None, cycles=3, jobs=None,
           executor=None, max_steps=DEFAULT_MAX_STEPS, chunk=None):
     """Run a parameter study; a pandas DataFrame with one row a design (a dict of numpy arrays,
@@ -322,7 +330,7 @@ def sweep(base="hydraulic", vary=None, lhs=None, seed=1, designs=None, cycles=3,
     cycles, max_steps = int(cycles), int(max_steps)
     if cycles < 1:
         raise ValueError("sweep: cycles = %r must be >= 1" % cycles)
-    workers = int(jobs) if jobs else (os.cpu_count() or 1)
+    workers = int(jobs) if jobs else _cores()
     items = list(enumerate(values))
     size = int(chunk) if chunk else max(1, min(64, len(items) // (4 * workers) or 1))
     chunks = [items[k:k + size] for k in range(0, len(items), size)]
