@@ -63,6 +63,7 @@ int design_table_add_param(design_table_t *t, const char *name)
 /* Values fill the table row by row; a design is complete after nparams values. */
 int design_table_add_value(design_table_t *t, const char *text)
 {
+    if (t->nparams == 0) return -1; /* the parameters come first */
     if (t->nvalues == t->offsets_capacity) {
         size_t capacity = t->offsets_capacity ? 2 * t->offsets_capacity : 256;
         size_t *offsets = realloc(t->offsets, capacity * sizeof *offsets);

@@ -106,6 +106,19 @@ static void skip_bom(FILE *f)
     if (!(n == 3 && bom[0] == 0xEF && bom[1] == 0xBB && bom[2] == 0xBF)) fseek(f, 0, SEEK_SET);
 }
 
+/* Blank lines above the header, counted into r->line. */
+static void skip_blank_lines(csv_reader_t *r)
+{
+    int c;
+    long at = ftell(r->f);
+    long line = r->line;
+    while ((c = getc(r->f)) == ' ' || c == '\t' || c == '\r' || c == '\n') {
+        if (c == '\n') line++, at = ftell(r->f);
+    }
+    fseek(r->f, at, SEEK_SET); /* back to the start of the header's line */
+    r->line = line;
+}
+
 static int read_header(csv_reader_t *r, design_table_t *t, int drive)
 {
     int at_eof, rc;
@@ -116,7 +129,6 @@ static int read_header(csv_reader_t *r, design_table_t *t, int drive)
             return -1;
         }
         char *name = trimmed(r->field ? r->field : (char *)"");
-        if (*name == '\0' && rc == 0 && t->nparams == 0) continue; /* a blank line before the header */
         char where[512];
         snprintf(where, sizeof where, "%s:%ld", r->path, r->line - (rc == 0));
         if (study_check_param(where, name, drive) != 0) return -1;
@@ -178,6 +190,7 @@ int design_table_read_csv(design_table_t *t, const char *path, int drive)
         return EXIT_USAGE;
     }
     skip_bom(r.f);
+    skip_blank_lines(&r);
     r.separator = sniff_separator(r.f);
     int rc = read_header(&r, t, drive) == 0 && read_rows(&r, t) == 0 ? EXIT_DONE : EXIT_USAGE;
     if (rc == EXIT_DONE && ferror(r.f)) {

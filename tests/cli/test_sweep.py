@@ -297,7 +297,7 @@ class Designs(TempDirTestCase):
         self.assertNotEqual(read_rows(self.path("c.csv")), rows)
 
     def test_designs_from_a_spreadsheet_export(self):
-        self.write("d.csv", "\ufeffdispenser.bore;\"pump.type\"\r\n0.018;vane\r\n\r\n 0.02 ;\"gear\"\r\n")
+        self.write("d.csv", "\ufeff\r\n\r\ndispenser.bore;\"pump.type\"\r\n0.018;vane\r\n\r\n 0.02 ;\"gear\"\r\n")
         r = self.dosesim("sweep", "--designs", "d.csv", "--cycles", "1", "--out", "o.csv")
         self.assertEqual(r.returncode, 0, r.stderr)
         rows = read_rows(self.path("o.csv"))
@@ -307,7 +307,8 @@ class Designs(TempDirTestCase):
         self.assertEqual(float(rows[0]["v_delivered"]), json.loads(run.stdout)["cycles"][0]["v_delivered"])
 
     def test_design_file_errors_name_the_place(self):
-        cases = [("nosuch.param\n1\n", "d.csv:1: unknown parameter 'nosuch.param'"),
+        cases = [("\nnosuch.param\n1\n", "d.csv:2: unknown parameter 'nosuch.param'"),
+                 ("dispenser.bore,\n1,2\n", "d.csv:1: unknown parameter ''"),
                  ("dispenser.bore,dispenser.rod\n0.02\n", "d.csv:2: 1 fields, the header has 2 columns"),
                  ("dispenser.bore\n\"0.02\n", "a quoted field is not closed"),
                  ("dispenser.bore\n", "no designs under the header"),
