@@ -177,7 +177,7 @@ class Journal(TempDirTestCase):
         p.wait()
         return journal
 
-    ARGS = ["--vary", "dispenser.bore=0.016:0.024:40", "--cycles", "1"]
+    ARGS = ["--vary", "dispenser.bore=0.016:0.024:200", "--cycles", "1"]
 
     def test_sigint_then_resume_gives_the_uninterrupted_file(self):
         journal = self.interrupted("s.csv", self.ARGS)
@@ -187,6 +187,13 @@ class Journal(TempDirTestCase):
         r = self.dosesim("sweep", *self.ARGS, "--out", "s.csv")
         self.assertEqual(r.returncode, 2)
         self.assertIn("--resume", r.stderr)
+        # a row garbled on the disk fails its checksum: dropped, and its design computed again
+        with open(journal, "rb") as f:
+            lines = f.readlines()
+        lines[1] = lines[1].replace(b",ok,", b",OK,")
+        self.assertNotEqual(lines[1], read_bytes(journal).splitlines(True)[1])
+        with open(journal, "wb") as f:
+            f.writelines(lines)
         r = self.dosesim("sweep", *self.ARGS, "--out", "s.csv", "--resume")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(read_bytes(self.path("s.csv")), read_bytes(self.path("full.csv")))
@@ -196,9 +203,9 @@ class Journal(TempDirTestCase):
         if not os.path.exists(journal):
             self.skipTest("the sweep ended before the signal")
         before = read_bytes(journal)
-        for other in (["--vary", "dispenser.bore=0.016:0.025:40", "--cycles", "1"],
+        for other in (["--vary", "dispenser.bore=0.016:0.025:200", "--cycles", "1"],
                       self.ARGS + ["--set", "line.delivery_pressure=7e6"],
-                      ["--vary", "dispenser.bore=0.016:0.024:40", "--cycles", "2"]):
+                      ["--vary", "dispenser.bore=0.016:0.024:200", "--cycles", "2"]):
             r = self.dosesim("sweep", *other, "--out", "s.csv", "--resume")
             self.assertEqual(r.returncode, 2, other)
             self.assertIn("journal of a different study", r.stderr)
