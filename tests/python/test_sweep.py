@@ -104,6 +104,17 @@ class Running(unittest.TestCase):
         self.assertEqual(column(failed, "status"), ["failed"])
         self.assertIn("no motor today", column(failed, "message")[0])
 
+    def test_a_python_cam_hook_works_in_a_sweep(self):
+        from test_hooks import poly7_cam
+        m = dosing.Model("cam")
+        m.set_cam(poly7_cam(m["plunger.stroke"]))
+        table = dosing.sweep(m, vary={"cam.friction": [0.02, 0.08]}, cycles=1, jobs=2)
+        self.assertEqual(column(table, "status"), ["ok", "ok"])
+        for k, friction in enumerate((0.02, 0.08)):
+            alone = dosing.Model("cam", cam__friction=friction)
+            alone.set_cam(poly7_cam(alone["plunger.stroke"]))
+            self.assertEqual(column(table, "e_motor")[k], alone.run_cycle().e_motor)
+
     def test_base_dict_designs_list_and_the_step_cap(self):
         table = dosing.sweep({"drive": "cam", "cam.law": "cycloidal"},
                              designs=[{"dispenser.bore": 0.02}, {"dispenser.bore": -1.0}], cycles=2,
