@@ -48,6 +48,10 @@ LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h)
 CLI_SRCS := $(sort $(wildcard cli/*.c))
 CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/cli/%.o,$(CLI_SRCS))
 DOSESIM := $(if $(CLI_SRCS),$(BUILD)/dosesim)
+# dosesim-mpi (mpi/dosesim_mpi.c): dosesim sweep across MPI ranks, built when mpicc is found.
+MPICC ?= mpicc
+HAVE_MPICC := $(shell command -v $(MPICC) >/dev/null 2>&1 && echo 1)
+DOSESIM_MPI := $(if $(HAVE_MPICC),$(BUILD)/dosesim-mpi)
 
 # One test program per area: tests/test_AREA.c -> $(BUILD)/tests/test_AREA.
 # Tests link the static library (they may test internals through src/ headers), except
@@ -67,7 +71,7 @@ all: lib cli
 
 lib: $(STATIC) $(BUILD)/libdose.so $(BUILD)/$(SONAME)
 
-cli: $(DOSESIM)
+cli: $(DOSESIM) $(DOSESIM_MPI)
 
 help:
 	@echo "make               build $(STATIC), $(SHARED) and the programs"
@@ -106,12 +110,21 @@ $(BUILD)/libdose.so: $(BUILD)/$(SONAME)
 
 # dosesim sees only the public header (no -Isrc), and links the static library so that it runs
 # from the build tree and once installed without a library search path.
+# dosesim sweep runs designs on threads (cli/study_pool.c): -pthread.
 $(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) -pthread -c $< -o $@
 
 $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC) -lm
+	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) -lm
+
+# The MPI program shares every object of dosesim but its main.
+$(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile
+	@mkdir -p $(dir $@)
+	$(MPICC) $(ALL_CFLAGS) -Icli -pthread -c $< -o $@
+
+$(BUILD)/dosesim-mpi: $(BUILD)/mpi/dosesim_mpi.o $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJS)) $(STATIC)
+	$(MPICC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $^ -lm
 
 run: $(DOSESIM)
 	$(BUILD)/dosesim run
@@ -155,6 +168,7 @@ check-scripts: all
 	@for d in $(SCRIPT_TEST_DIRS); do \
 	    echo "== $$d"; \
 	    DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) DOSESIM=$(CURDIR)/$(BUILD)/dosesim \
+	    DOSESIM_MPI=$(if $(DOSESIM_MPI),$(CURDIR)/$(DOSESIM_MPI)) \
 	    PYTHONPATH=$(CURDIR)/python $(PYTHON) -m unittest discover -s $$d -t $$d || exit 1; \
 	done
 
@@ -234,6 +248,7 @@ install: all $(BUILD)/dose.pc
 	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libdose.so
 	install -m 644 $(BUILD)/dose.pc $(DESTDIR)$(PKGCONFIGDIR)/dose.pc
 	$(if $(DOSESIM),install -d $(DESTDIR)$(BINDIR) && install -m 755 $(DOSESIM) $(DESTDIR)$(BINDIR)/dosesim)
+	$(if $(DOSESIM_MPI),install -m 755 $(DOSESIM_MPI) $(DESTDIR)$(BINDIR)/dosesim-mpi)
 	$(if $(wildcard docs/dosesim.1),install -d $(DESTDIR)$(MANDIR)/man1 && install -m 644 docs/dosesim.1 $(DESTDIR)$(MANDIR)/man1/dosesim.1)
 	install -d $(DESTDIR)$(PYTHON_SITEDIR)/dosing
 	install -m 644 python/dosing/*.py $(DESTDIR)$(PYTHON_SITEDIR)/dosing/
@@ -245,7 +260,7 @@ uninstall:
 	rm -f $(DESTDIR)$(INCLUDEDIR)/dose.h $(DESTDIR)$(LIBDIR)/libdose.a \
 	    $(DESTDIR)$(LIBDIR)/$(notdir $(SHARED)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
 	    $(DESTDIR)$(LIBDIR)/libdose.so $(DESTDIR)$(PKGCONFIGDIR)/dose.pc \
-	    $(DESTDIR)$(BINDIR)/dosesim $(DESTDIR)$(MANDIR)/man1/dosesim.1
+	    $(DESTDIR)$(BINDIR)/dosesim $(DESTDIR)$(BINDIR)/dosesim-mpi $(DESTDIR)$(MANDIR)/man1/dosesim.1
 	rm -rf $(DESTDIR)$(PYTHON_SITEDIR)/dosing
 
 clean:
