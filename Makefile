@@ -120,6 +120,9 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tes
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
 
+# tests/test_cli_expr compiles the command line's expression reader into itself.
+$(BUILD)/tests/test_cli_expr: cli/expr.c cli/expr.h tests/expr_cases.txt
+
 check-deps:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh
 
