@@ -11,11 +11,13 @@
 #include "diag.h"
 #include "drive.h"
 
-enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4 };
+enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4, ON_OPTIMIZE = 8, ON_REPORT = 16 };
 
 typedef enum {
     OPT_DRIVE, OPT_CONFIG, OPT_SET, OPT_CYCLES, OPT_RTOL, OPT_METHOD, OPT_CSV, OPT_SAMPLE,
-    OPT_SVG, OPT_REPORT, OPT_JSON, OPT_HELP
+    OPT_SVG, OPT_REPORT, OPT_JSON, OPT_HELP,
+    OPT_VARY, OPT_MINIMIZE, OPT_SUBJECT_TO, OPT_TARGET_DOSE, OPT_BUDGET, OPT_SEED, OPT_JOBS, OPT_LOG, OPT_BEST,
+    OPT_REQUIRE, OPT_WRITE_CONFIG, OPT_OUT
 } option_id_t;
 
 typedef struct option_spec {
@@ -26,19 +28,31 @@ typedef struct option_spec {
 } option_spec_t;
 
 static const option_spec_t specs[] = {
-    {"--drive", OPT_DRIVE, 1, ON_RUN | ON_PARAMS},
-    {"--config", OPT_CONFIG, 1, ON_RUN | ON_COMPARE},
-    {"--set", OPT_SET, 1, ON_RUN | ON_COMPARE},
-    {"--cycles", OPT_CYCLES, 1, ON_RUN | ON_COMPARE},
-    {"--rtol", OPT_RTOL, 1, ON_RUN | ON_COMPARE},
-    {"--method", OPT_METHOD, 1, ON_RUN | ON_COMPARE},
+    {"--drive", OPT_DRIVE, 1, ON_RUN | ON_PARAMS | ON_OPTIMIZE},
+    {"--config", OPT_CONFIG, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--set", OPT_SET, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--cycles", OPT_CYCLES, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--rtol", OPT_RTOL, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--method", OPT_METHOD, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
     {"--csv", OPT_CSV, 1, ON_RUN},
     {"--sample", OPT_SAMPLE, 1, ON_RUN | ON_COMPARE},
     {"--svg", OPT_SVG, 1, ON_RUN | ON_COMPARE},
-    {"--report", OPT_REPORT, 1, ON_RUN | ON_COMPARE},
+    {"--report", OPT_REPORT, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
     {"--json", OPT_JSON, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
-    {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
-    {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
+    {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_OPTIMIZE | ON_REPORT},
+    {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_OPTIMIZE | ON_REPORT},
+    {"--vary", OPT_VARY, 1, ON_OPTIMIZE},
+    {"--minimize", OPT_MINIMIZE, 1, ON_OPTIMIZE | ON_COMPARE},
+    {"--subject-to", OPT_SUBJECT_TO, 1, ON_OPTIMIZE},
+    {"--target-dose", OPT_TARGET_DOSE, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--budget", OPT_BUDGET, 1, ON_OPTIMIZE},
+    {"--seed", OPT_SEED, 1, ON_OPTIMIZE},
+    {"--jobs", OPT_JOBS, 1, ON_OPTIMIZE},
+    {"--log", OPT_LOG, 1, ON_OPTIMIZE},
+    {"--best", OPT_BEST, 1, ON_OPTIMIZE},
+    {"--require", OPT_REQUIRE, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--write-config", OPT_WRITE_CONFIG, 1, ON_RUN},
+    {"--out", OPT_OUT, 1, ON_REPORT},
 };
 
 const char *args_command_name(command_t c)
@@ -47,6 +61,8 @@ const char *args_command_name(command_t c)
     case COMMAND_RUN: return "run";
     case COMMAND_COMPARE: return "compare";
     case COMMAND_PARAMS: return "params";
+    case COMMAND_OPTIMIZE: return "optimize";
+    case COMMAND_REPORT: return "report";
     default: return "";
     }
 }
@@ -56,12 +72,15 @@ static command_t command_from_name(const char *name)
     if (strcmp(name, "run") == 0) return COMMAND_RUN;
     if (strcmp(name, "compare") == 0) return COMMAND_COMPARE;
     if (strcmp(name, "params") == 0) return COMMAND_PARAMS;
+    if (strcmp(name, "optimize") == 0) return COMMAND_OPTIMIZE;
+    if (strcmp(name, "report") == 0) return COMMAND_REPORT;
     return COMMAND_NONE;
 }
 
 static int command_bit(command_t c)
 {
-    return c == COMMAND_RUN ? ON_RUN : c == COMMAND_COMPARE ? ON_COMPARE : ON_PARAMS;
+    return c == COMMAND_RUN ? ON_RUN : c == COMMAND_COMPARE ? ON_COMPARE : c == COMMAND_OPTIMIZE ? ON_OPTIMIZE
+           : c == COMMAND_REPORT ? ON_REPORT : ON_PARAMS;
 }
 
 static int parse_cycles(const char *text, long *out)
@@ -86,6 +105,44 @@ static int parse_sample(const char *text, double *out)
         return -1;
     }
     *out = dt;
+    return 0;
+}
+
+static int parse_count(const char *option, const char *text, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long n = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno != 0 || n < lo || n > hi) {
+        diag_error("%s '%s': expected a whole number from %ld to %ld", option, text, lo, hi);
+        return -1;
+    }
+    *out = n;
+    return 0;
+}
+
+static int parse_seed(const char *text, unsigned long *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long n = strtoul(text, &end, 10);
+    if (end == text || *end != '\0' || errno != 0 || text[0] == '-') {
+        diag_error("--seed '%s': expected a whole number >= 0", text);
+        return -1;
+    }
+    *out = n;
+    return 0;
+}
+
+static int parse_target_dose(const char *text, double *out)
+{
+    char *end;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v) || v <= 0.0) {
+        diag_error("--target-dose '%s': expected a volume in m^3 > 0 (e.g. 6e-6 for 6 mL)", text);
+        return -1;
+    }
+    *out = v;
     return 0;
 }
 
@@ -135,8 +192,8 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
         }
         return 0;
     case OPT_CONFIG:
-        if (o->command == COMMAND_RUN && o->nconfigs == 1) {
-            diag_error("run takes one --config (compare takes several)");
+        if ((o->command == COMMAND_RUN || o->command == COMMAND_OPTIMIZE) && o->nconfigs == 1) {
+            diag_error("%s takes one --config (compare takes several)", args_command_name(o->command));
             return -1;
         }
         if (*value == '\0') {
@@ -155,6 +212,25 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
     case OPT_REPORT: return set_path(&o->report_path, "--report", value);
     case OPT_JSON: o->json = 1; return 0;
     case OPT_HELP: o->help_for = o->command, o->command = COMMAND_HELP; return 0;
+    case OPT_VARY: o->varies[o->nvaries++] = value; return 0;
+    case OPT_MINIMIZE:
+        if (o->minimize != NULL || *value == '\0') {
+            diag_error(o->minimize != NULL ? "--minimize given twice (one criterion: weigh its parts, "
+                       "e.g. '1.0*dose_error + 0.2*duration')" : "--minimize needs an expression");
+            return -1;
+        }
+        o->minimize = value;
+        return 0;
+    case OPT_SUBJECT_TO: o->subject_to[o->nsubject_to++] = value; return 0;
+    case OPT_TARGET_DOSE: return parse_target_dose(value, &o->target_dose);
+    case OPT_BUDGET: return parse_count("--budget", value, 2, 100000000L, &o->budget);
+    case OPT_SEED: return parse_seed(value, &o->seed);
+    case OPT_JOBS: return parse_count("--jobs", value, 1, 1024, &o->jobs);
+    case OPT_LOG: return set_path(&o->log_path, "--log", value);
+    case OPT_BEST: return set_path(&o->best_path, "--best", value);
+    case OPT_REQUIRE: return set_path(&o->require_path, "--require", value);
+    case OPT_WRITE_CONFIG: return set_path(&o->write_config_path, "--write-config", value);
+    case OPT_OUT: return set_path(&o->out_path, "--out", value);
     }
     return 0;
 }
@@ -162,10 +238,12 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
 /* Two outputs to one file would overwrite each other. */
 static int check_distinct_outputs(const options_t *o)
 {
-    const char *paths[] = {o->csv_path, o->svg_path, o->report_path};
-    const char *names[] = {"--csv", "--svg", "--report"};
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++)
+    const char *paths[] = {o->csv_path, o->svg_path, o->report_path, o->log_path, o->best_path,
+                           o->write_config_path, o->out_path};
+    const char *names[] = {"--csv", "--svg", "--report", "--log", "--best", "--write-config", "--out"};
+    enum { NOUT = sizeof paths / sizeof paths[0] };
+    for (int i = 0; i < NOUT; i++)
+        for (int j = i + 1; j < NOUT; j++)
             if (paths[i] != NULL && paths[j] != NULL && strcmp(paths[i], paths[j]) == 0) {
                 diag_error("%s and %s name the same file '%s'", names[i], names[j], paths[i]);
                 return -1;
@@ -184,6 +262,10 @@ static int parse_command_options(int argc, char **argv, options_t *o)
         for (size_t k = 0; k < sizeof specs / sizeof specs[0]; k++)
             if (strlen(specs[k].name) == name_len && strncmp(specs[k].name, arg, name_len) == 0)
                 spec = &specs[k];
+        if (spec == NULL && command == COMMAND_REPORT && arg[0] != '-' && o->study_path == NULL) {
+            o->study_path = arg; /* dosesim report STUDY.csv */
+            continue;
+        }
         if (spec == NULL) {
             if (arg[0] == '-')
                 diag_error("%s: unknown option '%.*s' (see 'dosesim %s --help')", args_command_name(command),
@@ -224,8 +306,11 @@ int args_parse(int argc, char **argv, options_t *o)
     o->drive = -1;
     o->cycles = DEFAULT_CYCLES;
     o->sample_interval = DEFAULT_SAMPLE_INTERVAL;
+    o->target_dose = (double)NAN;
+    o->budget = DEFAULT_BUDGET;
+    o->seed = 1;
     if (argc < 2) {
-        diag_error("no command given (run, compare or params; see 'dosesim --help')");
+        diag_error("no command given (run, compare, params, optimize or report; see 'dosesim --help')");
         return EXIT_USAGE;
     }
     const char *first = argv[1];
@@ -240,20 +325,22 @@ int args_parse(int argc, char **argv, options_t *o)
     if (strcmp(first, "help") == 0) {
         o->command = COMMAND_HELP;
         if (argc > 2 && (o->help_for = command_from_name(argv[2])) == COMMAND_NONE) {
-            diag_error("help: unknown command '%s' (run, compare or params)", argv[2]);
+            diag_error("help: unknown command '%s' (run, compare, params, optimize or report)", argv[2]);
             return EXIT_USAGE;
         }
         return EXIT_DONE;
     }
     o->command = command_from_name(first);
     if (o->command == COMMAND_NONE) {
-        diag_error("unknown command '%s' (run, compare or params; see 'dosesim --help')", first);
+        diag_error("unknown command '%s' (run, compare, params, optimize or report; see 'dosesim --help')", first);
         return EXIT_USAGE;
     }
     /* Every option could be a --config or a --set: argc bounds both lists. */
     o->configs = calloc((size_t)argc, sizeof *o->configs);
     o->overrides = calloc((size_t)argc, sizeof *o->overrides);
-    if (o->configs == NULL || o->overrides == NULL) {
+    o->varies = calloc((size_t)argc, sizeof *o->varies);
+    o->subject_to = calloc((size_t)argc, sizeof *o->subject_to);
+    if (o->configs == NULL || o->overrides == NULL || o->varies == NULL || o->subject_to == NULL) {
         diag_error("out of memory");
         return EXIT_USAGE;
     }
@@ -265,6 +352,10 @@ void args_free(options_t *o)
     for (size_t k = 0; k < o->noverrides; k++) free(o->overrides[k].owned);
     free(o->overrides);
     free((void *)o->configs);
+    free((void *)o->varies);
+    free((void *)o->subject_to);
+    o->varies = o->subject_to = NULL;
+    o->nvaries = o->nsubject_to = 0;
     o->overrides = NULL, o->configs = NULL;
     o->noverrides = o->nconfigs = 0;
 }

@@ -9,6 +9,8 @@ typedef enum {
     COMMAND_RUN,
     COMMAND_COMPARE,
     COMMAND_PARAMS,
+    COMMAND_OPTIMIZE, /* cli/cmd_optimize.c */
+    COMMAND_REPORT,   /* cli/cmd_report.c */
     COMMAND_HELP,    /* dosesim --help, dosesim help [COMMAND] */
     COMMAND_VERSION  /* dosesim --version */
 } command_t;
@@ -34,7 +36,22 @@ typedef struct options {
     double sample_interval;    /* --sample DT, s (default 0.5 ms); 0 = every accepted step */
     const char *csv_path, *svg_path, *report_path;
     int json;                  /* --json */
+    /* optimize, report and the requirements (docs/dosesim.md, "Optimisation") */
+    const char **varies;       /* --vary NAME=LO:HI[:log], in order */
+    size_t nvaries;
+    const char *minimize;      /* --minimize EXPR */
+    const char **subject_to;   /* --subject-to CONSTRAINT, in order */
+    size_t nsubject_to;
+    double target_dose;        /* --target-dose V, m^3; NaN when not given */
+    long budget;               /* --budget N evaluations (default DEFAULT_BUDGET) */
+    unsigned long seed;        /* --seed S (default 1) */
+    long jobs;                 /* --jobs N (default: the processors online) */
+    const char *log_path, *best_path, *require_path, *write_config_path;
+    const char *study_path;    /* report: the study file */
+    const char *out_path;      /* report: --out FILE.html */
 } options_t;
+
+enum { DEFAULT_BUDGET = 300 };
 
 enum { DEFAULT_CYCLES = 3 };
 #define DEFAULT_SAMPLE_INTERVAL 0.5e-3

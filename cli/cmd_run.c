@@ -1,6 +1,7 @@
 /* dosesim run: one design, N cycles. The table is printed a row per cycle as they end; the CSV
  * is written while the run goes (its rows are not kept in memory); the samples are kept only
  * when a figure is wanted. Whatever happens in the run, the outputs get what was computed. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,8 +11,10 @@
 #include "design.h"
 #include "diag.h"
 #include "drive.h"
+#include "ini_write.h"
 #include "json.h"
 #include "outputs.h"
+#include "requirements.h"
 #include "simulate.h"
 #include "table.h"
 #include "warnings.h"
@@ -56,6 +59,28 @@ static void print_title(const design_t *d, long cycles)
            cycles, cycles == 1 ? "" : "s", d->config ? d->config : "built-in defaults");
 }
 
+/* --write-config: the complete effective design, every parameter, so the file alone reproduces it. */
+static int write_config(outfile_t *f, const design_t *d)
+{
+    char comment[256];
+    snprintf(comment, sizeof comment, "the complete design of 'dosesim run'%s%s (dosesim %s)", d->config ? " of " : "",
+             d->config ? d->config : "", dose_version_string());
+    ini_write_design(f->f, d->model, comment);
+    return outfile_commit(f) == 0 ? EXIT_DONE : EXIT_IO;
+}
+
+/* --require: the verdict of each requirement on the run (its last cycle, dose_spread over all). */
+static int judge(const options_t *o, const criterion_names_t *names, const requirements_t *req,
+                 const run_result_t *result)
+{
+    double values[CRITERION_MAX_NAMES];
+    criterion_input_t in = {result->cycles, result->ncycles, result->status != DOSE_OK, o->target_dose};
+    criterion_values(names, &in, values);
+    putchar('\n');
+    int met = requirements_table(stdout, req, values, NULL);
+    return met && result->status == DOSE_OK ? EXIT_DONE : EXIT_UNMET;
+}
+
 int command_run(const options_t *o)
 {
     design_t design;
@@ -64,8 +89,29 @@ int command_run(const options_t *o)
         design_free(&design);
         return rc;
     }
+    criterion_names_t names;
+    criterion_names_init(&names);
+    requirements_t req = {NULL, 0, 0};
+    if (o->require_path != NULL && o->json) {
+        diag_error("--require prints a table: it does not go with --json");
+        design_free(&design);
+        return EXIT_USAGE;
+    }
+    if (o->require_path != NULL &&
+        requirements_read(&req, &names, o->require_path, !isnan(o->target_dose), o->cycles) != 0) {
+        requirements_free(&req);
+        design_free(&design);
+        return EXIT_USAGE;
+    }
     outputs_t out;
-    if ((rc = outputs_open(&out, o)) != EXIT_DONE) {
+    outfile_t config_out = {NULL, NULL, NULL};
+    if ((rc = outputs_open(&out, o)) == EXIT_DONE && o->write_config_path != NULL &&
+        outfile_open(&config_out, o->write_config_path) != 0) {
+        outputs_abort(&out);
+        rc = EXIT_USAGE;
+    }
+    if (rc != EXIT_DONE) {
+        requirements_free(&req);
         design_free(&design);
         return rc;
     }
@@ -89,6 +135,7 @@ int command_run(const options_t *o)
         putchar('\n');
         table_warnings(stdout, &warnings, NULL);
     }
+    int verdict_rc = req.count > 0 ? judge(o, &names, &req, &result) : EXIT_DONE;
     fflush(stdout);
 
     double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);
@@ -101,6 +148,8 @@ int command_run(const options_t *o)
     plot_t plot = {title, "time t, s", &trace, 1, starts, starts ? result.ncycles : 0};
     report_t report = {&design, &result, &warnings, 1, 0, o->cycles, &plot};
     int io_rc = outputs_finish(&out, &plot, &report);
+    if (o->write_config_path != NULL && write_config(&config_out, &design) != EXIT_DONE) io_rc = EXIT_IO;
+    requirements_free(&req);
 
     if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
     free(starts);
@@ -110,5 +159,5 @@ int command_run(const options_t *o)
     design_free(&design);
     if (sim_rc != EXIT_DONE) return sim_rc;
     if (ferror(stdout)) return EXIT_IO;
-    return io_rc;
+    return io_rc != EXIT_DONE ? io_rc : verdict_rc;
 }

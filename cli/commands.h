@@ -7,5 +7,7 @@
 int command_run(const options_t *o);
 int command_compare(const options_t *o);
 int command_params(const options_t *o);
+int command_optimize(const options_t *o);
+int command_report(const options_t *o);
 
 #endif

@@ -13,7 +13,8 @@ enum {
     EXIT_DONE = 0,        /* success */
     EXIT_IO = 1,          /* an output could not be written, or out of memory outside a run */
     EXIT_USAGE = 2,       /* usage or configuration error: nothing was run, nothing written */
-    EXIT_SIMULATION = 3   /* the simulation failed: what was computed is printed and written */
+    EXIT_SIMULATION = 3,  /* the simulation failed: what was computed is printed and written */
+    EXIT_UNMET = 4        /* --require not met (run, compare), no feasible design (optimize) */
 };
 
 /* "dosesim: MESSAGE" on stderr. */

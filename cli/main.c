@@ -23,6 +23,8 @@ int main(int argc, char **argv)
         case COMMAND_RUN: rc = command_run(&o); break;
         case COMMAND_COMPARE: rc = command_compare(&o); break;
         case COMMAND_PARAMS: rc = command_params(&o); break;
+        case COMMAND_OPTIMIZE: rc = command_optimize(&o); break;
+        case COMMAND_REPORT: rc = command_report(&o); break;
         case COMMAND_NONE: rc = EXIT_USAGE; break;
         }
     }
