@@ -42,6 +42,14 @@ LIB_OBJS := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
 LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h)
 
 CLI_SRCS := $(sort $(wildcard cli/*.c))
+# dosesim optimize searches with NLopt when pkg-config finds it; without it dosesim is built
+# without that command (and says so), so that `make run` works on a bare machine.
+HAVE_NLOPT ?= $(shell pkg-config --exists nlopt 2>/dev/null && echo 1)
+CLI_CFLAGS := $(if $(HAVE_NLOPT),-DHAVE_NLOPT=1 $(shell pkg-config --cflags nlopt))
+CLI_LIBS := $(if $(HAVE_NLOPT),$(shell pkg-config --libs nlopt)) -pthread
+ifneq ($(HAVE_NLOPT),1)
+$(info dosesim: NLopt not found by pkg-config (Debian: libnlopt-dev); building without 'dosesim optimize')
+endif
 CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/cli/%.o,$(CLI_SRCS))
 DOSESIM := $(if $(CLI_SRCS),$(BUILD)/dosesim)
 
@@ -102,10 +110,10 @@ $(BUILD)/libdose.so: $(BUILD)/$(SONAME)
 # from the build tree and once installed without a library search path.
 $(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) $(CLI_CFLAGS) -pthread -c $< -o $@
 
 $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC) -lm
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJS) $(STATIC) $(CLI_LIBS) -lm
 
 run: $(DOSESIM)
 	$(BUILD)/dosesim run

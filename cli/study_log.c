@@ -1,0 +1,68 @@
+/* Numbers with 17 significant digits (the doubles themselves); a figure with no value (no cycle
+ * ran) is an empty field, which spreadsheets and pandas read as missing. */
+#include "study_log.h"
+
+#include <math.h>
+#include <string.h>
+
+
+void study_csv_field(FILE *f, const char *text)
+{
+    if (strpbrk(text, ",\"\r\n") == NULL) {
+        fputs(text, f);
+        return;
+    }
+    fputc('"', f);
+    for (const char *p = text; *p != '\0'; p++) {
+        if (*p == '"') fputc('"', f);
+        fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+static void number(FILE *f, double v)
+{
+    fputc(',', f);
+    if (isfinite(v)) fprintf(f, "%.17g", v);
+}
+
+static int derived_name(const study_columns_t *c, size_t k)
+{
+    const criterion_names_t *n = c->names;
+    return (int)k == n->dose_error || (int)k == n->productivity || (int)k == n->dose_spread;
+}
+
+void study_log_header(FILE *f, const study_columns_t *c)
+{
+    fputs("index", f);
+    if (c->phase) fputs(",phase", f);
+    for (size_t k = 0; k < c->nparams; k++) fputc(',', f), study_csv_field(f, c->params[k]);
+    for (size_t k = 0; k < c->names->nfigures; k++) fprintf(f, ",%s", c->names->names[k]);
+    for (size_t k = c->names->nfigures; c->derived && k < c->names->count; k++)
+        if (derived_name(c, k)) fprintf(f, ",%s", c->names->names[k]);
+    fputs(",flags,status,error", f);
+    if (c->criterion) fputs(",criterion", f);
+    for (size_t k = 0; c->req != NULL && k < c->req->count; k++) fputc(',', f), study_csv_field(f, c->req->items[k].text);
+    if (c->req != NULL) fputs(",feasible", f);
+    fputc('\n', f);
+}
+
+void study_log_row(FILE *f, const study_columns_t *c, long index, int phase, const double *params,
+                   const evaluation_t *e, const double *values, double criterion, const double *margins,
+                   int feasible)
+{
+    fprintf(f, "%ld", index);
+    if (c->phase) fprintf(f, ",%d", phase);
+    for (size_t k = 0; k < c->nparams; k++) number(f, params[k]);
+    for (size_t k = 0; k < c->names->nfigures; k++) number(f, values[k]);
+    for (size_t k = c->names->nfigures; c->derived && k < c->names->count; k++)
+        if (derived_name(c, k)) number(f, values[k]);
+    int flags = 0;
+    for (size_t k = 0; k < e->ncycles; k++) flags |= e->cycles[k].flags;
+    fprintf(f, ",%d,%s,", flags, eval_status_word(e->status));
+    study_csv_field(f, e->error);
+    if (c->criterion) number(f, criterion);
+    for (size_t k = 0; c->req != NULL && k < c->req->count; k++) number(f, margins[k]);
+    if (c->req != NULL) fprintf(f, ",%d", feasible);
+    fputc('\n', f);
+}
