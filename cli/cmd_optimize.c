@@ -188,7 +188,7 @@ static void report_bounds(const problem_t *p, const search_result_t *r, long bes
     for (size_t j = 0; j < p->dim; j++) {
         const vary_range_t *v = &p->ranges[j];
         if (u[j] <= ON_BOUND || u[j] >= 1.0 - ON_BOUND)
-            printf("note: %s sits on the %s bound of its range (%.17g): the optimum may lie beyond it; "
+            printf("note: %s sits on the %s bound of its range (%g): the optimum may lie beyond it; "
                    "widen --vary %s if the parameter may go further\n", v->name, u[j] <= ON_BOUND ? "lower" : "upper",
                    u[j] <= ON_BOUND ? v->lo : v->hi, v->name);
     }

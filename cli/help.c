@@ -11,12 +11,15 @@ static const char overview[] =
     "  run       simulate cycles of one design: table of cycle figures, CSV, SVG, HTML report\n"
     "  compare   run several designs (both drives by default) and show them side by side\n"
     "  params    list every parameter: name, unit, default, bounds, description\n"
+    "  optimize  search the design that minimises a criterion under requirements (NLopt)\n"
+    "  report    the HTML report of a study file: sensitivities, scatter plots, Pareto front\n"
     "\n"
     "  dosesim --version      the program's and the library's version\n"
     "  dosesim COMMAND --help the options of a command\n"
     "\n"
     "exit status: 0 success, 1 an output could not be written, 2 usage or configuration error\n"
-    "(nothing written), 3 simulation failed (what was computed is printed and written).\n";
+    "(nothing written), 3 simulation failed (what was computed is printed and written),\n"
+    "4 requirements not met (run, compare) or no feasible design (optimize).\n";
 
 static const char run_usage[] =
     "usage: dosesim run [--drive hydraulic|cam] [--config FILE] [--set NAME=VALUE]...\n"
@@ -37,7 +40,11 @@ static const char run_usage[] =
     "                   0: every integrator step)\n"
     "  --svg FILE       write the figure (the paper's Figure 7 panels) as SVG\n"
     "  --report FILE    write one self-contained HTML report (parameters, figures, warnings)\n"
-    "  --json           print the results as JSON instead of the table\n";
+    "  --json           print the results as JSON instead of the table\n"
+    "  --require FILE   requirements, one a line (e.g. 'duration <= 1.6'): a pass/fail table\n"
+    "                   with the margin of each; exit status 4 when one is not met\n"
+    "  --target-dose V  the dose aimed at, m^3 (for the figure dose_error)\n"
+    "  --write-config FILE  write the complete design (every parameter) as a config file\n";
 
 static const char compare_usage[] =
     "usage: dosesim compare [--config FILE]... [--set NAME=VALUE]... [--cycles N]\n"
@@ -52,6 +59,47 @@ static const char compare_usage[] =
     "  --set NAME=VALUE applied to every design, after its file\n"
     "  --cycles N       cycles per design (default 3; the last one is compared)\n"
     "  --rtol, --method, --sample, --svg, --report, --json   as for 'dosesim run'\n";
+
+static const char optimize_usage[] =
+    "usage: dosesim optimize --vary NAME=LO:HI[:log]... --minimize EXPR [--subject-to CONSTRAINT]...\n"
+    "                        [--require FILE] [--target-dose V] [--budget N] [--seed S] [--jobs N]\n"
+    "                        [--log FILE.csv] [--best FILE.ini] [--report FILE.html]\n"
+    "                        [--drive D] [--config FILE] [--set NAME=VALUE]... [--cycles K]\n"
+    "                        [--rtol R] [--method M]\n"
+    "\n"
+    "Search the design that minimises a criterion: a Latin-hypercube sample, then NLopt's COBYLA\n"
+    "from its best points. Each design runs K cycles (default 3); the figures are the last one's.\n"
+    "A design is feasible when it runs every cycle without cavitation or a stall and meets every\n"
+    "requirement; only a feasible design can be the result.\n"
+    "\n"
+    "  --vary NAME=LO:HI[:log]   a real parameter and its range (SI units; log: a scale parameter)\n"
+    "  --minimize EXPR   numbers, figures, + - * /, abs, min, max, parentheses, e.g.\n"
+    "                    '1.0*dose_error + 0.2*duration + 1e-3*e_motor'\n"
+    "  figures           the names of dose_cycle_t (duration, v_delivered, p_disp_max, e_motor, ...,\n"
+    "                    SI units), dose_error (with --target-dose), productivity = v_delivered /\n"
+    "                    duration, dose_spread = (max - min) / mean of v_delivered over the K cycles\n"
+    "  --subject-to C    a requirement 'EXPR <= EXPR' (or >=, <, >), e.g. 'p_disp_max <= 12e6'\n"
+    "  --require FILE    requirements, one a line\n"
+    "  --budget N        evaluations in all (default 300)\n"
+    "  --seed S          seed of the sample (default 1)\n"
+    "  --jobs N          designs evaluated side by side (default: every processor); the result\n"
+    "                    does not depend on it\n"
+    "  --log FILE.csv    every evaluation: parameters, figures, status, criterion, margins, feasible\n"
+    "  --best FILE.ini   the best design, complete: 'dosesim run --config FILE.ini --cycles K'\n"
+    "                    reproduces its figures exactly\n"
+    "  --report FILE     the study's HTML report (as 'dosesim report')\n"
+    "\n"
+    "exit status 4 when no feasible design was found.\n";
+
+static const char report_usage[] =
+    "usage: dosesim report STUDY.csv --out FILE.html\n"
+    "\n"
+    "The report of a study file (a log of 'dosesim optimize', or any CSV whose columns are\n"
+    "parameter names and figures): for each figure its sensitivity to each varied parameter\n"
+    "(normalised elasticities at the study's centre and Spearman's rank correlation over the\n"
+    "study) as a table and a heat map, scatter plots of each figure against each parameter, and\n"
+    "the non-dominated designs of dose accuracy, productivity and energy. One self-contained\n"
+    "HTML file, figures as SVG.\n";
 
 static const char params_usage[] =
     "usage: dosesim params [--drive hydraulic|cam] [--json]\n"
@@ -68,6 +116,8 @@ void help_print(FILE *f, command_t command)
     case COMMAND_RUN: fputs(run_usage, f); break;
     case COMMAND_COMPARE: fputs(compare_usage, f); break;
     case COMMAND_PARAMS: fputs(params_usage, f); break;
+    case COMMAND_OPTIMIZE: fputs(optimize_usage, f); break;
+    case COMMAND_REPORT: fputs(report_usage, f); break;
     default: fputs(overview, f); break;
     }
 }

@@ -10,11 +10,15 @@ have_header cmocka.h || missing="$missing libcmocka-dev"
 if command -v "$PYTHON" >/dev/null 2>&1; then
     "$PYTHON" -c 'import numpy' >/dev/null 2>&1 || missing="$missing python3-numpy"
     "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1 || missing="$missing python3-matplotlib"
+    "$PYTHON" -c 'import scipy.optimize' >/dev/null 2>&1 || missing="$missing python3-scipy"
+    "$PYTHON" -c 'import pandas' >/dev/null 2>&1 || missing="$missing python3-pandas"
 else
     missing="$missing python3 python3-numpy python3-matplotlib"
 fi
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
+# dosesim optimize searches with NLopt (dosesim builds without the command where it is absent)
+pkg-config --exists nlopt 2>/dev/null || missing="$missing libnlopt-dev"
 # the command-line tests render the report and the figure in a headless browser
 command -v chromium >/dev/null 2>&1 || missing="$missing chromium"
 if command -v dpkg >/dev/null 2>&1; then  # fonts for the rendered pages, on Debian
