@@ -1,10 +1,12 @@
 /* The report is well-formed XML as well as HTML (every element closed, only XML's entities), so
  * that it can be checked with any XML parser; it carries its style sheet and its figure inline
- * and refers to nothing outside itself, so it opens the same on a machine with no network. */
+ * and refers to nothing outside itself, so it opens the same on a machine with no network. The
+ * run's report has one inline script, the mechanism's animation (cli/animation.c). */
 #include "report.h"
 
 #include <stdlib.h>
 
+#include "animation.h"
 #include "drive.h"
 #include "escape.h"
 #include "figures.h"
@@ -264,6 +266,7 @@ void report_write(FILE *f, const report_t *r)
     else
         run_figures(f, first, &r->results[0]);
 
+    if (!r->compare) animation_write(f, &r->designs[0], &r->results[0], r->plot);
     fputs("<h2 id=\"time-histories\">Time histories</h2>\n<figure>\n", f);
     svg_write(f, r->plot, 0);
     fputs("<figcaption>", f);

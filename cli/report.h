@@ -1,5 +1,6 @@
-/* The report: one self-contained HTML file (no scripts, no network) with the parameters, the
- * cycle figures, the figure inline, the warnings and the library version. */
+/* The report: one self-contained HTML file (no network; one inline script, the animation of a
+ * run's mechanism) with the parameters, the cycle figures, the figure inline, the warnings and
+ * the library version. */
 #ifndef DOSESIM_REPORT_H
 #define DOSESIM_REPORT_H
 

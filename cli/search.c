@@ -71,6 +71,7 @@ int search_available(void)
 #endif
 }
 
+#ifdef HAVE_NLOPT
 /* ---- work shared by threads ------------------------------------------------------------------ */
 
 typedef struct pool {
@@ -156,7 +157,6 @@ static int better(const search_result_t *r, long a, long b)
     return a < b;
 }
 
-#ifdef HAVE_NLOPT
 typedef struct local_run {
     run_state_t *s;
     int start;

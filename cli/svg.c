@@ -399,3 +399,18 @@ void svg_write(FILE *f, const plot_t *p, int standalone)
     }
     fputs("</svg>\n", f);
 }
+
+void svg_time_geometry(const plot_t *p, svg_time_geometry_t *g)
+{
+    int npanels = 0;
+    for (int k = 0; k < NPANELS; k++) {
+        int shown = 0;
+        for (size_t t = 0; t < p->ntraces; t++) shown |= panel_shows(&panels[k], &p->traces[t]);
+        npanels += shown;
+    }
+    time_range(p, &g->t_lo, &g->t_hi);
+    g->x_lo = MARGIN_LEFT;
+    g->x_hi = WIDTH - MARGIN_RIGHT;
+    g->y_top = HEADER + PANEL_TITLE;
+    g->y_bottom = HEADER + npanels * (PANEL_TITLE + PANEL_HEIGHT + PANEL_GAP) - PANEL_GAP;
+}

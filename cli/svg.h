@@ -31,4 +31,12 @@ typedef struct plot {
  * 0: an <svg> element to place inside HTML. */
 void svg_write(FILE *f, const plot_t *p, int standalone);
 
+/* Where svg_write puts time: t_lo .. t_hi from x_lo to x_hi, the panels from y_top to
+ * y_bottom (the time cursor of the report's animation, cli/animation.c). */
+typedef struct svg_time_geometry {
+    double t_lo, t_hi, x_lo, x_hi, y_top, y_bottom;
+} svg_time_geometry_t;
+
+void svg_time_geometry(const plot_t *p, svg_time_geometry_t *g);
+
 #endif

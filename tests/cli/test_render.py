@@ -120,6 +120,37 @@ class Rendering(TempDirTestCase):
         top = [p for row in rows[0:400] for p in row]
         self.assertGreater(sum(1 for p in top if sum(p) < 200), 2000)
 
+    def dump_dom(self, page):
+        """The page's DOM after its scripts ran for a second of virtual time, and Chromium's log."""
+        profile = tempfile.mkdtemp(prefix="dosesim-chromium-")
+        self.addCleanup(shutil.rmtree, profile, ignore_errors=True)
+        r = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                            "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                            "--enable-logging=stderr", "--v=0", f"--user-data-dir={profile}",
+                            "--virtual-time-budget=1500", "--dump-dom", "file://" + page],
+                           capture_output=True, text=True, timeout=180)
+        errors = [line for line in r.stderr.splitlines() if "CONSOLE" in line or "Uncaught" in line]
+        return r.stdout, errors
+
+    def test_mechanism_animation_runs(self):
+        import re
+        for drive in ("cam", "hydraulic"):
+            r = self.dosesim("run", "--drive", drive, "--cycles", "2", "--report", drive + ".html")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(self.path(drive + ".html"), encoding="utf-8") as f:
+                written = f.read()
+            dom, errors = self.dump_dom(self.path(drive + ".html"))
+            self.assertEqual(errors, [], drive)
+            shown = int(re.search(r'data-frames-shown="(\d+)"', dom).group(1))
+            self.assertGreater(shown, 2, f"{drive}: the animation did not advance")
+            self.assertNotEqual(re.search(r'<g id="plunger"[^>]*>', dom).group(0),
+                                re.search(r'<g id="plunger"[^>]*>', written).group(0), "the plunger did not move")
+            cursor = re.search(r'<line id="time-cursor"[^>]*x1="([\d.]+)"', dom)
+            self.assertIsNotNone(cursor, f"{drive}: no time cursor on the figure")
+            self.assertTrue(70 <= float(cursor.group(1)) <= 936)  # inside the time axis of cli/svg.c
+        # the valves open and close over the cycle: both colours are in the frames the script shows
+        self.assertIn("'#009E73':'#bbbbbb'", written)
+
     def test_compare_report_renders(self):
         r = self.dosesim("compare", "--cycles", "1", "--report", "cmp.html")
         self.assertEqual(r.returncode, 0, r.stderr)

@@ -21,7 +21,9 @@ class Report(TempDirTestCase):
     def assert_self_contained(self, html, root):
         self.assertNotIn("http:", html)
         self.assertNotIn("https:", html)
-        self.assertNotIn("<script", html)
+        # one inline script at most: the run's mechanism animation, with no source outside the page
+        self.assertLessEqual(html.count("<script"), 1)
+        self.assertNotRegex(html, r"<script[^>]*src")
         self.assertNotIn("<link", html)
         self.assertNotIn("@import", html)
         self.assertNotRegex(html, r"url\(")
@@ -39,10 +41,13 @@ class Report(TempDirTestCase):
         self.assertIn(library_version(), text)
         for heading in ("Warnings", "Cycle figures", "Time histories", "Parameters"):
             self.assertIn(heading, [all_text(h) for h in root.iter("h2")])
-        # the figure is inline, with its panels
+        # the figure is inline, with its panels; the mechanism's animation is the other drawing
         svgs = list(root.iter("svg"))
-        self.assertEqual(len(svgs), 1)
-        self.assertEqual(len([g for g in svgs[0].iter("g") if g.get("class") == "panel"]), 7)
+        self.assertEqual(len(svgs), 2)
+        self.assertEqual([s.get("id") for s in svgs], ["mechanism", None])
+        self.assertEqual(len([g for g in svgs[1].iter("g") if g.get("class") == "panel"]), 7)
+        self.assertEqual({e.get("id") for e in svgs[0].iter() if e.get("id", "").startswith("valve-")},
+                         {"valve-supply", "valve-delivery"})
         # the parameter table: every parameter of the hydraulic drive, with its unit
         table = next(t for t in root.iter("table") if t.get("class") == "parameters")
         rows = {all_text(tr.find("td")): [all_text(td) for td in tr.findall("td")] for tr in table.iter("tr")
