@@ -236,7 +236,7 @@ static int write_best(outfile_t *f, const problem_t *p, long best)
     return outfile_commit(f) == 0 ? EXIT_DONE : EXIT_IO;
 }
 
-static void study_of(const problem_t *p, const search_result_t *r, study_t *s)
+static void study_of(const problem_t *p, const search_result_t *r, study_table_t *s)
 {
     memset(s, 0, sizeof *s);
     s->params = p->range_names;
@@ -246,7 +246,7 @@ static void study_of(const problem_t *p, const search_result_t *r, study_t *s)
     s->rows = calloc((size_t)r->budget, sizeof *s->rows);
     for (long i = 0; s->rows != NULL && i < r->budget; i++) {
         if (!r->used[i]) continue;
-        study_row_t *q = &s->rows[s->nrows++];
+        study_table_row_t *q = &s->rows[s->nrows++];
         q->index = i;
         q->params = row(p->params, p->dim, i);
         q->values = row(p->values, p->names.count, i);
@@ -339,7 +339,7 @@ int command_optimize(const options_t *o)
         }
     }
     if (o->report_path != NULL) {
-        study_t s;
+        study_table_t s;
         study_of(&p, &r, &s);
         if (s.rows == NULL) {
             diag_error("out of memory for the report");

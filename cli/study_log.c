@@ -5,6 +5,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "figures.h"
+
 
 void study_csv_field(FILE *f, const char *text)
 {
@@ -32,19 +34,43 @@ static int derived_name(const study_columns_t *c, size_t k)
     return (int)k == n->dose_error || (int)k == n->productivity || (int)k == n->dose_spread;
 }
 
+/* The figures of a cycle, after its flags (a sweep row's "flags,t_start,...,ndecomp"). */
+static void figure_columns(FILE *f, const study_columns_t *c, const char *prefix)
+{
+    fprintf(f, ",%sflags", prefix);
+    for (size_t k = 0; k < c->names->nfigures; k++) fprintf(f, ",%s%s", prefix, c->names->names[k]);
+}
+
 void study_log_header(FILE *f, const study_columns_t *c)
 {
     fputs("index", f);
     if (c->phase) fputs(",phase", f);
     for (size_t k = 0; k < c->nparams; k++) fputc(',', f), study_csv_field(f, c->params[k]);
-    for (size_t k = 0; k < c->names->nfigures; k++) fprintf(f, ",%s", c->names->names[k]);
+    fputs(",status,message,cycles", f);
+    figure_columns(f, c, "");
+    figure_columns(f, c, "first.");
     for (size_t k = c->names->nfigures; c->derived && k < c->names->count; k++)
         if (derived_name(c, k)) fprintf(f, ",%s", c->names->names[k]);
-    fputs(",flags,status,error", f);
     if (c->criterion) fputs(",criterion", f);
     for (size_t k = 0; c->req != NULL && k < c->req->count; k++) fputc(',', f), study_csv_field(f, c->req->items[k].text);
     if (c->req != NULL) fputs(",feasible", f);
     fputc('\n', f);
+}
+
+static void cycle_cells(FILE *f, const study_columns_t *c, const dose_cycle_t *cycle)
+{
+    size_t n;
+    const figure_t *list = figures_list(&n);
+    if (cycle == NULL) {
+        for (size_t k = 0; k <= c->names->nfigures; k++) fputc(',', f);
+        return;
+    }
+    fprintf(f, ",%d", cycle->flags);
+    for (size_t k = 0; k < n && k < c->names->nfigures; k++)
+        if (list[k].is_count)
+            fprintf(f, ",%.0f", figure_value(&list[k], cycle));
+        else
+            number(f, figure_value(&list[k], cycle));
 }
 
 void study_log_row(FILE *f, const study_columns_t *c, long index, int phase, const double *params,
@@ -54,13 +80,14 @@ void study_log_row(FILE *f, const study_columns_t *c, long index, int phase, con
     fprintf(f, "%ld", index);
     if (c->phase) fprintf(f, ",%d", phase);
     for (size_t k = 0; k < c->nparams; k++) number(f, params[k]);
-    for (size_t k = 0; k < c->names->nfigures; k++) number(f, values[k]);
+    fprintf(f, ",%s,", eval_status_word(e->status));
+    study_csv_field(f, e->error);
+    /* the cycles that ran to their end */
+    fprintf(f, ",%zu", e->status == EVAL_OK ? e->ncycles : e->ncycles > 0 ? e->ncycles - 1 : 0);
+    cycle_cells(f, c, e->ncycles > 0 ? &e->cycles[e->ncycles - 1] : NULL);
+    cycle_cells(f, c, e->ncycles > 0 ? &e->cycles[0] : NULL);
     for (size_t k = c->names->nfigures; c->derived && k < c->names->count; k++)
         if (derived_name(c, k)) number(f, values[k]);
-    int flags = 0;
-    for (size_t k = 0; k < e->ncycles; k++) flags |= e->cycles[k].flags;
-    fprintf(f, ",%d,%s,", flags, eval_status_word(e->status));
-    study_csv_field(f, e->error);
     if (c->criterion) number(f, criterion);
     for (size_t k = 0; c->req != NULL && k < c->req->count; k++) number(f, margins[k]);
     if (c->req != NULL) fprintf(f, ",%d", feasible);

@@ -1,7 +1,8 @@
-/* Study files: one row a design, the columns of a sweep row (index, the varied parameters, every
- * figure of dose_cycle_t in SI units under its member name, flags as the DOSE_FLAG_* bits of all the
- * cycles run, status, error) and, for a
- * search or a verdict, the criterion, one margin column per requirement and `feasible`. */
+/* Study files: one row a design, with the columns of a `dosesim sweep` row (index, the varied
+ * parameters, status, message, cycles, then the last cycle's flags and every figure of
+ * dose_cycle_t in SI units under its member name, then the same of the first cycle prefixed
+ * "first.") and after them, for a search or a verdict, the derived figures, the criterion, one
+ * margin column per requirement (named by its text) and `feasible` (1 or 0). */
 #ifndef DOSESIM_STUDY_LOG_H
 #define DOSESIM_STUDY_LOG_H
 

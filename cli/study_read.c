@@ -156,7 +156,7 @@ int study_read(const char *path, study_file_t *out)
         }
         if (nrows == cap_rows) {
             cap_rows = cap_rows ? 2 * cap_rows : 256;
-            study_row_t *rows = realloc(out->study.rows, cap_rows * sizeof *rows);
+            study_table_row_t *rows = realloc(out->study.rows, cap_rows * sizeof *rows);
             double *params = realloc(out->params, cap_rows * nparams * sizeof *params);
             if (rows != NULL) out->study.rows = rows;
             if (params != NULL) out->params = params;
@@ -164,7 +164,7 @@ int study_read(const char *path, study_file_t *out)
             if (values != NULL) out->values = values;
             if (rows == NULL || params == NULL || values == NULL) goto oom;
         }
-        study_row_t *r = &out->study.rows[nrows];
+        study_table_row_t *r = &out->study.rows[nrows];
         r->index = (long)nrows, r->ok = 1, r->feasible = 1, r->criterion = (double)NAN;
         double *p = &out->params[nrows * nparams], *v = &out->values[nrows * nnames];
         for (size_t k = 0; k < nnames; k++) v[k] = (double)NAN;

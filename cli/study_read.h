@@ -5,10 +5,10 @@
 #ifndef DOSESIM_STUDY_READ_H
 #define DOSESIM_STUDY_READ_H
 
-#include "study.h"
+#include "study_table.h"
 
 typedef struct study_file {
-    study_t study;
+    study_table_t study;
     criterion_names_t names;
     char **param_names;
     double *params, *values; /* storage of the rows */

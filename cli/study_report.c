@@ -45,7 +45,7 @@ typedef struct display {
     double scale;
 } display_t;
 
-static void display_of(const study_t *s, int k, display_t *d)
+static void display_of(const study_table_t *s, int k, display_t *d)
 {
     d->scale = 1.0;
     d->unit[0] = '\0';
@@ -78,7 +78,7 @@ static void param_unit(const char *name, char *out, size_t size)
     if (index >= 0 && dose_param_info(index, &p) == DOSE_OK) units_pretty(p.unit, out, size);
 }
 
-static double value_of(const study_t *s, size_t i, int k) { return k < 0 ? s->rows[i].criterion : s->rows[i].values[k]; }
+static double value_of(const study_table_t *s, size_t i, int k) { return k < 0 ? s->rows[i].criterion : s->rows[i].values[k]; }
 
 static void text_element(FILE *f, const char *tag, const char *attrs, const char *content)
 {
@@ -114,7 +114,7 @@ static void diverging(double v, double full, char *out, size_t size)
              (int)(255.0 + t * (b - 255)));
 }
 
-static void heat_map(FILE *f, const study_t *s, const study_sensitivity_t *sens, const double *values, double full,
+static void heat_map(FILE *f, const study_table_t *s, const study_sensitivity_t *sens, const double *values, double full,
                      const char *id, const char *caption)
 {
     enum { LABEL_W = 170, CELL_W = 120, CELL_H = 22, TOP = 40 };
@@ -154,7 +154,7 @@ static void heat_map(FILE *f, const study_t *s, const study_sensitivity_t *sens,
     fputs("</figure>\n", f);
 }
 
-static void sensitivity_table(FILE *f, const study_t *s, const study_sensitivity_t *sens)
+static void sensitivity_table(FILE *f, const study_table_t *s, const study_sensitivity_t *sens)
 {
     size_t d = s->nparams;
     fputs("<div class=\"scroll\"><table id=\"sensitivity\">\n<thead><tr><th>figure</th><th>unit</th>", f);
@@ -252,7 +252,7 @@ static void axis_label(char *out, size_t size, const char *name, const char *uni
         snprintf(out, size, "%s", name);
 }
 
-static void scatter_plots(FILE *f, const study_t *s, const study_sensitivity_t *sens, const int *kind, double *x,
+static void scatter_plots(FILE *f, const study_table_t *s, const study_sensitivity_t *sens, const int *kind, double *x,
                           double *y)
 {
     for (size_t r = 0; r < sens->nfig; r++) {
@@ -280,7 +280,7 @@ static void scatter_plots(FILE *f, const study_t *s, const study_sensitivity_t *
 
 /* ---- the Pareto front ---------------------------------------------------------------------- */
 
-static void pareto_section(FILE *f, const study_t *s, const study_pareto_t *p, const int *kind, double *x, double *y)
+static void pareto_section(FILE *f, const study_table_t *s, const study_pareto_t *p, const int *kind, double *x, double *y)
 {
     display_t acc, prod, energy;
     if (p->accuracy >= 0) display_of(s, p->accuracy, &acc);
@@ -332,7 +332,7 @@ static void pareto_section(FILE *f, const study_t *s, const study_pareto_t *p, c
 
 /* ---- the page ------------------------------------------------------------------------------ */
 
-static void summary(FILE *f, const study_t *s, const study_sensitivity_t *sens)
+static void summary(FILE *f, const study_table_t *s, const study_sensitivity_t *sens)
 {
     size_t ok = 0, feasible = 0;
     for (size_t i = 0; i < s->nrows; i++) ok += s->rows[i].ok != 0, feasible += s->rows[i].ok && s->rows[i].feasible;
@@ -357,7 +357,7 @@ static void summary(FILE *f, const study_t *s, const study_sensitivity_t *sens)
     fputs("</tbody></table>\n", f);
 }
 
-void study_report_write(FILE *f, const study_t *s, const char *title)
+void study_report_write(FILE *f, const study_table_t *s, const char *title)
 {
     study_sensitivity_t sens;
     study_pareto_t pareto;

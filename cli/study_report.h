@@ -4,8 +4,8 @@
 
 #include <stdio.h>
 
-#include "study.h"
+#include "study_table.h"
 
-void study_report_write(FILE *f, const study_t *s, const char *title);
+void study_report_write(FILE *f, const study_table_t *s, const char *title);
 
 #endif

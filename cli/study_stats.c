@@ -11,12 +11,12 @@
 
 #include "figures.h"
 
-static double value_of(const study_t *s, size_t row, int k)
+static double value_of(const study_table_t *s, size_t row, int k)
 {
     return k < 0 ? s->rows[row].criterion : s->rows[row].values[k];
 }
 
-int study_figure_varies(const study_t *s, int k)
+int study_figure_varies(const study_table_t *s, int k)
 {
     if (k >= 0) {
         const char *name = s->names->names[k];
@@ -76,7 +76,7 @@ static int compare_doubles(const void *a, const void *b)
 }
 
 /* The distinct values of parameter j among the rows, sorted; returns their number. */
-static size_t distinct(const study_t *s, size_t j, double *out)
+static size_t distinct(const study_table_t *s, size_t j, double *out)
 {
     size_t n = 0;
     for (size_t i = 0; i < s->nrows; i++) out[n++] = s->rows[i].params[j];
@@ -90,7 +90,7 @@ static size_t distinct(const study_t *s, size_t j, double *out)
 /* Grid: the centre is the middle value of each axis; the local designs are the centre and its
  * axis neighbours. Otherwise the centre is the middle of each range and the local designs the
  * nearest quarter of the study (at least 2 (d + 1)). local[] gets the rows, returns their count. */
-static size_t choose_local(const study_t *s, study_sensitivity_t *out, const double *half, size_t *local,
+static size_t choose_local(const study_table_t *s, study_sensitivity_t *out, const double *half, size_t *local,
                            double *scratch)
 {
     size_t d = s->nparams, count = 0;
@@ -140,7 +140,7 @@ static size_t choose_local(const study_t *s, study_sensitivity_t *out, const dou
     return want;
 }
 
-static void elasticities(const study_t *s, const size_t *local, size_t nlocal, const double *half, int k,
+static void elasticities(const study_table_t *s, const size_t *local, size_t nlocal, const double *half, int k,
                          const double *centre, double *out)
 {
     size_t d = s->nparams, n = d + 1;
@@ -207,7 +207,7 @@ static double pearson(const double *x, const double *y, size_t n)
     return sxx > 0.0 && syy > 0.0 ? sxy / sqrt(sxx * syy) : (double)NAN;
 }
 
-static void spearman(const study_t *s, int k, double *out, double *x, double *y, double *rx, double *ry,
+static void spearman(const study_table_t *s, int k, double *out, double *x, double *y, double *rx, double *ry,
                      ranked_t *order)
 {
     for (size_t j = 0; j < s->nparams; j++) {
@@ -225,7 +225,7 @@ static void spearman(const study_t *s, int k, double *out, double *x, double *y,
     }
 }
 
-int study_sensitivity(const study_t *s, study_sensitivity_t *out)
+int study_sensitivity(const study_table_t *s, study_sensitivity_t *out)
 {
     memset(out, 0, sizeof *out);
     size_t d = s->nparams, nn = s->names->count + 1, n = s->nrows ? s->nrows : 1;
@@ -273,7 +273,7 @@ void study_sensitivity_free(study_sensitivity_t *out)
     memset(out, 0, sizeof *out);
 }
 
-static int has_values(const study_t *s, int k)
+static int has_values(const study_table_t *s, int k)
 {
     for (size_t i = 0; i < s->nrows; i++)
         if (s->rows[i].ok && isfinite(s->rows[i].values[k])) return 1;
@@ -281,9 +281,9 @@ static int has_values(const study_t *s, int k)
 }
 
 /* The objectives of row i, all to minimise. */
-static int objectives(const study_t *s, const study_pareto_t *p, size_t i, double *o)
+static int objectives(const study_table_t *s, const study_pareto_t *p, size_t i, double *o)
 {
-    const study_row_t *r = &s->rows[i];
+    const study_table_row_t *r = &s->rows[i];
     if (!r->ok || !r->feasible) return 0;
     size_t n = 0;
     if (p->accuracy >= 0) o[n++] = r->values[p->accuracy];
@@ -294,7 +294,7 @@ static int objectives(const study_t *s, const study_pareto_t *p, size_t i, doubl
     return (int)n;
 }
 
-int study_pareto(const study_t *s, study_pareto_t *out)
+int study_pareto(const study_table_t *s, study_pareto_t *out)
 {
     memset(out, 0, sizeof *out);
     const criterion_names_t *names = s->names;

@@ -5,7 +5,7 @@
 #ifndef DOSESIM_STUDY_STATS_H
 #define DOSESIM_STUDY_STATS_H
 
-#include "study.h"
+#include "study_table.h"
 
 typedef struct study_sensitivity {
     size_t nfig;
@@ -18,7 +18,7 @@ typedef struct study_sensitivity {
 } study_sensitivity_t;
 
 /* Returns 0, or -1 when out of memory. */
-int study_sensitivity(const study_t *s, study_sensitivity_t *out);
+int study_sensitivity(const study_table_t *s, study_sensitivity_t *out);
 void study_sensitivity_free(study_sensitivity_t *out);
 
 /* The objectives of the Pareto front: dose accuracy (dose_error, or dose_spread when the study
@@ -30,11 +30,11 @@ typedef struct study_pareto {
     size_t count;
 } study_pareto_t;
 
-int study_pareto(const study_t *s, study_pareto_t *out);
+int study_pareto(const study_table_t *s, study_pareto_t *out);
 void study_pareto_free(study_pareto_t *out);
 
 /* Whether figure k of the names is one a report shows (not a solver counter, not t_start) and
  * takes more than one value among the designs that ran. */
-int study_figure_varies(const study_t *s, int k);
+int study_figure_varies(const study_table_t *s, int k);
 
 #endif

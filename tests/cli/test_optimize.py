@@ -219,7 +219,7 @@ class Optimize(TempDirTestCase):
                           "-v_delivered", "--subject-to", "p_disp_max <= 7e6", "--budget", "40", "--log", "log.csv")
         log = read_log(self.path("log.csv"))
         self.assertTrue(any(row["status"] == "invalid" for row in log))
-        self.assertTrue(any(int(row["flags"]) & FLAG_CAVITATION for row in log))
+        self.assertTrue(any(int(row["flags"] or 0) & FLAG_CAVITATION for row in log))
         for row in log:
             if row["feasible"] == "1":
                 self.assertEqual(row["status"], "ok")
