@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "commands.h"
+#include "compare_verdict.h"
 #include "design.h"
 #include "diag.h"
 #include "drive.h"
@@ -76,10 +77,14 @@ int command_compare(const options_t *o)
         rc = design_build(&designs[built], o->nconfigs ? o->configs[built] : NULL, drive, o->overrides, o->noverrides);
     }
     number_equal_labels(designs, built);
+    compare_verdict_t verdict;
+    if (rc == EXIT_DONE) rc = compare_verdict_load(&verdict, o);
+    else memset(&verdict, 0, sizeof verdict);
     outputs_t out;
     memset(&out, 0, sizeof out);
     if (rc == EXIT_DONE) rc = outputs_open(&out, o);
     if (rc != EXIT_DONE) {
+        compare_verdict_free(&verdict);
         for (size_t k = 0; k < built; k++) design_free(&designs[k]);
         free(designs), free(results), free(warnings), free(series), free(traces);
         return rc;
@@ -113,6 +118,8 @@ int command_compare(const options_t *o)
         if (nwarn) putchar('\n');
         for (size_t k = 0; k < n; k++) table_warnings(stdout, &warnings[k], designs[k].label);
     }
+    int verdict_rc = compare_verdict_print(&verdict, o, designs, results, n);
+    compare_verdict_free(&verdict);
     fflush(stdout);
 
     plot_t plot = {"Comparison: the last cycle of each design", "time from the start of the cycle, s", traces, n,
@@ -129,5 +136,5 @@ int command_compare(const options_t *o)
     free(designs), free(results), free(warnings), free(series), free(traces);
     if (sim_rc != EXIT_DONE) return sim_rc;
     if (ferror(stdout)) return EXIT_IO;
-    return io_rc;
+    return io_rc != EXIT_DONE ? io_rc : verdict_rc;
 }

@@ -131,6 +131,26 @@ class Requirements(TempDirTestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("all requirements met", r.stdout)
 
+    def test_compare_names_the_designs_meeting_every_requirement_best_first(self):
+        self.write("a.ini", "drive = cam\n[dispenser]\nbore = 0.0196\n")
+        self.write("b.ini", "drive = cam\n[dispenser]\nbore = 0.0197\n[gear]\nratio = 12\n")
+        self.write("c.ini", "drive = hydraulic\n")
+        self.write("req.txt", "dose_error <= 0.02\nduration <= 1\n")
+        args = ["compare", "--config", "a.ini", "--config", "b.ini", "--config", "c.ini", "--cycles", "1",
+                "--require", "req.txt", "--target-dose", "6e-6"]
+        r = self.dosesim(*args, "--minimize", "duration")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        # b turns faster (a smaller gear ratio): both cam designs meet the requirements, b first; the
+        # hydraulic drive's 1.5 s cycle does not
+        line = r.stdout.strip().splitlines()[-1]
+        self.assertRegex(line, r"^meeting every requirement, best first by duration: b \([\d.]+\), a \([\d.]+\)$")
+        r = self.dosesim(*args, "--minimize", "-duration")
+        self.assertRegex(r.stdout.strip().splitlines()[-1], r": a \(-[\d.]+\), b \(-[\d.]+\)$")
+        self.write("hard.txt", "duration <= 0.1\n")
+        r = self.dosesim("compare", "--cycles", "1", "--require", "hard.txt")
+        self.assertEqual(r.returncode, 4)
+        self.assertIn("no design meets every requirement", r.stdout)
+
     def test_write_config_reproduces_the_run_exactly(self):
         r = self.dosesim("run", "--drive", "cam", "--set", "cam.law=cycloidal", "--set", "dispenser.bore=0.0211",
                          "--set", "gear.ratio=13.7", "--cycles", "2", "--json", "--write-config", "full.ini")
