@@ -27,6 +27,8 @@ from .model import (COLUMNS, DRIVES, Cycle, Mode, Model, Parameter, ParamInfo, S
 
 
 from .plotting import plot  # matplotlib itself is imported when a figure is drawn
+from . import expr
+from .optimization import OptimizeResult, optimize, sensitivity  # scipy and pandas imported when called
 
 
 __version__ = "1.1.0"
@@ -38,4 +40,5 @@ __all__ = [
     "DoseError", "InvalidArgumentError", "InvalidParameterError", "UnknownParameterError",
     "InconsistentParametersError", "StallError", "IntegrationError", "CallbackError",
     "StateError", "OutOfMemoryError", "OutOfRangeError", "LibraryError",
+    "optimize", "sensitivity", "OptimizeResult", "expr",
 ]
