@@ -311,7 +311,7 @@ int command_optimize(const options_t *o)
     }
     long nfeasible = 0;
     for (long i = 0; i < r.budget; i++) nfeasible += r.used[i] && r.points[i].feasible;
-    printf("%ld evaluations: a Latin-hypercube sample of %ld, then COBYLA from its best %d; %ld feasible\n\n",
+    printf("%ld evaluations: a Latin-hypercube sample of %ld, then %d local searches (COBYLA) from its best points; %ld feasible\n\n",
            r.nevals, r.sample_size, r.nstarts, nfeasible);
     int result_rc = EXIT_DONE;
     if (r.best >= 0) {

@@ -25,6 +25,7 @@ static const char run_usage[] =
     "usage: dosesim run [--drive hydraulic|cam] [--config FILE] [--set NAME=VALUE]...\n"
     "                   [--cycles N] [--rtol R] [--method rodas5p|rodas4|dopri5|rk4]\n"
     "                   [--csv FILE] [--sample DT] [--svg FILE] [--report FILE] [--json]\n"
+    "                   [--require FILE] [--target-dose V] [--write-config FILE]\n"
     "\n"
     "Simulate N cycles of one design and print a table of the figures of each cycle.\n"
     "\n"
@@ -49,7 +50,7 @@ static const char run_usage[] =
 static const char compare_usage[] =
     "usage: dosesim compare [--config FILE]... [--set NAME=VALUE]... [--cycles N]\n"
     "                       [--rtol R] [--method M] [--sample DT] [--svg FILE]\n"
-    "                       [--report FILE] [--json]\n"
+    "                       [--report FILE] [--json] [--require FILE [--minimize EXPR]]\n"
     "\n"
     "Run several designs and show them side by side: one table (the figures of each design's\n"
     "last cycle) and one figure (each design's last cycle, time from its start). Without\n"
@@ -58,7 +59,11 @@ static const char compare_usage[] =
     "  --config FILE    one design per file (repeatable; the file's 'drive' picks its drive)\n"
     "  --set NAME=VALUE applied to every design, after its file\n"
     "  --cycles N       cycles per design (default 3; the last one is compared)\n"
-    "  --rtol, --method, --sample, --svg, --report, --json   as for 'dosesim run'\n";
+    "  --rtol, --method, --sample, --svg, --report, --json   as for 'dosesim run'\n"
+    "  --require FILE   each design's pass/fail table, then the designs meeting every\n"
+    "                   requirement (exit status 4 when none does)\n"
+    "  --minimize EXPR  order those designs, best first (e.g. duration)\n"
+    "  --target-dose V  the dose aimed at, m^3 (for dose_error)\n";
 
 static const char optimize_usage[] =
     "usage: dosesim optimize --vary NAME=LO:HI[:log]... --minimize EXPR [--subject-to CONSTRAINT]...\n"

@@ -14,7 +14,9 @@ class HelpAndVersion(unittest.TestCase):
         for args, first in ((["--help"], "usage: dosesim COMMAND"), (["help"], "usage: dosesim COMMAND"),
                             (["run", "--help"], "usage: dosesim run"), (["help", "run"], "usage: dosesim run"),
                             (["compare", "--help"], "usage: dosesim compare"),
-                            (["params", "-h"], "usage: dosesim params")):
+                            (["params", "-h"], "usage: dosesim params"),
+                            (["optimize", "--help"], "usage: dosesim optimize"),
+                            (["help", "report"], "usage: dosesim report")):
             r = run_dosesim(*args)
             self.assertEqual(r.returncode, 0, args)
             self.assertTrue(r.stdout.startswith(first), (args, r.stdout[:40]))
