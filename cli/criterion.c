@@ -16,26 +16,13 @@ void criterion_names_init(criterion_names_t *n)
     memset(n, 0, sizeof *n);
     size_t count;
     const figure_t *list = figures_list(&count);
-    for (size_t k = 0; k < count && n->count < CRITERION_MAX_NAMES - 5; k++) {
-        n->units[n->count] = "";
-        n->names[n->count++] = list[k].key;
-    }
+    for (size_t k = 0; k < count && n->count < CRITERION_MAX_NAMES - 5; k++) n->names[n->count++] = list[k].key;
     n->nfigures = n->count;
-    /* The figures' SI units (the table's display units differ: ms, mL, MPa). */
-    static const struct { const char *key, *unit; } si[] = {
-        {"t_start", "s"}, {"duration", "s"}, {"forward_duration", "s"}, {"v_delivered", "m^3"},
-        {"v_intake", "m^3"}, {"v_geometric", "m^3"}, {"p_disp_max", "Pa"}, {"p_disp_min", "Pa"},
-        {"p_pow_max", "Pa"}, {"omega_min", "rad/s"}, {"omega_max", "rad/s"}, {"motor_torque_max", "N*m"},
-        {"e_motor", "J"}, {"mean_power", "W"}, {"pressure_angle_max", "rad"},
-    };
-    for (size_t k = 0; k < n->nfigures; k++)
-        for (size_t j = 0; j < sizeof si / sizeof si[0]; j++)
-            if (strcmp(n->names[k], si[j].key) == 0) n->units[k] = si[j].unit;
-    n->dose_error = (int)n->count, n->units[n->count] = "", n->names[n->count++] = "dose_error";
-    n->productivity = (int)n->count, n->units[n->count] = "m^3/s", n->names[n->count++] = "productivity";
-    n->dose_spread = (int)n->count, n->units[n->count] = "", n->names[n->count++] = "dose_spread";
-    n->cavitation = (int)n->count, n->units[n->count] = "", n->names[n->count++] = "cavitation";
-    n->stalled = (int)n->count, n->units[n->count] = "", n->names[n->count++] = "stalled";
+    n->dose_error = (int)n->count, n->names[n->count++] = "dose_error";
+    n->productivity = (int)n->count, n->names[n->count++] = "productivity";
+    n->dose_spread = (int)n->count, n->names[n->count++] = "dose_spread";
+    n->cavitation = (int)n->count, n->names[n->count++] = "cavitation";
+    n->stalled = (int)n->count, n->names[n->count++] = "stalled";
 }
 
 static double spread(const dose_cycle_t *cycles, size_t n)

@@ -14,7 +14,6 @@ enum { CRITERION_MAX_NAMES = 48 };
 
 typedef struct criterion_names {
     const char *names[CRITERION_MAX_NAMES];
-    const char *units[CRITERION_MAX_NAMES]; /* SI unit as the library spells it ("" none) */
     size_t count;
     size_t nfigures;       /* names[0..nfigures-1] are dose_cycle_t's, the rest derived */
     int dose_error, productivity, dose_spread, cavitation, stalled; /* indices of the derived */

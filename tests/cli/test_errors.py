@@ -108,11 +108,12 @@ class CommandLineErrors(TempDirTestCase):
         self.assert_usage_error(["compare", "--drive", "cam"],
                                 "dosesim: compare does not take --drive (see 'dosesim compare --help')")
         self.assert_usage_error(["run", "extra"], "dosesim: run: unexpected argument 'extra' (see 'dosesim run --help')")
-        self.assert_usage_error(["frobnicate"], "dosesim: unknown command 'frobnicate' (run, compare or params; see 'dosesim --help')")
-        self.assert_usage_error([], "dosesim: no command given (run, compare or params; see 'dosesim --help')",
+        commands = "run, compare, params, optimize or report"
+        self.assert_usage_error(["frobnicate"],
+                                f"dosesim: unknown command 'frobnicate' ({commands}; see 'dosesim --help')")
+        self.assert_usage_error([], f"dosesim: no command given ({commands}; see 'dosesim --help')", outputs=False)
+        self.assert_usage_error(["--csv", "x"], f"dosesim: unknown command '--csv' ({commands}; see 'dosesim --help')",
                                 outputs=False)
-        self.assert_usage_error(["--csv", "x"], "dosesim: unknown command '--csv' (run, compare or params; see "
-                                "'dosesim --help')", outputs=False)
 
     def test_outputs_to_one_file(self):
         r = self.dosesim("run", "--svg", "same", "--report", "same")

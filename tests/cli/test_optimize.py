@@ -298,5 +298,22 @@ class CamProblem(TempDirTestCase):
         self.assertLess(float(best["duration"]), min(feasible), (len(feasible), found))
 
 
+@unittest.skipUnless(HAVE_OPTIMIZE, "dosesim was built without NLopt")
+class WorkedExample(TempDirTestCase):
+    def test_cam_design_example_runs_for_each_law(self):
+        import subprocess
+        from cli_support import DOSESIM, EXAMPLES
+        r = subprocess.run(["sh", os.path.join(EXAMPLES, "cam_design.sh"), "out"], cwd=self.dir, capture_output=True,
+                           text=True, env=dict(os.environ, DOSESIM=DOSESIM, BUDGET="40"), timeout=600)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        lines = r.stdout.splitlines()
+        self.assertEqual([line.split()[0] for line in lines[1:5]], ["poly7", "poly5", "cycloidal", "harmonic"])
+        for law in ("poly7", "poly5", "cycloidal", "harmonic"):
+            for ext in ("csv", "ini", "html", "json"):
+                self.assertTrue(os.path.exists(self.path(f"out/{law}.{ext}")), (law, ext))
+        for line in lines[1:5]:
+            self.assertLessEqual(float(line.split()[-2]), 7.5)  # p_disp_max, MPa, under the limit
+
+
 if __name__ == "__main__":
     unittest.main()
