@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "figures.h"
+#include "study_verdict.h"
 
 
 void study_csv_field(FILE *f, const char *text)
@@ -52,8 +53,7 @@ void study_log_header(FILE *f, const study_columns_t *c)
     for (size_t k = c->names->nfigures; c->derived && k < c->names->count; k++)
         if (derived_name(c, k)) fprintf(f, ",%s", c->names->names[k]);
     if (c->criterion) fputs(",criterion", f);
-    for (size_t k = 0; c->req != NULL && k < c->req->count; k++) fputc(',', f), study_csv_field(f, c->req->items[k].text);
-    if (c->req != NULL) fputs(",feasible", f);
+    if (c->req != NULL) study_verdict_header(f, c->req);
     fputc('\n', f);
 }
 
@@ -89,7 +89,6 @@ void study_log_row(FILE *f, const study_columns_t *c, long index, int phase, con
     for (size_t k = c->names->nfigures; c->derived && k < c->names->count; k++)
         if (derived_name(c, k)) number(f, values[k]);
     if (c->criterion) number(f, criterion);
-    for (size_t k = 0; c->req != NULL && k < c->req->count; k++) number(f, margins[k]);
-    if (c->req != NULL) fprintf(f, ",%d", feasible);
+    if (c->req != NULL) study_verdict_write(f, c->req, margins, feasible);
     fputc('\n', f);
 }
