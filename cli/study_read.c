@@ -104,6 +104,20 @@ static int parse_number(const char *text, double *out)
     return *end == '\0' ? 0 : -1;
 }
 
+/* The index of an enumeration's label, as the parameter's value. Returns 0, or -1 when name is no
+ * enumeration or text none of its labels. */
+static int label_index(const char *name, const char *text, double *out)
+{
+    dose_param_info_t p;
+    memset(&p, 0, sizeof p);
+    p.size = sizeof p;
+    if (dose_param_info(dose_param_find(name), &p) != DOSE_OK || (p.flags & DOSE_PARAM_KIND_MASK) != DOSE_PARAM_ENUM)
+        return -1;
+    for (int k = 0; k < p.nlabels; k++)
+        if (strcmp(p.labels[k], text) == 0) return *out = k, 0;
+    return -1;
+}
+
 enum { ROLE_NONE, ROLE_PARAM, ROLE_FIGURE, ROLE_STATUS, ROLE_FEASIBLE, ROLE_CRITERION };
 
 typedef struct column {
@@ -176,6 +190,10 @@ int study_read(const char *path, study_file_t *out)
                 continue;
             }
             if (cols[c].role == ROLE_NONE) continue;
+            if (cols[c].role == ROLE_PARAM && label_index(header.items[c], text, &x) == 0) {
+                p[cols[c].index] = x; /* an enumeration's label (a sweep writes labels as given) */
+                continue;
+            }
             if (parse_number(text, &x) != 0) {
                 diag_located("%s:%ld: %s = '%s': not a number", path, line, header.items[c], text);
                 goto fail;

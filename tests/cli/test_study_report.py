@@ -90,6 +90,20 @@ class StudyReport(TempDirTestCase):
         bores = sorted(float(text(tr.findall("h:td", NS)[1])) for tr in table.find("h:tbody", NS).findall("h:tr", NS))
         self.assertEqual(bores, [0.020, 0.022, 0.024])  # 0.021 is dominated, 0.023 infeasible, 0.025 failed
 
+    def test_enumerations_by_label_and_sweep_columns(self):
+        # a sweep's row: labels for an enumeration, first-cycle columns and a message, which the report ignores
+        self.write("sweep.csv", "index,cam.law,dispenser.bore,status,message,cycles,flags,duration,v_delivered,"
+                                "e_motor,first.duration\n"
+                                "0,poly7,0.02,ok,,2,0,0.61,6.26e-6,46.2,0.61\n"
+                                "1,cycloidal,0.02,ok,,2,0,0.61,6.25e-6,46.0,0.61\n"
+                                "2,poly7,0.022,ok,,2,0,0.62,7.5e-6,55.0,0.62\n"
+                                "3,cycloidal,0.022,stalled,\"cycle 1: stalled, at x = 0.01\",0,1,nan,nan,nan,nan\n")
+        _, root = self.report("sweep.csv")
+        rows = sensitivity_rows(root)
+        self.assertIn("E: cam.law", [h for h in next(iter(rows.values()))])
+        self.assertGreater(rows["v_delivered"]["ρ: dispenser.bore"], 0.5)
+        self.assertIn("4 designs, 3 ran every cycle", text(root))
+
     def test_study_file_errors(self):
         self.write("no.csv", "a,b\n1,2\n")
         r = self.dosesim("report", "no.csv", "--out", "r.html")
