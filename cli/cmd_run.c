@@ -70,15 +70,32 @@ static int write_config(outfile_t *f, const design_t *d)
 }
 
 /* --require: the verdict of each requirement on the run (its last cycle, dose_spread over all). */
-static int judge(const options_t *o, const criterion_names_t *names, const requirements_t *req,
-                 const run_result_t *result)
-{
+typedef struct verdict {
     double values[CRITERION_MAX_NAMES];
+    const requirements_t *req;
+    int met;
+} verdict_t;
+
+static void judge(const options_t *o, const criterion_names_t *names, const requirements_t *req,
+                  const run_result_t *result, verdict_t *v)
+{
     criterion_input_t in = {result->cycles, result->ncycles, result->status != DOSE_OK, o->target_dose};
-    criterion_values(names, &in, values);
-    putchar('\n');
-    int met = requirements_table(stdout, req, values, NULL);
-    return met && result->status == DOSE_OK ? EXIT_DONE : EXIT_UNMET;
+    criterion_values(names, &in, v->values);
+    v->req = req;
+    v->met = result->status == DOSE_OK;
+    for (size_t k = 0; k < req->count; k++) {
+        double margin = constraint_margin(&req->items[k].constraint, v->values, NULL, NULL);
+        if (!constraint_met(&req->items[k].constraint, margin)) v->met = 0;
+    }
+}
+
+/* The verdict in the JSON: "requirements" (each with its value, limit, margin, met) and "met". */
+static void verdict_json(FILE *f, void *user)
+{
+    const verdict_t *v = user;
+    fputs(",\n  \"requirements\": ", f);
+    requirements_json(f, v->req, v->values);
+    fprintf(f, ",\n  \"requirements_met\": %s", v->met ? "true" : "false");
 }
 
 int command_run(const options_t *o)
@@ -92,11 +109,6 @@ int command_run(const options_t *o)
     criterion_names_t names;
     criterion_names_init(&names);
     requirements_t req = {NULL, 0, 0};
-    if (o->require_path != NULL && o->json) {
-        diag_error("--require prints a table: it does not go with --json");
-        design_free(&design);
-        return EXIT_USAGE;
-    }
     if (o->require_path != NULL &&
         requirements_read(&req, &names, o->require_path, !isnan(o->target_dose), o->cycles) != 0) {
         requirements_free(&req);
@@ -129,13 +141,16 @@ int command_run(const options_t *o)
 
     warnings_t warnings;
     if (warnings_collect(&design, &result, &warnings) != 0) diag_error("out of memory collecting the warnings");
+    verdict_t verdict;
+    if (req.count > 0) judge(o, &names, &req, &result, &verdict);
     if (o->json) {
-        json_run(stdout, &design, o->cycles, &result, &warnings);
+        json_run_with(stdout, &design, o->cycles, &result, &warnings, req.count > 0 ? verdict_json : NULL, &verdict);
     } else if (warnings.count > 0) {
         putchar('\n');
         table_warnings(stdout, &warnings, NULL);
     }
-    int verdict_rc = req.count > 0 ? judge(o, &names, &req, &result) : EXIT_DONE;
+    if (req.count > 0 && !o->json) putchar('\n'), requirements_table(stdout, &req, verdict.values, NULL);
+    int verdict_rc = req.count > 0 && !verdict.met ? EXIT_UNMET : EXIT_DONE;
     fflush(stdout);
 
     double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);

@@ -100,9 +100,16 @@ static void program_members(FILE *f, const char *command, long cycles_requested)
 
 void json_run(FILE *f, const design_t *d, long cycles_requested, const run_result_t *r, const warnings_t *w)
 {
+    json_run_with(f, d, cycles_requested, r, w, NULL, NULL);
+}
+
+void json_run_with(FILE *f, const design_t *d, long cycles_requested, const run_result_t *r, const warnings_t *w,
+                   void (*more)(FILE *f, void *user), void *user)
+{
     fputs("{\n", f);
     program_members(f, "run", cycles_requested);
     design_members(f, d, r, w, "  ");
+    if (more != NULL) more(f, user);
     fputs("\n}\n", f);
 }
 

@@ -131,6 +131,19 @@ class Requirements(TempDirTestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("all requirements met", r.stdout)
 
+    def test_run_json_carries_the_verdict(self):
+        self.write("req.txt", "duration <= 1.6\np_disp_max <= 6e6\n")
+        r = self.dosesim("run", "--cycles", "1", "--require", "req.txt", "--json")
+        self.assertEqual(r.returncode, 4, r.stderr)
+        out = json.loads(r.stdout)
+        self.assertFalse(out["requirements_met"])
+        duration, pressure = out["requirements"]
+        self.assertEqual(duration["requirement"], "duration <= 1.6")
+        self.assertEqual(duration["value"], out["cycles"][-1]["duration"])
+        self.assertEqual(duration["margin"], 1.6 - out["cycles"][-1]["duration"])
+        self.assertTrue(duration["met"])
+        self.assertFalse(pressure["met"])
+
     def test_compare_names_the_designs_meeting_every_requirement_best_first(self):
         self.write("a.ini", "drive = cam\n[dispenser]\nbore = 0.0196\n")
         self.write("b.ini", "drive = cam\n[dispenser]\nbore = 0.0197\n[gear]\nratio = 12\n")
