@@ -34,6 +34,11 @@ static const char style[] =
     "p.none{border-left:4px solid #d55e00;background:#fff4ec;padding:6px 10px}\n"
     "footer{margin-top:32px;color:#666;font-size:12px;border-top:1px solid #ddd;padding-top:6px}\n";
 
+/* A scatter plot draws at most this many of the designs that miss a requirement (evenly chosen);
+ * feasible designs and the front are always all drawn. It keeps a 10 000-design study's report
+ * a few megabytes. */
+enum { MAX_GREY_POINTS = 1500 };
+
 /* Colours: designs that ran but miss a requirement, feasible ones, the Pareto front. */
 #define GREY "#9a9a9a"
 #define BLUE "#0072B2"
@@ -232,10 +237,15 @@ static void scatter_plot(FILE *f, const scatter_t *p, const double *x, const dou
     escape_xml(f, p->ylabel);
     fputs("</text>\n", f);
     static const char *const colours[] = {NULL, GREY, BLUE, ORANGE};
+    size_t grey = 0;
+    for (size_t i = 0; i < n; i++) grey += kind[i] == 1;
+    size_t stride = grey > MAX_GREY_POINTS ? (grey + MAX_GREY_POINTS - 1) / MAX_GREY_POINTS : 1;
     for (int layer = 1; layer <= 3; layer++) { /* the front drawn last, on top */
         fprintf(f, "<g fill=\"%s\" fill-opacity=\"%s\">", colours[layer], layer == 1 ? "0.5" : "0.85");
+        size_t seen = 0;
         for (size_t i = 0; i < n; i++) {
             if (kind[i] != layer || !isfinite(x[i]) || !isfinite(y[i])) continue;
+            if (layer == 1 && seen++ % stride != 0) continue; /* a large study: every stride-th grey point */
             double px = LEFT + (x[i] - ax.lo) / (ax.hi - ax.lo) * pw, py = TOP + ph - (y[i] - ay.lo) / (ay.hi - ay.lo) * ph;
             fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%s\"/>", px, py, layer == 3 ? "3.2" : "2.2");
         }
@@ -390,8 +400,9 @@ void study_report_write(FILE *f, const study_table_t *s, const char *title)
         heat_map(f, s, &sens, sens.rank, 1.0, "heatmap-rank", "Spearman's rank correlation over the study.");
         fputs("</div>\n<h2 id=\"pareto-front\">Pareto front</h2>\n", f);
         pareto_section(f, s, &pareto, kind, x, y);
-        fputs("<h2 id=\"scatter\">Each figure against each parameter</h2>\n<p>Grey: ran, missed a requirement; blue: "
-              "feasible; orange: on the Pareto front.</p>\n", f);
+        fprintf(f, "<h2 id=\"scatter\">Each figure against each parameter</h2>\n<p>Grey: ran, missed a requirement%s; "
+                "blue: feasible; orange: on the Pareto front.</p>\n",
+                s->nrows > MAX_GREY_POINTS ? " (at most 1500 of them drawn, evenly chosen)" : "");
         scatter_plots(f, s, &sens, kind, x, y);
     }
     fprintf(f, "<footer>dosesim %s, libdose %s</footer>\n</body>\n</html>\n", dose_version_string(), dose_version_string());
