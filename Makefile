@@ -46,6 +46,14 @@ LIB_OBJS := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
 LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h)
 
 CLI_SRCS := $(sort $(wildcard cli/*.c))
+# dosesim optimize searches with NLopt when pkg-config finds it; without it dosesim is built
+# without that command (and says so), so that `make run` works on a bare machine.
+HAVE_NLOPT ?= $(shell pkg-config --exists nlopt 2>/dev/null && echo 1)
+CLI_CFLAGS := $(if $(HAVE_NLOPT),-DHAVE_NLOPT=1 $(shell pkg-config --cflags nlopt))
+CLI_LIBS := $(if $(HAVE_NLOPT),$(shell pkg-config --libs nlopt)) -pthread
+ifneq ($(HAVE_NLOPT),1)
+$(info dosesim: NLopt not found by pkg-config (Debian: libnlopt-dev); building without 'dosesim optimize')
+endif
 CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/cli/%.o,$(CLI_SRCS))
 DOSESIM := $(if $(CLI_SRCS),$(BUILD)/dosesim)
 # dosesim-mpi (mpi/dosesim_mpi.c): dosesim sweep across MPI ranks, built when mpicc is found.
@@ -113,18 +121,18 @@ $(BUILD)/libdose.so: $(BUILD)/$(SONAME)
 # dosesim sweep runs designs on threads (cli/study_pool.c): -pthread.
 $(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -pthread -c $< -o $@
+	$(CC) $(ALL_CFLAGS) $(CLI_CFLAGS) -pthread -c $< -o $@
 
 $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) -lm
+	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) $(CLI_LIBS) -lm
 
 # The MPI program shares every object of dosesim but its main.
 $(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile
 	@mkdir -p $(dir $@)
-	$(MPICC) $(ALL_CFLAGS) -Icli -pthread -c $< -o $@
+	$(MPICC) $(ALL_CFLAGS) $(CLI_CFLAGS) -Icli -pthread -c $< -o $@
 
 $(BUILD)/dosesim-mpi: $(BUILD)/mpi/dosesim_mpi.o $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJS)) $(STATIC)
-	$(MPICC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $^ -lm
+	$(MPICC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $^ $(CLI_LIBS) -lm
 
 run: $(DOSESIM)
 	$(BUILD)/dosesim run
@@ -138,6 +146,16 @@ $(BUILD)/tests/test_abi: tests/test_abi.c $(BUILD)/libdose.so include/dose.h
 $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tests/support/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
+
+# tests/test_cli_expr compiles the command line's expression reader into itself.
+$(BUILD)/tests/test_cli_expr: cli/expr.c cli/expr.h tests/expr_cases.txt
+# tests/test_cli_verdict links the command line's objects it tests.
+VERDICT_OBJS := $(addprefix $(BUILD)/cli/,criterion.o diag.o escape.o evaluate.o expr.o figures.o requirements.o \
+                  settings.o study_log.o study_verdict.o)
+$(BUILD)/tests/test_cli_verdict: tests/test_cli_verdict.c $(VERDICT_OBJS) $(TEST_SUPPORT) $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Icli -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(VERDICT_OBJS) $(TEST_SUPPORT) \
+	    $(STATIC) $(CMOCKA_LIBS) -lm
 
 check-deps:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh

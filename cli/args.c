@@ -11,12 +11,13 @@
 #include "diag.h"
 #include "drive.h"
 
-enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4, ON_SWEEP = 8, ON_MERGE = 16 };
+enum { ON_RUN = 1, ON_COMPARE = 2, ON_PARAMS = 4, ON_SWEEP = 8, ON_MERGE = 16, ON_OPTIMIZE = 32, ON_REPORT = 64 };
 
 typedef enum {
     OPT_DRIVE, OPT_CONFIG, OPT_SET, OPT_CYCLES, OPT_RTOL, OPT_METHOD, OPT_CSV, OPT_SAMPLE,
     OPT_SVG, OPT_REPORT, OPT_JSON, OPT_STRICT, OPT_HELP,
-    OPT_VARY, OPT_LHS, OPT_SEED, OPT_DESIGNS, OPT_OUT, OPT_JOBS, OPT_SHARD, OPT_RESUME, OPT_QUIET, OPT_MAX_STEPS
+    OPT_VARY, OPT_LHS, OPT_SEED, OPT_DESIGNS, OPT_OUT, OPT_JOBS, OPT_SHARD, OPT_RESUME, OPT_QUIET, OPT_MAX_STEPS,
+    OPT_MINIMIZE, OPT_SUBJECT_TO, OPT_TARGET_DOSE, OPT_BUDGET, OPT_LOG, OPT_BEST, OPT_REQUIRE, OPT_WRITE_CONFIG
 } option_id_t;
 
 typedef struct option_spec {
@@ -27,30 +28,38 @@ typedef struct option_spec {
 } option_spec_t;
 
 static const option_spec_t specs[] = {
-    {"--drive", OPT_DRIVE, 1, ON_RUN | ON_PARAMS | ON_SWEEP},
-    {"--config", OPT_CONFIG, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
-    {"--set", OPT_SET, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
-    {"--cycles", OPT_CYCLES, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
-    {"--rtol", OPT_RTOL, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
-    {"--method", OPT_METHOD, 1, ON_RUN | ON_COMPARE | ON_SWEEP},
+    {"--drive", OPT_DRIVE, 1, ON_RUN | ON_PARAMS | ON_SWEEP | ON_OPTIMIZE},
+    {"--config", OPT_CONFIG, 1, ON_RUN | ON_COMPARE | ON_SWEEP | ON_OPTIMIZE},
+    {"--set", OPT_SET, 1, ON_RUN | ON_COMPARE | ON_SWEEP | ON_OPTIMIZE},
+    {"--cycles", OPT_CYCLES, 1, ON_RUN | ON_COMPARE | ON_SWEEP | ON_OPTIMIZE},
+    {"--rtol", OPT_RTOL, 1, ON_RUN | ON_COMPARE | ON_SWEEP | ON_OPTIMIZE},
+    {"--method", OPT_METHOD, 1, ON_RUN | ON_COMPARE | ON_SWEEP | ON_OPTIMIZE},
     {"--csv", OPT_CSV, 1, ON_RUN},
     {"--sample", OPT_SAMPLE, 1, ON_RUN | ON_COMPARE},
     {"--svg", OPT_SVG, 1, ON_RUN | ON_COMPARE},
-    {"--report", OPT_REPORT, 1, ON_RUN | ON_COMPARE},
+    {"--report", OPT_REPORT, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
     {"--json", OPT_JSON, 0, ON_RUN | ON_COMPARE | ON_PARAMS},
     {"--strict", OPT_STRICT, 0, ON_RUN | ON_COMPARE},
-    {"--vary", OPT_VARY, 1, ON_SWEEP},
+    {"--vary", OPT_VARY, 1, ON_SWEEP | ON_OPTIMIZE},
     {"--lhs", OPT_LHS, 1, ON_SWEEP},
-    {"--seed", OPT_SEED, 1, ON_SWEEP},
+    {"--seed", OPT_SEED, 1, ON_SWEEP | ON_OPTIMIZE},
     {"--designs", OPT_DESIGNS, 1, ON_SWEEP},
-    {"--out", OPT_OUT, 1, ON_SWEEP | ON_MERGE},
-    {"--jobs", OPT_JOBS, 1, ON_SWEEP},
+    {"--out", OPT_OUT, 1, ON_SWEEP | ON_MERGE | ON_REPORT},
+    {"--jobs", OPT_JOBS, 1, ON_SWEEP | ON_OPTIMIZE},
     {"--shard", OPT_SHARD, 1, ON_SWEEP},
     {"--resume", OPT_RESUME, 0, ON_SWEEP},
     {"--quiet", OPT_QUIET, 0, ON_SWEEP | ON_MERGE},
     {"--max-steps", OPT_MAX_STEPS, 1, ON_SWEEP},
-    {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_SWEEP | ON_MERGE},
-    {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_SWEEP | ON_MERGE},
+    {"--minimize", OPT_MINIMIZE, 1, ON_OPTIMIZE | ON_COMPARE},
+    {"--subject-to", OPT_SUBJECT_TO, 1, ON_OPTIMIZE},
+    {"--target-dose", OPT_TARGET_DOSE, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--budget", OPT_BUDGET, 1, ON_OPTIMIZE},
+    {"--log", OPT_LOG, 1, ON_OPTIMIZE},
+    {"--best", OPT_BEST, 1, ON_OPTIMIZE},
+    {"--require", OPT_REQUIRE, 1, ON_RUN | ON_COMPARE | ON_OPTIMIZE},
+    {"--write-config", OPT_WRITE_CONFIG, 1, ON_RUN},
+    {"--help", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_SWEEP | ON_MERGE | ON_OPTIMIZE | ON_REPORT},
+    {"-h", OPT_HELP, 0, ON_RUN | ON_COMPARE | ON_PARAMS | ON_SWEEP | ON_MERGE | ON_OPTIMIZE | ON_REPORT},
 };
 
 const char *args_command_name(command_t c)
@@ -61,6 +70,8 @@ const char *args_command_name(command_t c)
     case COMMAND_PARAMS: return "params";
     case COMMAND_SWEEP: return "sweep";
     case COMMAND_MERGE: return "merge";
+    case COMMAND_OPTIMIZE: return "optimize";
+    case COMMAND_REPORT: return "report";
     default: return "";
     }
 }
@@ -72,6 +83,8 @@ static command_t command_from_name(const char *name)
     if (strcmp(name, "params") == 0) return COMMAND_PARAMS;
     if (strcmp(name, "sweep") == 0) return COMMAND_SWEEP;
     if (strcmp(name, "merge") == 0) return COMMAND_MERGE;
+    if (strcmp(name, "optimize") == 0) return COMMAND_OPTIMIZE;
+    if (strcmp(name, "report") == 0) return COMMAND_REPORT;
     return COMMAND_NONE;
 }
 
@@ -82,6 +95,8 @@ static int command_bit(command_t c)
     case COMMAND_COMPARE: return ON_COMPARE;
     case COMMAND_SWEEP: return ON_SWEEP;
     case COMMAND_MERGE: return ON_MERGE;
+    case COMMAND_OPTIMIZE: return ON_OPTIMIZE;
+    case COMMAND_REPORT: return ON_REPORT;
     default: return ON_PARAMS;
     }
 }
@@ -152,6 +167,18 @@ static int parse_shard(const char *text, options_t *o)
         return -1;
     }
     o->shard_k = k, o->shard_m = m;
+    return 0;
+}
+
+static int parse_target_dose(const char *text, double *out)
+{
+    char *end;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v) || v <= 0.0) {
+        diag_error("--target-dose '%s': expected a volume in m^3 > 0 (e.g. 6e-6 for 6 mL)", text);
+        return -1;
+    }
+    *out = v;
     return 0;
 }
 
@@ -232,6 +259,21 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
     case OPT_RESUME: o->resume = 1; return 0;
     case OPT_QUIET: o->quiet = 1; return 0;
     case OPT_MAX_STEPS: return parse_count("--max-steps", value, 1, 1000000000000ULL, &o->max_steps);
+    case OPT_MINIMIZE:
+        if (o->minimize != NULL || *value == '\0') {
+            diag_error(o->minimize != NULL ? "--minimize given twice (one criterion: weigh its parts, "
+                       "e.g. '1.0*dose_error + 0.2*duration')" : "--minimize needs an expression");
+            return -1;
+        }
+        o->minimize = value;
+        return 0;
+    case OPT_SUBJECT_TO: o->subject_to[o->nsubject_to++] = value; return 0;
+    case OPT_TARGET_DOSE: return parse_target_dose(value, &o->target_dose);
+    case OPT_BUDGET: return parse_long("--budget", value, 2, 100000000L, &o->budget);
+    case OPT_LOG: return set_path(&o->log_path, "--log", value);
+    case OPT_BEST: return set_path(&o->best_path, "--best", value);
+    case OPT_REQUIRE: return set_path(&o->require_path, "--require", value);
+    case OPT_WRITE_CONFIG: return set_path(&o->write_config_path, "--write-config", value);
     }
     return 0;
 }
@@ -239,10 +281,12 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
 /* Two outputs to one file would overwrite each other. */
 static int check_distinct_outputs(const options_t *o)
 {
-    const char *paths[] = {o->csv_path, o->svg_path, o->report_path};
-    const char *names[] = {"--csv", "--svg", "--report"};
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++)
+    const char *paths[] = {o->csv_path, o->svg_path, o->report_path, o->log_path, o->best_path,
+                           o->write_config_path, o->out_path};
+    const char *names[] = {"--csv", "--svg", "--report", "--log", "--best", "--write-config", "--out"};
+    enum { NOUT = sizeof paths / sizeof paths[0] };
+    for (int i = 0; i < NOUT; i++)
+        for (int j = i + 1; j < NOUT; j++)
             if (paths[i] != NULL && paths[j] != NULL && strcmp(paths[i], paths[j]) == 0) {
                 diag_error("%s and %s name the same file '%s'", names[i], names[j], paths[i]);
                 return -1;
@@ -261,6 +305,10 @@ static int parse_command_options(int argc, char **argv, options_t *o)
         for (size_t k = 0; k < sizeof specs / sizeof specs[0]; k++)
             if (strlen(specs[k].name) == name_len && strncmp(specs[k].name, arg, name_len) == 0)
                 spec = &specs[k];
+        if (spec == NULL && command == COMMAND_REPORT && arg[0] != '-' && o->study_path == NULL) {
+            o->study_path = arg; /* dosesim report STUDY.csv */
+            continue;
+        }
         if (spec == NULL && command == COMMAND_MERGE && arg[0] != '-') {
             o->parts[o->nparts++] = arg; /* merge PARTS... */
             continue;
@@ -308,8 +356,10 @@ int args_parse(int argc, char **argv, options_t *o)
     o->seed = 1;
     o->shard_k = o->shard_m = 1;
     o->max_steps = DEFAULT_SWEEP_MAX_STEPS;
+    o->target_dose = (double)NAN;
+    o->budget = DEFAULT_BUDGET;
     if (argc < 2) {
-        diag_error("no command given (run, compare, params, sweep or merge; see 'dosesim --help')");
+        diag_error("no command given (run, compare, params, sweep, merge, optimize or report; see 'dosesim --help')");
         return EXIT_USAGE;
     }
     const char *first = argv[1];
@@ -324,14 +374,14 @@ int args_parse(int argc, char **argv, options_t *o)
     if (strcmp(first, "help") == 0) {
         o->command = COMMAND_HELP;
         if (argc > 2 && (o->help_for = command_from_name(argv[2])) == COMMAND_NONE) {
-            diag_error("help: unknown command '%s' (run, compare, params, sweep or merge)", argv[2]);
+            diag_error("help: unknown command '%s' (run, compare, params, sweep, merge, optimize or report)", argv[2]);
             return EXIT_USAGE;
         }
         return EXIT_DONE;
     }
     o->command = command_from_name(first);
     if (o->command == COMMAND_NONE) {
-        diag_error("unknown command '%s' (run, compare, params, sweep or merge; see 'dosesim --help')", first);
+        diag_error("unknown command '%s' (run, compare, params, sweep, merge, optimize or report; see 'dosesim --help')", first);
         return EXIT_USAGE;
     }
     /* Every option could be a --config or a --set: argc bounds both lists. */
@@ -339,7 +389,8 @@ int args_parse(int argc, char **argv, options_t *o)
     o->overrides = calloc((size_t)argc, sizeof *o->overrides);
     o->varies = calloc((size_t)argc, sizeof *o->varies);
     o->parts = calloc((size_t)argc, sizeof *o->parts);
-    if (o->configs == NULL || o->overrides == NULL || o->varies == NULL || o->parts == NULL) {
+    o->subject_to = calloc((size_t)argc, sizeof *o->subject_to);
+    if (o->configs == NULL || o->overrides == NULL || o->varies == NULL || o->parts == NULL || o->subject_to == NULL) {
         diag_error("out of memory");
         return EXIT_USAGE;
     }
@@ -353,6 +404,8 @@ void args_free(options_t *o)
     free((void *)o->configs);
     free((void *)o->varies);
     free((void *)o->parts);
-    o->overrides = NULL, o->configs = NULL, o->varies = NULL, o->parts = NULL;
+    free((void *)o->subject_to);
+    o->overrides = NULL, o->configs = NULL, o->varies = NULL, o->parts = NULL, o->subject_to = NULL;
+    o->nsubject_to = 0;
     o->noverrides = o->nconfigs = 0;
 }

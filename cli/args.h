@@ -11,6 +11,8 @@ typedef enum {
     COMMAND_PARAMS,
     COMMAND_SWEEP,   /* dosesim sweep: a parameter study (docs/dosesim.md, "sweep") */
     COMMAND_MERGE,   /* dosesim merge: the shards of a study into one file */
+    COMMAND_OPTIMIZE, /* cli/cmd_optimize.c */
+    COMMAND_REPORT,   /* cli/cmd_report.c */
     COMMAND_HELP,    /* dosesim --help, dosesim help [COMMAND] */
     COMMAND_VERSION  /* dosesim --version */
 } command_t;
@@ -51,7 +53,18 @@ typedef struct options {
     int cycles_given;          /* --cycles was on the command line */
     const char **parts;        /* merge: the part files, in order */
     size_t nparts;
+    /* optimize, report and the requirements (docs/dosesim.md, "Optimisation"); --vary, --seed,
+     * --jobs and --out above serve them too */
+    const char *minimize;      /* --minimize EXPR */
+    const char **subject_to;   /* --subject-to CONSTRAINT, in order */
+    size_t nsubject_to;
+    double target_dose;        /* --target-dose V, m^3; NaN when not given */
+    long budget;               /* --budget N evaluations (default DEFAULT_BUDGET) */
+    const char *log_path, *best_path, *require_path, *write_config_path;
+    const char *study_path;    /* report: the study file */
 } options_t;
+
+enum { DEFAULT_BUDGET = 300 };
 
 /* The per-design step cap of a sweep (docs/dosesim.md, "sweep"): some 800 cycles of the default
  * designs, so only a design that has lost its way reaches it. */

@@ -1,6 +1,7 @@
 /* dosesim run: one design, N cycles. The table is printed a row per cycle as they end; the CSV
  * is written while the run goes (its rows are not kept in memory); the samples are kept only
  * when a figure is wanted. Whatever happens in the run, the outputs get what was computed. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,8 +11,10 @@
 #include "design.h"
 #include "diag.h"
 #include "drive.h"
+#include "ini_write.h"
 #include "json.h"
 #include "outputs.h"
+#include "requirements.h"
 #include "simulate.h"
 #include "table.h"
 #include "warnings.h"
@@ -56,6 +59,45 @@ static void print_title(const design_t *d, long cycles)
            cycles, cycles == 1 ? "" : "s", d->config ? d->config : "built-in defaults");
 }
 
+/* --write-config: the complete effective design, every parameter, so the file alone reproduces it. */
+static int write_config(outfile_t *f, const design_t *d)
+{
+    char comment[256];
+    snprintf(comment, sizeof comment, "the complete design of 'dosesim run'%s%s (dosesim %s)", d->config ? " of " : "",
+             d->config ? d->config : "", dose_version_string());
+    ini_write_design(f->f, d->model, comment);
+    return outfile_commit(f) == 0 ? EXIT_DONE : EXIT_IO;
+}
+
+/* --require: the verdict of each requirement on the run (its last cycle, dose_spread over all). */
+typedef struct verdict {
+    double values[CRITERION_MAX_NAMES];
+    const requirements_t *req;
+    int met;
+} verdict_t;
+
+static void judge(const options_t *o, const criterion_names_t *names, const requirements_t *req,
+                  const run_result_t *result, verdict_t *v)
+{
+    criterion_input_t in = {result->cycles, result->ncycles, result->status != DOSE_OK, o->target_dose};
+    criterion_values(names, &in, v->values);
+    v->req = req;
+    v->met = result->status == DOSE_OK;
+    for (size_t k = 0; k < req->count; k++) {
+        double margin = constraint_margin(&req->items[k].constraint, v->values, NULL, NULL);
+        if (!constraint_met(&req->items[k].constraint, margin)) v->met = 0;
+    }
+}
+
+/* The verdict in the JSON: "requirements" (each with its value, limit, margin, met) and "met". */
+static void verdict_json(FILE *f, void *user)
+{
+    const verdict_t *v = user;
+    fputs(",\n  \"requirements\": ", f);
+    requirements_json(f, v->req, v->values);
+    fprintf(f, ",\n  \"requirements_met\": %s", v->met ? "true" : "false");
+}
+
 int command_run(const options_t *o)
 {
     design_t design;
@@ -65,8 +107,24 @@ int command_run(const options_t *o)
         design_free(&design);
         return rc;
     }
+    criterion_names_t names;
+    criterion_names_init(&names);
+    requirements_t req = {NULL, 0, 0};
+    if (o->require_path != NULL &&
+        requirements_read(&req, &names, o->require_path, !isnan(o->target_dose), o->cycles) != 0) {
+        requirements_free(&req);
+        design_free(&design);
+        return EXIT_USAGE;
+    }
     outputs_t out;
-    if ((rc = outputs_open(&out, o)) != EXIT_DONE) {
+    outfile_t config_out = {NULL, NULL, NULL};
+    if ((rc = outputs_open(&out, o)) == EXIT_DONE && o->write_config_path != NULL &&
+        outfile_open(&config_out, o->write_config_path) != 0) {
+        outputs_abort(&out);
+        rc = EXIT_USAGE;
+    }
+    if (rc != EXIT_DONE) {
+        requirements_free(&req);
         design_free(&design);
         return rc;
     }
@@ -84,12 +142,16 @@ int command_run(const options_t *o)
 
     warnings_t warnings;
     if (warnings_collect(&design, &result, &warnings) != 0) diag_error("out of memory collecting the warnings");
+    verdict_t verdict;
+    if (req.count > 0) judge(o, &names, &req, &result, &verdict);
     if (o->json) {
-        json_run(stdout, &design, o->cycles, &result, &warnings);
+        json_run_with(stdout, &design, o->cycles, &result, &warnings, req.count > 0 ? verdict_json : NULL, &verdict);
     } else if (warnings.count > 0) {
         putchar('\n');
         table_warnings(stdout, &warnings, NULL);
     }
+    if (req.count > 0 && !o->json) putchar('\n'), requirements_table(stdout, &req, verdict.values, NULL);
+    int verdict_rc = req.count > 0 && !verdict.met ? EXIT_UNMET : EXIT_DONE;
     fflush(stdout);
 
     double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);
@@ -102,6 +164,8 @@ int command_run(const options_t *o)
     plot_t plot = {title, "time t, s", &trace, 1, starts, starts ? result.ncycles : 0};
     report_t report = {&design, &result, &warnings, 1, 0, o->cycles, &plot};
     int io_rc = outputs_finish(&out, &plot, &report);
+    if (o->write_config_path != NULL && write_config(&config_out, &design) != EXIT_DONE) io_rc = EXIT_IO;
+    requirements_free(&req);
 
     if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
     size_t suspicious = warnings_suspicious(&warnings);
@@ -117,5 +181,5 @@ int command_run(const options_t *o)
     design_free(&design);
     if (sim_rc != EXIT_DONE) return sim_rc;
     if (ferror(stdout)) return EXIT_IO;
-    return io_rc;
+    return io_rc != EXIT_DONE ? io_rc : verdict_rc;
 }

@@ -9,5 +9,7 @@ int command_compare(const options_t *o);
 int command_params(const options_t *o);
 int command_sweep(const options_t *o);
 int command_merge(const options_t *o);
+int command_optimize(const options_t *o);
+int command_report(const options_t *o);
 
 #endif

@@ -25,6 +25,8 @@ int main(int argc, char **argv)
         case COMMAND_PARAMS: rc = command_params(&o); break;
         case COMMAND_SWEEP: rc = command_sweep(&o); break;
         case COMMAND_MERGE: rc = command_merge(&o); break;
+        case COMMAND_OPTIMIZE: rc = command_optimize(&o); break;
+        case COMMAND_REPORT: rc = command_report(&o); break;
         case COMMAND_NONE: rc = EXIT_USAGE; break;
         }
     }

@@ -29,6 +29,8 @@ from .model import (COLUMNS, DRIVES, Cycle, CycleTable, Mode, Model, Parameter, 
 
 from .plotting import plot  # matplotlib itself is imported when a figure is drawn
 from .study import sweep
+from . import expr
+from .optimization import OptimizeResult, optimize, sensitivity  # scipy and pandas imported when called
 
 
 __version__ = "1.1.0"
@@ -40,4 +42,5 @@ __all__ = [
     "DoseError", "InvalidArgumentError", "InvalidParameterError", "UnknownParameterError",
     "InconsistentParametersError", "StallError", "IntegrationError", "CallbackError",
     "StateError", "OutOfMemoryError", "OutOfRangeError", "LibraryError",
+    "optimize", "sensitivity", "OptimizeResult", "expr",
 ]
