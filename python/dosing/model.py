@@ -369,13 +369,13 @@ UNITS = {"t": "s", "phi": "rad", "omega": "rad/s", "x": "m", "v": "m/s", "p_pow"
 _COLUMN_SOURCE = {"Q1": "q_delivery", "Q2": "q_supply"}
 
 
-def _numpy():
-    """numpy, which only trajectories need: the rest of the binding runs on any Python 3."""
+def _numpy(what="trajectories (Model.simulate)"):
+    """numpy, which only trajectories and studies need: the rest of the binding runs on any Python 3."""
     try:
         import numpy
     except ImportError:
-        raise ImportError("dosing: trajectories (Model.simulate) need numpy: apt-get install python3-numpy, "
-                          "or pip install numpy") from None
+        raise ImportError("dosing: %s need numpy: apt-get install python3-numpy, or pip install numpy"
+                          % what) from None
     return numpy
 
 

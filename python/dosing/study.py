@@ -25,11 +25,9 @@ import math
 import os
 from collections.abc import Mapping
 
-import numpy as np
-
 from . import _lib
 from .errors import EMAXSTEPS, ESTALL, DoseError
-from .model import Model, _CYCLE_FIELDS, param_info
+from .model import Model, _CYCLE_FIELDS, _numpy, param_info
 
 __all__ = ["sweep", "DEFAULT_MAX_STEPS", "STATUS_WORDS"]
 
@@ -347,6 +345,7 @@ def sweep(base="hydraulic", vary=None, lhs=None, seed=1, designs=None, cycles=3,
 
 
 def _table(names, rows):
+    np = _numpy("studies (dosing.sweep)")
     cols = columns(names)
     data = {}
     for k, name in enumerate(cols):
