@@ -216,7 +216,7 @@ static int cvode_cycle(void *ctx, row_t *r)
     dose_model_t *m = cv->m;
     const model_drive_t *ops = m->ops;
     dose_reset(m);
-    if (model_validate(m) != DOSE_OK) {
+    if (dose_model_validate(m) != DOSE_OK) {
         fprintf(stderr, "cvode: %s\n", m->error);
         return -1;
     }

@@ -54,8 +54,8 @@ static void test_internal_symbols_are_hidden(void **state)
     assert_non_null(dlsym(lib, "dose_version"));
     assert_non_null(dlsym(lib, "dose_run_cycle"));
     assert_non_null(dlsym(lib, "dose_ode_advance"));
-    const char *internal[] = {"params_find", "model_derive", "motor_kloss", "valve_flow",
-                              "cam_lift", "model_validate", "hydraulic_drive", "cam_drive"};
+    const char *internal[] = {"dose_params_find", "dose_model_derive", "dose_motor_kloss", "dose_valve_flow",
+                              "dose_cam_lift", "dose_model_validate", "dose_drive_hydraulic", "dose_drive_cam"};
     for (size_t i = 0; i < sizeof internal / sizeof internal[0]; i++) {
         if (dlsym(lib, internal[i]) != NULL) fail_msg("internal symbol %s is exported", internal[i]);
     }

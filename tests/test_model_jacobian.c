@@ -103,7 +103,7 @@ static void test_hydraulic_jacobian_matches_differences(void **state)
     (void)state;
     dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
     assert_non_null(m);
-    assert_true(m->ops->jacobian == hydraulic_jacobian);
+    assert_true(m->ops->jacobian == dose_hydraulic_jacobian);
     hydraulic_states(m, "hydraulic");
     m->pressure_atol = 0.06; /* as at rtol 1e-8: nothing here is near a valve's kink */
     hydraulic_states(m, "hydraulic, rtol 1e-8");
@@ -158,7 +158,7 @@ static int cam_states(dose_model_t *m, const char *label)
                 for (size_t a = 0; a < sizeof p_disp_values / sizeof p_disp_values[0]; a++) {
                     double phi = m->derived.phase_start[phase] + fractions[f] * m->derived.phase_length[phase];
                     m->x.phi = phi, m->x.omega = omegas[w], m->x.p_disp = p_disp_values[a];
-                    cam_locate_phase(m, phi, omegas[w] > 0.0 ? 1 : -1);
+                    dose_cam_locate_phase(m, phi, omegas[w] > 0.0 ? 1 : -1);
                     assert_int_equal(m->cam_phase, phase);
                     m->ops->begin_segment(m); /* direction and friction sign of the segment */
                     double y[CAM_N_STATES];
@@ -178,7 +178,7 @@ static void test_cam_jacobian_matches_differences(void **state)
     const int laws[] = {CAM_POLY7, CAM_POLY5, CAM_CYCLOIDAL, CAM_HARMONIC};
     for (size_t k = 0; k < 4; k++) {
         dose_model_t *m = dose_model_new(DOSE_DRIVE_CAM);
-        assert_true(m->ops->jacobian == cam_jacobian);
+        assert_true(m->ops->jacobian == dose_cam_jacobian);
         set_or_fail(m, "cam.law", laws[k]);
         /* all four phases present */
         set_or_fail(m, "cam.rise", 2.4);
@@ -215,7 +215,7 @@ static void cam_at(dose_model_t *m, double fraction, double p_disp, double *y, d
 {
     double phi = fraction * m->derived.phase_length[CAM_PHASE_RISE];
     m->x.phi = phi, m->x.omega = 10.4, m->x.p_disp = p_disp;
-    cam_locate_phase(m, phi, 1);
+    dose_cam_locate_phase(m, phi, 1);
     m->ops->begin_segment(m);
     m->ops->pack(m, y);
     assert_int_equal(m->ops->rhs(0.0, y, f, m), 0);
@@ -235,7 +235,7 @@ static void test_valve_entries_near_the_kink(void **state)
     /* the rise's end: the plunger asks a small flow q_eq = A2 v of the delivery valve */
     const double fraction = 0.977;
     cam_at(m, fraction, pp, y, f, jac);
-    assert_int_equal(cam_profile(m, y[CAM_PHI], lift), 0);
+    assert_int_equal(dose_cam_profile(m, y[CAM_PHI], lift), 0);
     double q_eq = m->derived.A2 * lift[1] * y[CAM_OMEGA], dp_eq = (q_eq / g) * (q_eq / g);
     assert_true(dp_eq > tol && dp_eq < 10.0 * tol); /* resolved, but within the band of the kink */
 
@@ -258,7 +258,7 @@ static void test_valve_entries_near_the_kink(void **state)
     /* an unresolved equilibrium (the plunger nearly at rest): the chord from the open side too */
     const double fraction_end = 0.99995;
     cam_at(m, fraction_end, pp, y, f, jac);
-    assert_int_equal(cam_profile(m, y[CAM_PHI], lift), 0);
+    assert_int_equal(dose_cam_profile(m, y[CAM_PHI], lift), 0);
     q_eq = m->derived.A2 * lift[1] * y[CAM_OMEGA], dp_eq = (q_eq / g) * (q_eq / g);
     assert_true(q_eq > 0.0 && dp_eq < tol);
     cam_at(m, fraction_end, pp + 0.3, y, f, jac);
@@ -267,7 +267,7 @@ static void test_valve_entries_near_the_kink(void **state)
     /* the plunger drawing back (return phase): within the band the valve is seen closed */
     double phi = m->derived.phase_start[CAM_PHASE_RETURN] + 0.3 * m->derived.phase_length[CAM_PHASE_RETURN];
     m->x.phi = phi, m->x.omega = 10.4, m->x.p_disp = pp + 0.3;
-    cam_locate_phase(m, phi, 1);
+    dose_cam_locate_phase(m, phi, 1);
     m->ops->begin_segment(m);
     m->ops->pack(m, y);
     assert_int_equal(m->ops->rhs(0.0, y, f, m), 0);
@@ -299,7 +299,7 @@ static void test_jacobian_reports_a_failing_hook(void **state)
     double y[HYD_N_STATES] = {0}, f[HYD_N_STATES] = {0}, jac[HYD_N_STATES * HYD_N_STATES];
     y[HYD_OMEGA] = 100.0, y[HYD_P_POW] = 1e5, y[HYD_P_DISP] = 1.5e5;
     m->u = 1.0;
-    assert_true(hydraulic_jacobian(0.0, y, f, jac, m) < 0);
+    assert_true(dose_hydraulic_jacobian(0.0, y, f, jac, m) < 0);
     assert_non_null(strstr(dose_last_error(m), "motor hook"));
     dose_model_free(m);
 }

@@ -469,8 +469,8 @@ static void test_non_finite_jacobian(void **state)
  * shapes are those the step's kernels are instantiated for. */
 static void test_tableaus_are_consistent(void **state)
 {
-    const rosenbrock_tableau_t *tab = method_of(state)->id == DOSE_METHOD_RODAS4 ? &rosenbrock_rodas4
-                                                                               : &rosenbrock_rodas5p;
+    const rosenbrock_tableau_t *tab = method_of(state)->id == DOSE_METHOD_RODAS4 ? &dose_rosenbrock_rodas4
+                                                                               : &dose_rosenbrock_rodas5p;
     assert_int_equal(tab->order, method_of(state)->order);
     assert_true(tab->gamma == method_of(state)->gamma && tab->d[0] == tab->gamma);
     assert_true(tab->chained > 1 && tab->chained < tab->stages);
@@ -583,7 +583,7 @@ static void test_in_caller_memory(void **state)
 /* ---- the small dense LU (both methods' linear algebra) ---------------------------------- */
 
 /* A x = b for a matrix that needs row exchanges (zeros on its diagonal, entries of 1e-3 to
- * 1e5), through ode_lu_factor and ode_lu_substitute: the residual at round-off, the factors
+ * 1e5), through dose_lu_factor and dose_lu_substitute: the residual at round-off, the factors
  * reproducing P A = L D U; a singular matrix reported at the column that fails. */
 #define NLU 6
 
@@ -600,11 +600,11 @@ static void test_lu_solves_with_pivoting(void **state)
     for (int i = 0; i < NLU; i++)
         b[i] = 1.0 + i;
     memcpy(lu, a, sizeof lu);
-    assert_int_equal(ode_lu_factor(NLU, lu, rows), 0);
+    assert_int_equal(dose_lu_factor(NLU, lu, rows), 0);
     assert_int_equal(rows[0], 5);
     for (int i = 0; i < NLU; i++)
         x[i] = b[rows[i]];
-    ode_lu_substitute(NLU, lu, x);
+    dose_lu_substitute(NLU, lu, x);
     double norm_a = 0.0;
     for (int i = 0; i < NLU * NLU; i++)
         norm_a = fmax(norm_a, fabs(a[i]));
@@ -630,7 +630,7 @@ static void test_lu_solves_with_pivoting(void **state)
     /* two equal rows: singular at the last column */
     memcpy(lu, a, sizeof lu);
     memcpy(lu + 4 * NLU, lu + 2 * NLU, NLU * sizeof *lu);
-    assert_int_equal(ode_lu_factor(NLU, lu, rows), NLU);
+    assert_int_equal(dose_lu_factor(NLU, lu, rows), NLU);
 }
 
 #define FOR_BOTH(test) \

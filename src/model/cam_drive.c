@@ -30,31 +30,31 @@ enum {
 
 static const int root_directions[N_ROOTS] = {0, 0, -1, +1, -1, +1, -1, +1};
 
-int cam_profile(const dose_model_t *m, double phi, double s[3])
+int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
 {
     const model_params_t *p = &m->params;
     if ((int)p->cam_law == CAM_USER && m->cam_hook != NULL) {
         double phi_rev = phi - TWO_PI * floor(phi / TWO_PI);
         if (m->cam_hook(phi_rev, s, m->cam_user) != 0)
-            return model_fail(m, DOSE_ECALLBACK, "cam hook failed at phi = %g rad", phi_rev);
+            return dose_model_fail(m, DOSE_ECALLBACK, "cam hook failed at phi = %g rad", phi_rev);
         if (!isfinite(s[0]) || !isfinite(s[1]) || !isfinite(s[2]))
-            return model_fail(m, DOSE_ECALLBACK, "cam hook returned a non-finite value at phi = %g rad", phi_rev);
+            return dose_model_fail(m, DOSE_ECALLBACK, "cam hook returned a non-finite value at phi = %g rad", phi_rev);
         return 0;
     }
-    cam_phase_profile((int)p->cam_law, m->cam_phase, p->plunger_stroke, m->derived.phase_length[m->cam_phase],
-                      cam_phase_tau(m, phi), s);
+    dose_cam_phase_profile((int)p->cam_law, m->cam_phase, p->plunger_stroke, m->derived.phase_length[m->cam_phase],
+                      dose_cam_phase_tau(m, phi), s);
     return 0;
 }
 
 /* The segment entered its phase at the phase's start (turning forward) or its end (turning
- * backward), and its state may lie an ulp outside on that side: cam_locate_phase takes a state
+ * backward), and its state may lie an ulp outside on that side: dose_cam_locate_phase takes a state
  * within a few ulps of a boundary for the phase it turns into. There tau is held to the
  * phase: the law continued past its end turns back, at tau = -1e-16 a velocity of -1e-46 m/s,
  * which the stiff method's valve slopes (jacobian.c) read as the plunger drawing back (the
  * first step then passed the displaced liquid back through the supply valve, the dose 8e-5
  * short). Past the far end the law is continued: the stages of the step that crosses it, which
  * the phase-end root cuts. */
-double cam_phase_tau(const dose_model_t *m, double phi)
+double dose_cam_phase_tau(const dose_model_t *m, double phi)
 {
     const double tau = (phi - m->cam_phase_start) / m->derived.phase_length[m->cam_phase];
     if (m->cam_direction > 0 && tau < 0.0) return 0.0;
@@ -71,7 +71,7 @@ static int next_phase(const dose_model_t *m, int phase, int step)
     return phase;
 }
 
-void cam_locate_phase(dose_model_t *m, double phi, int dir)
+void dose_cam_locate_phase(dose_model_t *m, double phi, int dir)
 {
     const model_derived_t *d = &m->derived;
     double revolution = TWO_PI * floor(phi / TWO_PI);
@@ -93,7 +93,7 @@ void cam_locate_phase(dose_model_t *m, double phi, int dir)
     }
     m->cam_phase = phase;
     m->cam_phase_start = start;
-    m->cam_direction = dir > 0 ? 1 : -1; /* the side the phase is entered from (cam_phase_tau) */
+    m->cam_direction = dir > 0 ? 1 : -1; /* the side the phase is entered from (dose_cam_phase_tau) */
 }
 
 /* The integrator's vector: phi, V_out, V_in and E_m from the segment's origin. */
@@ -112,12 +112,12 @@ static void unpack(dose_model_t *m, const double *y)
     s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
     s->p_pow = 0.0;
     double lift[3] = {0.0, 0.0, 0.0};
-    (void)cam_profile(m, s->phi, lift); /* a failing hook is reported by the right-hand side */
+    (void)dose_cam_profile(m, s->phi, lift); /* a failing hook is reported by the right-hand side */
     s->x = lift[0];
     s->v = lift[1] * s->omega;
 }
 
-double cam_pressure_angle(const dose_model_t *m, const double lift[3])
+double dose_cam_pressure_angle(const dose_model_t *m, const double lift[3])
 {
     return atan((lift[1] - m->params.cam_eccentricity) / (lift[0] + m->derived.cam_s0));
 }
@@ -126,8 +126,8 @@ double cam_pressure_angle(const dose_model_t *m, const double lift[3])
 static double follower_rest_force(const dose_model_t *m, const double lift[3], double omega, double p_disp)
 {
     double v = lift[1] * omega;
-    double friction = plunger_friction(m, v, 0.0, p_disp) * (double)m->cam_motion_sign;
-    return -plunger_driving_force(m, lift[0], 0.0, p_disp) + friction;
+    double friction = dose_plunger_friction(m, v, 0.0, p_disp) * (double)m->cam_motion_sign;
+    return -dose_plunger_driving_force(m, lift[0], 0.0, p_disp) + friction;
 }
 
 /* The shaft at rest (omega = 0): the torque that would turn it forward, static friction left
@@ -135,9 +135,9 @@ static double follower_rest_force(const dose_model_t *m, const double lift[3], d
 static double rest_torque(const dose_model_t *m, const double lift[3], double p_disp, double *held)
 {
     const model_params_t *p = &m->params;
-    double drive_torque = m->u * model_motor_torque(m, 0.0) * p->gear_ratio * p->gear_efficiency;
-    *held = fabs(lift[1]) * plunger_breakaway(m, 0.0, p_disp);
-    return drive_torque + lift[1] * plunger_driving_force(m, lift[0], 0.0, p_disp);
+    double drive_torque = m->u * dose_motor_torque(m, 0.0) * p->gear_ratio * p->gear_efficiency;
+    *held = fabs(lift[1]) * dose_plunger_breakaway(m, 0.0, p_disp);
+    return drive_torque + lift[1] * dose_plunger_driving_force(m, lift[0], 0.0, p_disp);
 }
 
 static int rhs(double t, const double *y, double *dydt, void *user)
@@ -148,12 +148,12 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     const model_derived_t *d = &m->derived;
     double phi = m->origin.phi + y[Y_PHI], omega = y[Y_OMEGA], p_disp = y[Y_P_DISP];
     double lift[3];
-    if (cam_profile(m, phi, lift) != 0) return -1;
+    if (dose_cam_profile(m, phi, lift) != 0) return -1;
 
     double omega_m = p->gear_ratio * omega;
-    double motor = m->u * model_motor_torque(m, omega_m);
+    double motor = m->u * dose_motor_torque(m, omega_m);
     if (!isfinite(motor)) {
-        model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
+        dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
         return -1;
     }
     double drive_torque = motor * p->gear_ratio * p->gear_efficiency;
@@ -167,7 +167,7 @@ static int rhs(double t, const double *y, double *dydt, void *user)
                                     p->shaft_viscous_friction * omega) /
                                        (d->inertia + inertial * sp * sp);
     double q_out, q_in;
-    dispenser_valve_flows(m, p_disp, &q_out, &q_in);
+    dose_dispenser_valve_flows(m, p_disp, &q_out, &q_in);
     dydt[Y_P_DISP] = (d->A2 * sp * omega - q_out + q_in) /
                      (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - lift[0])));
     dydt[Y_V_OUT] = q_out;
@@ -198,7 +198,7 @@ static int roots(double t, const double *y, double *g, void *user)
     g[R_BREAKAWAY] = -1.0;
     if (m->cam_stuck) {
         double lift[3], held;
-        if (cam_profile(m, m->origin.phi + y[Y_PHI], lift) != 0) return -1;
+        if (dose_cam_profile(m, m->origin.phi + y[Y_PHI], lift) != 0) return -1;
         g[R_BREAKAWAY] = fabs(rest_torque(m, lift, y[Y_P_DISP], &held)) - held;
     }
     return 0;
@@ -240,7 +240,7 @@ static void settle(dose_model_t *m)
     if (m->x.omega > 0.0) m->cam_direction = 1;
     if (m->x.omega < 0.0) m->cam_direction = -1;
     /* (a failing hook is reported by the right-hand side) */
-    if (m->x.omega != 0.0 || cam_profile(m, m->x.phi, lift) != 0) return;
+    if (m->x.omega != 0.0 || dose_cam_profile(m, m->x.phi, lift) != 0) return;
     torque = rest_torque(m, lift, m->x.p_disp, &held);
     if (fabs(torque) <= held) m->cam_stuck = 1;
     else if (torque != 0.0) m->cam_direction = torque > 0.0 ? 1 : -1;
@@ -302,17 +302,17 @@ static void sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     s->p8 = p->dispenser_overflow_pressure;
     s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
     s->u = m->u;
-    if (cam_profile(m, s->phi, lift) != 0 || rhs(m->t, y, dydt, (void *)(uintptr_t)m) != 0) return;
+    if (dose_cam_profile(m, s->phi, lift) != 0 || rhs(m->t, y, dydt, (void *)(uintptr_t)m) != 0) return;
     s->x = lift[0];
     s->v = lift[1] * y[Y_OMEGA];
-    dispenser_valve_flows(m, y[Y_P_DISP], &s->q_delivery, &s->q_supply);
-    s->motor_torque = m->u * model_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
+    dose_dispenser_valve_flows(m, y[Y_P_DISP], &s->q_delivery, &s->q_supply);
+    s->motor_torque = m->u * dose_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
     s->drive_torque = s->motor_torque * p->gear_ratio * p->gear_efficiency;
     double accel = lift[2] * y[Y_OMEGA] * y[Y_OMEGA] + lift[1] * dydt[Y_OMEGA];
     double follower = m->derived.cam_inertial_mass * accel + follower_rest_force(m, lift, y[Y_OMEGA], y[Y_P_DISP]);
     /* held at rest, static friction takes whatever value balances the drive */
     s->load_torque = m->cam_stuck ? s->drive_torque : follower * lift[1];
-    s->pressure_angle = cam_pressure_angle(m, lift);
+    s->pressure_angle = dose_cam_pressure_angle(m, lift);
 }
 
 static void initial_state(dose_model_t *m)
@@ -321,7 +321,7 @@ static void initial_state(dose_model_t *m)
     memset(&m->x, 0, sizeof m->x);
     m->x.omega = p->motor_sync_speed / p->gear_ratio;
     m->x.p_disp = p->supply_pressure;
-    cam_locate_phase(m, 0.0, +1);
+    dose_cam_locate_phase(m, 0.0, +1);
     begin_segment(m);
 }
 
@@ -338,8 +338,8 @@ static void state_scales(const dose_model_t *m, double *scale)
     scale[Y_E_MOTOR] = d->v_geometric * pressure;
 }
 
-const model_drive_t cam_drive = {
-    N_STATES, N_ROOTS, pack, unpack, rhs, cam_jacobian, roots, root_directions,
+const model_drive_t dose_drive_cam = {
+    N_STATES, N_ROOTS, pack, unpack, rhs, dose_cam_jacobian, roots, root_directions,
     begin_segment, on_roots, sample, initial_state, state_scales,
 };
 

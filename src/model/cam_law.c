@@ -7,7 +7,7 @@
 
 #define PI 3.14159265358979323846
 
-void cam_lift(int law, double tau, double f[3])
+void dose_cam_lift(int law, double tau, double f[3])
 {
     double t2 = tau * tau, t3 = t2 * tau;
     switch (law) {
@@ -34,18 +34,18 @@ void cam_lift(int law, double tau, double f[3])
     }
 }
 
-void cam_phase_profile(int law, int phase, double stroke, double beta, double tau, double s[3])
+void dose_cam_phase_profile(int law, int phase, double stroke, double beta, double tau, double s[3])
 {
     double f[3];
     switch (phase) {
     case CAM_PHASE_RISE:
-        cam_lift(law, tau, f);
+        dose_cam_lift(law, tau, f);
         s[0] = stroke * f[0];
         s[1] = stroke * f[1] / beta;
         s[2] = stroke * f[2] / (beta * beta);
         break;
     case CAM_PHASE_RETURN:
-        cam_lift(law, tau, f);
+        dose_cam_lift(law, tau, f);
         s[0] = stroke * (1.0 - f[0]);
         s[1] = -stroke * f[1] / beta;
         s[2] = -stroke * f[2] / (beta * beta);

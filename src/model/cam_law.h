@@ -6,9 +6,9 @@ enum { CAM_PHASE_RISE = 0, CAM_PHASE_DWELL_TOP = 1, CAM_PHASE_RETURN = 2, CAM_PH
 
 /* f(tau), f'(tau), f''(tau) of a built-in law (tau may stray slightly outside [0, 1]: the
  * polynomial or trigonometric form is simply continued there). */
-void cam_lift(int law, double tau, double f[3]);
+void dose_cam_lift(int law, double tau, double f[3]);
 
 /* s, ds/dphi, d2s/dphi2 within one phase of length beta, tau = (phi - phase start) / beta. */
-void cam_phase_profile(int law, int phase, double stroke, double beta, double tau, double s[3]);
+void dose_cam_phase_profile(int law, int phase, double stroke, double beta, double tau, double s[3]);
 
 #endif

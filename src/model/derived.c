@@ -20,7 +20,7 @@ static void derive_cam_phases(model_derived_t *d, const model_params_t *p)
     d->cam_s0 = r2 > 0.0 ? sqrt(r2) : 0.0;
 }
 
-void model_derive(dose_model_t *m)
+void dose_model_derive(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
     const cylinder_params_t *disp = &p->dispenser, *pow_ = &p->power;
@@ -31,7 +31,7 @@ void model_derive(dose_model_t *m)
     d->A4 = PI * (disp->bore * disp->bore - disp->rod * disp->rod) / 4.0;
     d->B6 = PI * disp->seal_friction * disp->bore * disp->seal_height / 2.0;
     d->B8 = PI * disp->seal_friction * (disp->bore + disp->rod) * disp->seal_height / 2.0;
-    d->K2 = effective_compressibility(disp->bore, disp->wall_thickness, disp->wall_modulus,
+    d->K2 = dose_effective_compressibility(disp->bore, disp->wall_thickness, disp->wall_modulus,
                                       disp->liquid_modulus);
     if (hydraulic) {
         d->A1 = PI * pow_->bore * pow_->bore / 4.0;
@@ -39,7 +39,7 @@ void model_derive(dose_model_t *m)
         d->B4 = pow_->viscous + disp->viscous;
         d->B5 = PI * pow_->seal_friction * pow_->bore * pow_->seal_height / 2.0;
         d->B7 = PI * pow_->seal_friction * (pow_->bore + pow_->rod) * pow_->seal_height / 2.0;
-        d->K1 = effective_compressibility(pow_->bore, pow_->wall_thickness, pow_->wall_modulus,
+        d->K1 = dose_effective_compressibility(pow_->bore, pow_->wall_thickness, pow_->wall_modulus,
                                           pow_->liquid_modulus);
         if ((int)p->pump_type == PUMP_VANE) {
             d->g1 = p->pump_displacement / (2.0 * PI);

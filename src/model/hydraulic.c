@@ -53,8 +53,8 @@ static void unpack(dose_model_t *m, const double *y)
 static void flows(const dose_model_t *m, const double *y, double *q_out, double *q_in, double *q_unload)
 {
     const model_params_t *p = &m->params;
-    dispenser_valve_flows(m, y[Y_P_DISP], q_out, q_in);
-    *q_unload = (1.0 - m->u) * orifice_flow(p->pump_unload_conductance, y[Y_P_POW] - p->pump_inlet_pressure);
+    dose_dispenser_valve_flows(m, y[Y_P_DISP], q_out, q_in);
+    *q_unload = (1.0 - m->u) * dose_orifice_flow(p->pump_unload_conductance, y[Y_P_POW] - p->pump_inlet_pressure);
 }
 
 static int rhs(double t, const double *y, double *dydt, void *user)
@@ -66,9 +66,9 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     double omega = y[Y_OMEGA], x = y[Y_X], v = y[Y_V], p_pow = y[Y_P_POW], p_disp = y[Y_P_DISP];
 
     double omega_m = p->gear_ratio * omega;
-    double motor = m->u * model_motor_torque(m, omega_m);
+    double motor = m->u * dose_motor_torque(m, omega_m);
     if (!isfinite(motor)) {
-        model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
+        dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
         return -1;
     }
     double drive_torque = motor * p->gear_ratio * p->gear_efficiency;
@@ -78,9 +78,9 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     dydt[Y_OMEGA] = (drive_torque - pump_torque - p->shaft_viscous_friction * omega) * d->inv_inertia;
     if (is_sliding(m->mode)) {
         double direction = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0;
-        double force = plunger_driving_force(m, x, p_pow, p_disp);
+        double force = dose_plunger_driving_force(m, x, p_pow, p_disp);
         dydt[Y_X] = v;
-        dydt[Y_V] = (force - plunger_friction(m, v, p_pow, p_disp) * direction) * d->inv_plunger_mass;
+        dydt[Y_V] = (force - dose_plunger_friction(m, v, p_pow, p_disp) * direction) * d->inv_plunger_mass;
     } else {
         dydt[Y_X] = 0.0;
         dydt[Y_V] = 0.0;
@@ -104,8 +104,8 @@ static int roots(double t, const double *y, double *g, void *user)
     int mode = m->mode;
     int at_rest = !is_sliding(mode);
     /* the forces matter only at rest, where they decide the breakaway */
-    double force = at_rest ? plunger_driving_force(m, y[Y_X], y[Y_P_POW], y[Y_P_DISP]) : 0.0;
-    double breakaway = at_rest ? plunger_breakaway(m, y[Y_P_POW], y[Y_P_DISP]) : 0.0;
+    double force = at_rest ? dose_plunger_driving_force(m, y[Y_X], y[Y_P_POW], y[Y_P_DISP]) : 0.0;
+    double breakaway = at_rest ? dose_plunger_breakaway(m, y[Y_P_POW], y[Y_P_DISP]) : 0.0;
     int unloading = m->u < 1.0 && p->pump_unload_conductance > 0.0;
 
     g[R_VALVE_OUT] = quiet_or_live(m, R_VALVE_OUT, y[Y_P_DISP] - p->delivery_pressure);
@@ -130,8 +130,8 @@ static int roots(double t, const double *y, double *g, void *user)
 static int settle(const dose_model_t *m, int rest_mode)
 {
     const plant_state_t *s = &m->x;
-    double force = plunger_driving_force(m, s->x, s->p_pow, s->p_disp);
-    double breakaway = plunger_breakaway(m, s->p_pow, s->p_disp);
+    double force = dose_plunger_driving_force(m, s->x, s->p_pow, s->p_disp);
+    double breakaway = dose_plunger_breakaway(m, s->p_pow, s->p_disp);
     if (force > breakaway && rest_mode != DOSE_MODE_AT_TOP) return DOSE_MODE_SLIDE_FWD;
     if (-force > breakaway && rest_mode != DOSE_MODE_AT_BOTTOM) return DOSE_MODE_SLIDE_BWD;
     return rest_mode;
@@ -202,7 +202,7 @@ static void sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     s->v_out = o->v_out + y[Y_V_OUT], s->v_in = o->v_in + y[Y_V_IN], s->e_motor = o->e_motor + y[Y_E_MOTOR];
     s->u = m->u;
     flows(m, y, &s->q_delivery, &s->q_supply, &s->q_unload);
-    s->motor_torque = m->u * model_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
+    s->motor_torque = m->u * dose_motor_torque(m, p->gear_ratio * y[Y_OMEGA]);
     s->drive_torque = s->motor_torque * p->gear_ratio * p->gear_efficiency;
     s->load_torque = m->derived.g1 * (y[Y_P_POW] - p->pump_inlet_pressure);
     s->pressure_angle = 0.0;
@@ -237,8 +237,8 @@ static void state_scales(const dose_model_t *m, double *scale)
     scale[Y_E_MOTOR] = d->v_geometric * pressure;
 }
 
-const model_drive_t hydraulic_drive = {
-    N_STATES, N_ROOTS, pack, unpack, rhs, hydraulic_jacobian, roots, root_directions,
+const model_drive_t dose_drive_hydraulic = {
+    N_STATES, N_ROOTS, pack, unpack, rhs, dose_hydraulic_jacobian, roots, root_directions,
     begin_segment, on_roots, sample, initial_state, state_scales,
 };
 

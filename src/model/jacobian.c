@@ -47,7 +47,7 @@
 
 #define KINK_BAND 10.0 /* the kink counts as unresolved within this many pressure tolerances */
 
-/* dQ/d(dp) for dp > 0 (elements.c's valve_flow) */
+/* dQ/d(dp) for dp > 0 (elements.c's dose_valve_flow) */
 static double valve_law_slope(double conductance, double dp, double transition_pressure)
 {
     if (transition_pressure > 0.0) {
@@ -84,7 +84,7 @@ static double valve_jacobian_slope(const dose_model_t *m, double conductance, do
     if (delta == 0.0) return conductance / (sqrt(dp) + sqrt(dp_eq));
     if (fabs(dp - dp_eq) <= 1e-6 * dose_larger(dp, dp_eq))
         return valve_law_slope(conductance, dose_larger(0.5 * (dp + dp_eq), floor), delta);
-    return (valve_flow(conductance, dp, delta) - q_eq) / (dp - dp_eq);
+    return (dose_valve_flow(conductance, dp, delta) - q_eq) / (dp - dp_eq);
 }
 
 /* dQ1/dp_disp and dQ2/dp_disp of the delivery and the supply valve; a2v = A2 v is the plunger's
@@ -95,13 +95,13 @@ static void valve_slopes(const dose_model_t *m, double p_disp, double a2v, doubl
     const model_params_t *p = &m->params;
     const double delta = p->transition_pressure;
     double dp_out = p_disp - p->delivery_pressure, dp_in = p->supply_pressure - p_disp;
-    double q1 = valve_flow(p->delivery_conductance, dp_out, delta);
-    double q2 = valve_flow(p->supply_conductance, dp_in, delta);
+    double q1 = dose_valve_flow(p->delivery_conductance, dp_out, delta);
+    double q2 = dose_valve_flow(p->supply_conductance, dp_in, delta);
     *q1_slope = valve_jacobian_slope(m, p->delivery_conductance, dp_out, p->delivery_pressure, a2v + q2);
     *q2_slope = -valve_jacobian_slope(m, p->supply_conductance, dp_in, p->supply_pressure, q1 - a2v);
 }
 
-/* d orifice_flow / d dp = G / (2 sqrt|dp|) both ways (|dp| below an ulp of the line pressure is
+/* d dose_orifice_flow / d dp = G / (2 sqrt|dp|) both ways (|dp| below an ulp of the line pressure is
  * that ulp). */
 static double orifice_slope(double conductance, double dp, double line)
 {
@@ -124,7 +124,7 @@ static int motor_torque_slope(const dose_model_t *m, double omega_m, double *tor
     if (m->motor_hook == NULL) {
         double w0 = p->motor_sync_speed, mk = p->motor_breakdown_torque, sk = p->motor_critical_slip;
         double s = (w0 - omega_m) / w0, den = s * s + sk * sk;
-        *torque = motor_kloss(omega_m, w0, mk, sk);
+        *torque = dose_motor_kloss(omega_m, w0, mk, sk);
         /* dM/ds = 2 M_k s_k (s_k^2 - s^2) / (s^2 + s_k^2)^2, ds/d(omega_m) = -1/omega_0 */
         *slope = -2.0 * mk * sk * (sk * sk - s * s) / (den * den * w0);
         return 0;
@@ -134,7 +134,7 @@ static int motor_torque_slope(const dose_model_t *m, double omega_m, double *tor
     double m0 = m->motor_hook(omega_m, m->motor_user);
     double mu = m->motor_hook(up, m->motor_user), md = m->motor_hook(down, m->motor_user);
     if (!isfinite(m0) || !isfinite(mu) || !isfinite(md))
-        return model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque near motor speed %g rad/s",
+        return dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque near motor speed %g rad/s",
                           omega_m);
     *torque = m0;
     *slope = (mu - md) / (up - down);
@@ -143,7 +143,7 @@ static int motor_torque_slope(const dose_model_t *m, double omega_m, double *tor
 
 /* ---- hydraulic drive ------------------------------------------------------------------------ */
 
-int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
+int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
 {
     (void)t;
     enum { N = HYD_N_STATES };
@@ -228,9 +228,9 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
     double beta = d->phase_length[m->cam_phase];
-    if (!((int)p->cam_law == CAM_USER && m->cam_hook != NULL)) { /* as cam_profile decides */
+    if (!((int)p->cam_law == CAM_USER && m->cam_hook != NULL)) { /* as dose_cam_profile decides */
         double sign = m->cam_phase == CAM_PHASE_RISE ? 1.0 : m->cam_phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
-        double tau = cam_phase_tau(m, phi);
+        double tau = dose_cam_phase_tau(m, phi);
         *s3 = sign == 0.0 ? 0.0 : sign * p->plunger_stroke * lift_third((int)p->cam_law, tau) / (beta * beta * beta);
         return 0;
     }
@@ -243,12 +243,12 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
         return 0;
     }
     double la[3], lb[3];
-    if (cam_profile(m, a, la) != 0 || cam_profile(m, b, lb) != 0) return -1;
+    if (dose_cam_profile(m, a, la) != 0 || dose_cam_profile(m, b, lb) != 0) return -1;
     *s3 = (lb[2] - la[2]) / (b - a);
     return 0;
 }
 
-int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
+int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
 {
     (void)t;
     enum { N = CAM_N_STATES };
@@ -260,7 +260,7 @@ int cam_jacobian(double t, const double *y, const double *fy, double *jac, void 
     memset(jac, 0, N * N * sizeof *jac);
 
     double lift[3], s3;
-    if (cam_profile(m, phi, lift) != 0 || cam_third(m, phi, &s3) != 0) return -1;
+    if (dose_cam_profile(m, phi, lift) != 0 || cam_third(m, phi, &s3) != 0) return -1;
     double s = lift[0], sp = lift[1], spp = lift[2];
     double gear = p->gear_ratio, omega_m = gear * omega, torque, slope;
     if (motor_torque_slope(m, omega_m, &torque, &slope) != 0) return -1;
@@ -269,7 +269,7 @@ int cam_jacobian(double t, const double *y, const double *fy, double *jac, void 
     /* F_rest = A2 p - A4 p8 + c (x0 + s) + sigma (F0 + B4 |s' omega| + B6 |p| + B8 |p8|) */
     double sigma = (double)m->cam_motion_sign, v = sp * omega;
     double dabs_v = sigma * abs_slope(v, sigma); /* d(sigma |v|)/dv */
-    double rest = -plunger_driving_force(m, s, 0.0, p_disp) + sigma * plunger_friction(m, v, 0.0, p_disp);
+    double rest = -dose_plunger_driving_force(m, s, 0.0, p_disp) + sigma * dose_plunger_friction(m, v, 0.0, p_disp);
     double rest_phi = p->spring_rate * sp + d->B4 * dabs_v * spp * omega;
     double rest_omega = d->B4 * dabs_v * sp;
     double rest_p = d->A2 + sigma * d->B6 * abs_slope(p_disp, 1.0);

@@ -12,7 +12,7 @@
  * after it; a 1.0 caller's state must still be accepted then. */
 #define STATE_SIZE_V1_0 (offsetof(dose_state_t, u) + sizeof(double))
 
-int model_fail(const dose_model_t *m, int code, const char *fmt, ...)
+int dose_model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -36,10 +36,10 @@ dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
     dose_model_t *m = mem;
     memset(m, 0, sizeof *m);
     m->drive = drive;
-    m->ops = drive == DOSE_DRIVE_CAM ? &cam_drive : &hydraulic_drive;
+    m->ops = drive == DOSE_DRIVE_CAM ? &dose_drive_cam : &dose_drive_hydraulic;
     m->error = m->error_storage;
-    params_set_defaults(&m->params, drive);
-    model_derive(m);
+    dose_params_set_defaults(&m->params, drive);
+    dose_model_derive(m);
     void *ode_mem = (char *)mem + ALIGN_UP(sizeof(dose_model_t));
     m->ode = dose_ode_init_in(ode_mem, size - ALIGN_UP(sizeof(dose_model_t)), m->ops->n_states,
                               m->ops->rhs, m);
@@ -82,9 +82,9 @@ const char *dose_last_error(const dose_model_t *m)
 
 static int lookup(const dose_model_t *m, const char *name)
 {
-    if (name == NULL) return model_fail(m, DOSE_EINVAL, "parameter name is NULL");
-    int index = params_find(name);
-    if (index < 0) return model_fail(m, DOSE_EUNKNOWN, "unknown parameter '%s'", name);
+    if (name == NULL) return dose_model_fail(m, DOSE_EINVAL, "parameter name is NULL");
+    int index = dose_params_find(name);
+    if (index < 0) return dose_model_fail(m, DOSE_EUNKNOWN, "unknown parameter '%s'", name);
     return index;
 }
 
@@ -93,10 +93,10 @@ int dose_set(dose_model_t *m, const char *name, double value)
     if (m == NULL) return DOSE_EINVAL;
     int index = lookup(m, name);
     if (index < 0) return index;
-    int rc = params_check_value(index, value, m->error, MODEL_ERROR_SIZE);
+    int rc = dose_params_check_value(index, value, m->error, MODEL_ERROR_SIZE);
     if (rc != DOSE_OK) return rc;
-    *params_slot(&m->params, index) = value;
-    model_derive(m);
+    *dose_params_slot(&m->params, index) = value;
+    dose_model_derive(m);
     if (m->pristine) m->ops->initial_state(m);
     clear_error(m);
     return DOSE_OK;
@@ -107,9 +107,9 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
     if (m == NULL) return DOSE_EINVAL;
     int index = lookup(m, name);
     if (index < 0) return index;
-    if (text == NULL) return model_fail(m, DOSE_EINVAL, "%s: value is NULL", name);
+    if (text == NULL) return dose_model_fail(m, DOSE_EINVAL, "%s: value is NULL", name);
     double value;
-    if (params_label_value(index, text, &value) == DOSE_OK) return dose_set(m, name, value);
+    if (dose_params_label_value(index, text, &value) == DOSE_OK) return dose_set(m, name, value);
     char *end;
     value = strtod(text, &end);
     while (end != text && (*end == ' ' || *end == '\t')) end++;
@@ -123,7 +123,7 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
                               info.labels[k]);
             return DOSE_EUNKNOWN;
         }
-        return model_fail(m, DOSE_EINVAL, "%s = '%s': not a number", name, text);
+        return dose_model_fail(m, DOSE_EINVAL, "%s = '%s': not a number", name, text);
     }
     return dose_set(m, name, value);
 }
@@ -133,15 +133,15 @@ int dose_get(const dose_model_t *m, const char *name, double *value)
     if (m == NULL) return DOSE_EINVAL;
     int index = lookup(m, name);
     if (index < 0) return index;
-    if (value == NULL) return model_fail(m, DOSE_EINVAL, "dose_get(%s): value pointer is NULL", name);
-    *value = params_value(&m->params, index);
+    if (value == NULL) return dose_model_fail(m, DOSE_EINVAL, "dose_get(%s): value pointer is NULL", name);
+    *value = dose_params_value(&m->params, index);
     return DOSE_OK;
 }
 
 int dose_validate(dose_model_t *m)
 {
     if (m == NULL) return DOSE_EINVAL;
-    int rc = model_validate(m);
+    int rc = dose_model_validate(m);
     if (rc == DOSE_OK) clear_error(m);
     return rc;
 }
@@ -168,7 +168,7 @@ int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double in
 {
     if (m == NULL) return DOSE_EINVAL;
     if (!(interval >= 0.0) || !isfinite(interval))
-        return model_fail(m, DOSE_EINVAL, "observer interval = %g: must be a finite number >= 0", interval);
+        return dose_model_fail(m, DOSE_EINVAL, "observer interval = %g: must be a finite number >= 0", interval);
     m->observer = f;
     m->observer_user = f ? user : NULL;
     m->observer_interval = f ? interval : 0.0;
@@ -192,7 +192,7 @@ int dose_get_state(const dose_model_t *m, dose_state_t *s)
 {
     if (m == NULL || s == NULL) return DOSE_EINVAL;
     if (s->size < sizeof(uint32_t))
-        return model_fail(m, DOSE_EINVAL, "dose_get_state: state.size is not set (use sizeof(dose_state_t))");
+        return dose_model_fail(m, DOSE_EINVAL, "dose_get_state: state.size is not set (use sizeof(dose_state_t))");
     dose_state_t full;
     memset(&full, 0, sizeof full);
     full.size = s->size < sizeof full ? s->size : (uint32_t)sizeof full;
@@ -222,31 +222,31 @@ static int check_state(const dose_model_t *m, const dose_state_t *s)
                                         "v_out", "v_in", "e_motor", "u"};
     for (size_t i = 0; i < sizeof values / sizeof values[0]; i++)
         if (!isfinite(values[i]))
-            return model_fail(m, DOSE_EINVAL, "dose_set_state: %s = %g: must be finite", names[i], values[i]);
+            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: %s = %g: must be finite", names[i], values[i]);
     if (s->u < 0.0 || s->u > 1.0)
-        return model_fail(m, DOSE_ERANGE, "dose_set_state: u = %g: must be in [0, 1]", s->u);
+        return dose_model_fail(m, DOSE_ERANGE, "dose_set_state: u = %g: must be in [0, 1]", s->u);
     if (m->drive == DOSE_DRIVE_CAM) return DOSE_OK; /* x, v, mode follow from phi and omega */
     double L = m->params.plunger_stroke;
     if (s->x < 0.0 || s->x > L)
-        return model_fail(m, DOSE_ERANGE, "dose_set_state: x = %g: must be in [0, plunger.stroke = %g]", s->x, L);
+        return dose_model_fail(m, DOSE_ERANGE, "dose_set_state: x = %g: must be in [0, plunger.stroke = %g]", s->x, L);
     switch (s->mode) {
     case DOSE_MODE_SLIDE_FWD:
-        if (s->v < 0.0) return model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_FWD needs v >= 0");
+        if (s->v < 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_FWD needs v >= 0");
         return DOSE_OK;
     case DOSE_MODE_SLIDE_BWD:
-        if (s->v > 0.0) return model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_BWD needs v <= 0");
+        if (s->v > 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_BWD needs v <= 0");
         return DOSE_OK;
     case DOSE_MODE_STUCK:
     case DOSE_MODE_AT_BOTTOM:
     case DOSE_MODE_AT_TOP:
-        if (s->v != 0.0) return model_fail(m, DOSE_EINVAL, "dose_set_state: a resting mode needs v = 0");
+        if (s->v != 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: a resting mode needs v = 0");
         if (s->mode == DOSE_MODE_AT_BOTTOM && s->x != 0.0)
-            return model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_BOTTOM needs x = 0");
+            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_BOTTOM needs x = 0");
         if (s->mode == DOSE_MODE_AT_TOP && s->x != L)
-            return model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_TOP needs x = plunger.stroke");
+            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_TOP needs x = plunger.stroke");
         return DOSE_OK;
     default:
-        return model_fail(m, DOSE_EINVAL, "dose_set_state: mode = %d: not a DOSE_MODE_* value", s->mode);
+        return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode = %d: not a DOSE_MODE_* value", s->mode);
     }
 }
 
@@ -255,7 +255,7 @@ int dose_set_state(dose_model_t *m, const dose_state_t *s)
     if (m == NULL || s == NULL) return DOSE_EINVAL;
     /* every field of version 1.0 is needed; fields a newer caller adds beyond ours are ignored */
     if (s->size < STATE_SIZE_V1_0)
-        return model_fail(m, DOSE_EINVAL, "dose_set_state: state.size = %u: must be at least %u (sizeof(dose_state_t))",
+        return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: state.size = %u: must be at least %u (sizeof(dose_state_t))",
                           (unsigned)s->size, (unsigned)STATE_SIZE_V1_0);
     int rc = check_state(m, s);
     if (rc != DOSE_OK) return rc;
@@ -274,7 +274,7 @@ int dose_set_state(dose_model_t *m, const dose_state_t *s)
         m->mode = s->mode;
     } else {
         /* x, v and the mode follow from phi and omega through the cam law */
-        cam_locate_phase(m, s->phi, s->omega >= 0.0 ? 1 : -1);
+        dose_cam_locate_phase(m, s->phi, s->omega >= 0.0 ? 1 : -1);
         m->ops->begin_segment(m);
     }
     m->pristine = 0;
@@ -286,7 +286,7 @@ int dose_get_sample(const dose_model_t *m, dose_sample_t *s)
 {
     if (m == NULL || s == NULL) return DOSE_EINVAL;
     if (s->size < sizeof(uint32_t))
-        return model_fail(m, DOSE_EINVAL, "dose_get_sample: sample.size is not set (use sizeof(dose_sample_t))");
+        return dose_model_fail(m, DOSE_EINVAL, "dose_get_sample: sample.size is not set (use sizeof(dose_sample_t))");
     double y[MODEL_MAX_STATES];
     dose_sample_t full;
     m->ops->pack(m, y);

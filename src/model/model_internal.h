@@ -125,12 +125,12 @@ typedef struct model_drive {
     void (*state_scales)(const dose_model_t *m, double *scale);
 } model_drive_t;
 
-extern const model_drive_t hydraulic_drive;
-extern const model_drive_t cam_drive;
+extern const model_drive_t dose_drive_hydraulic;
+extern const model_drive_t dose_drive_cam;
 /* jacobian.c: J[i*n + j] = d rhs_i / d y_j of each drive's right-hand side in the current
  * segment, for the stiff method (user pointer: the model; docs/stiff.md). */
-int hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
-int cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
+int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
+int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
 
 /* The run uses one of the stiff (Rosenbrock) methods: the analytic Jacobian, long steps. */
 static inline int model_stiff_method(const dose_model_t *m)
@@ -153,27 +153,27 @@ static inline void silence_fired(dose_model_t *m, const int *which, const int *r
         if (which[roots[k]] != 0) m->quiet_sign[roots[k]] = (signed char)which[roots[k]];
 }
 
-void model_derive(dose_model_t *m);
-int model_fail(const dose_model_t *m, int code, const char *fmt, ...)
+void dose_model_derive(dose_model_t *m);
+int dose_model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-double model_motor_torque(const dose_model_t *m, double omega_m);
+double dose_motor_torque(const dose_model_t *m, double omega_m);
 /* Breakaway force F_fric(0) and driving force P of the hydraulic plunger for a state. */
-double plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp);
-double plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp);
-double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp);
+double dose_plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp);
+double dose_plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp);
+double dose_plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp);
 /* Q1 (delivery valve, to the consumer) and Q2 (supply valve, from the tank) at p_disp. */
-void dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in);
+void dose_dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in);
 /* The cam's pressure angle alpha for a lift s, s', s'' (docs/model.md, "Cam drive"). */
-double cam_pressure_angle(const dose_model_t *m, const double lift[3]);
+double dose_cam_pressure_angle(const dose_model_t *m, const double lift[3]);
 /* Cam profile s, s', s'' at absolute angle phi within the frozen phase; nonzero on hook failure. */
-int cam_profile(const dose_model_t *m, double phi, double s[3]);
+int dose_cam_profile(const dose_model_t *m, double phi, double s[3]);
 /* The fraction tau of the segment's phase at phi for the built-in laws (cam_drive.c). */
-double cam_phase_tau(const dose_model_t *m, double phi);
+double dose_cam_phase_tau(const dose_model_t *m, double phi);
 /* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */
-void cam_locate_phase(dose_model_t *m, double phi, int dir);
-int model_validate(dose_model_t *m);
+void dose_cam_locate_phase(dose_model_t *m, double phi, int dir);
+int dose_model_validate(dose_model_t *m);
 
 #endif

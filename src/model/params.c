@@ -146,9 +146,9 @@ enum { TABLE_SIZE = (int)(sizeof table / sizeof table[0]) };
 
 int dose_param_count(void) { return TABLE_SIZE; }
 
-int dose_param_find(const char *name) { return params_find(name); }
+int dose_param_find(const char *name) { return dose_params_find(name); }
 
-int params_find(const char *name)
+int dose_params_find(const char *name)
 {
     if (name == NULL) return DOSE_EUNKNOWN;
     for (int i = 0; i < TABLE_SIZE; i++)
@@ -156,26 +156,26 @@ int params_find(const char *name)
     return DOSE_EUNKNOWN;
 }
 
-const char *params_name(int index) { return table[index].name; }
+const char *dose_params_name(int index) { return table[index].name; }
 
-double *params_slot(model_params_t *p, int index)
+double *dose_params_slot(model_params_t *p, int index)
 {
     return (double *)(void *)((char *)p + table[index].offset);
 }
 
-double params_value(const model_params_t *p, int index)
+double dose_params_value(const model_params_t *p, int index)
 {
     return *(const double *)(const void *)((const char *)p + table[index].offset);
 }
 
-void params_set_defaults(model_params_t *p, int drive)
+void dose_params_set_defaults(model_params_t *p, int drive)
 {
     memset(p, 0, sizeof *p);
     for (int i = 0; i < TABLE_SIZE; i++)
-        *params_slot(p, i) = drive == DOSE_DRIVE_CAM ? table[i].default_cam : table[i].default_hydraulic;
+        *dose_params_slot(p, i) = drive == DOSE_DRIVE_CAM ? table[i].default_cam : table[i].default_hydraulic;
 }
 
-int params_check_value(int index, double value, char *msg, size_t msg_size)
+int dose_params_check_value(int index, double value, char *msg, size_t msg_size)
 {
     const param_entry_t *e = &table[index];
     int kind = e->flags & DOSE_PARAM_KIND_MASK;
@@ -207,7 +207,7 @@ int params_check_value(int index, double value, char *msg, size_t msg_size)
     return DOSE_OK;
 }
 
-int params_label_value(int index, const char *label, double *value)
+int dose_params_label_value(int index, const char *label, double *value)
 {
     const param_entry_t *e = &table[index];
     for (int k = 0; k < e->nlabels; k++)

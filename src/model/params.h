@@ -34,16 +34,16 @@ typedef struct model_params {
 } model_params_t;
 
 /* Every value at its default for the drive. */
-void params_set_defaults(model_params_t *p, int drive);
+void dose_params_set_defaults(model_params_t *p, int drive);
 /* Index of a name in the table, or DOSE_EUNKNOWN. */
-int params_find(const char *name);
+int dose_params_find(const char *name);
 /* Check a value against the table entry's own rules; on failure write why into msg. */
-int params_check_value(int index, double value, char *msg, size_t msg_size);
-double *params_slot(model_params_t *p, int index);
-double params_value(const model_params_t *p, int index);
+int dose_params_check_value(int index, double value, char *msg, size_t msg_size);
+double *dose_params_slot(model_params_t *p, int index);
+double dose_params_value(const model_params_t *p, int index);
 /* Value of an enumeration label of the entry, or DOSE_EUNKNOWN. */
-int params_label_value(int index, const char *label, double *value);
+int dose_params_label_value(int index, const char *label, double *value);
 /* "name" of the table entry (for messages). */
-const char *params_name(int index);
+const char *dose_params_name(int index);
 
 #endif

@@ -5,35 +5,35 @@
 #include "model/elements.h"
 #include "model/model_internal.h"
 
-double model_motor_torque(const dose_model_t *m, double omega_m)
+double dose_motor_torque(const dose_model_t *m, double omega_m)
 {
     const model_params_t *p = &m->params;
     if (m->motor_hook != NULL) return m->motor_hook(omega_m, m->motor_user);
-    return motor_kloss(omega_m, p->motor_sync_speed, p->motor_breakdown_torque, p->motor_critical_slip);
+    return dose_motor_kloss(omega_m, p->motor_sync_speed, p->motor_breakdown_torque, p->motor_critical_slip);
 }
 
 /* F_fric(0): the force the plunger must exceed to break away from rest. */
-double plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp)
+double dose_plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp)
 {
     const model_derived_t *d = &m->derived;
     return d->breakaway_fixed + d->B5 * fabs(p_pow) + d->B6 * fabs(p_disp);
 }
 
-double plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp)
+double dose_plunger_friction(const dose_model_t *m, double v, double p_pow, double p_disp)
 {
-    return plunger_breakaway(m, p_pow, p_disp) + m->derived.B4 * fabs(v);
+    return dose_plunger_breakaway(m, p_pow, p_disp) + m->derived.B4 * fabs(v);
 }
 
 /* P: the pressures' and the spring's net force in the delivery direction. */
-double plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp)
+double dose_plunger_driving_force(const dose_model_t *m, double x, double p_pow, double p_disp)
 {
     const model_derived_t *d = &m->derived;
     return d->A1 * p_pow - d->A2 * p_disp + d->force_fixed - m->params.spring_rate * x;
 }
 
-void dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in)
+void dose_dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in)
 {
     const model_params_t *p = &m->params;
-    *q_out = valve_flow(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
-    *q_in = valve_flow(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
+    *q_out = dose_valve_flow(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
+    *q_in = dose_valve_flow(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
 }

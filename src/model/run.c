@@ -87,7 +87,7 @@ static int configure_solver(dose_model_t *m)
      * cost (docs/stiff.md). */
     if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, model_stiff_method(m) ? 1u : 0u);
     if (rc != DOSE_OK)
-        return model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
+        return dose_model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
     return dose_ode_reset_stats(m->ode);
 }
 
@@ -97,7 +97,7 @@ static int observe(dose_model_t *m, const double *y)
     dose_sample_t sample;
     m->ops->sample(m, y, &sample);
     if (m->observer(&sample, m->observer_user) != 0)
-        return model_fail(m, DOSE_ECALLBACK, "the observer stopped the run at t = %.9g s", sample.t);
+        return dose_model_fail(m, DOSE_ECALLBACK, "the observer stopped the run at t = %.9g s", sample.t);
     return DOSE_OK;
 }
 
@@ -154,14 +154,14 @@ static int restart_after_event(dose_model_t *m)
 static int integration_failed(dose_model_t *m, int rc, double t)
 {
     if (m->error[0] != '\0' && rc == DOSE_ECALLBACK) return rc; /* the hook said what failed */
-    return model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
+    return dose_model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
 }
 
 /* Everything that can refuse a run, before anything of the model changes: a refused run leaves
  * the model exactly as it was. */
 static int prepare_run(dose_model_t *m)
 {
-    int rc = model_validate(m);
+    int rc = dose_model_validate(m);
     if (rc == DOSE_OK) rc = configure_solver(m);
     return rc;
 }
@@ -181,10 +181,10 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
     run->control = control;
     if (control == CONTROL_CYCLE) run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
     m->ops->begin_segment(m);
-    if ((rc = restart(m)) != DOSE_OK) return model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+    if ((rc = restart(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
 
     cycle_tracker_t tracker;
-    tracker_start(m, &tracker);
+    dose_tracker_start(m, &tracker);
     double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(m->t / m->observer_interval) : 0.0;
     if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
     if (m->observer_interval > 0.0 && next_grid <= m->t) next_grid += m->observer_interval;
@@ -203,7 +203,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
         if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
         m->t = t;
         m->ops->unpack(m, y);
-        tracker_step(m, &tracker, t_prev, t);
+        dose_tracker_step(m, &tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);
@@ -214,7 +214,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
                     rc = integration_failed(m, rc, t);
                     break;
                 }
-                tracker_point(m, &tracker);
+                dose_tracker_point(m, &tracker);
                 if ((rc = observe_now(m)) != DOSE_OK) break; /* the state after the transition */
             }
         } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
@@ -224,7 +224,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
         dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &st);
         if (st.nsteps >= max_steps) {
-            rc = model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s",
+            rc = dose_model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s",
                             m->params.solver_max_steps, m->t);
             break;
         }
@@ -232,7 +232,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
 done:
     if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
         run->flags |= DOSE_FLAG_STALLED;
-        rc = model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
+        rc = dose_model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
                         m->params.cycle_t_max, mode_name(m->mode), m->x.x);
     }
     if (tracker.lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
@@ -246,10 +246,10 @@ done:
 int dose_step(dose_model_t *m, double dt, double u)
 {
     if (m == NULL) return DOSE_EINVAL;
-    if (!(dt > 0.0) || !isfinite(dt)) return model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
-    if (!(u >= 0.0 && u <= 1.0)) return model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
+    if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
+    if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     double t_end = m->t + dt;
-    if (!(t_end > m->t)) return model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
+    if (!(t_end > m->t)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
     int rc = prepare_run(m);
     return rc != DOSE_OK ? rc : run(m, t_end, CONTROL_HELD, u, NULL);
 }
@@ -258,7 +258,7 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
 {
     if (m == NULL) return DOSE_EINVAL;
     if (out != NULL && out->size < sizeof(uint32_t))
-        return model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
+        return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
     int rc = prepare_run(m);
     return rc != DOSE_OK ? rc : run(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
 }

@@ -24,11 +24,11 @@ static void values_of(const dose_model_t *m, double *q)
     q[TRACK_P_DISP] = s->p_disp;
     q[TRACK_P_POW] = s->p_pow;
     q[TRACK_OMEGA] = s->omega;
-    q[TRACK_TORQUE] = m->u * model_motor_torque(m, m->params.gear_ratio * s->omega);
+    q[TRACK_TORQUE] = m->u * dose_motor_torque(m, m->params.gear_ratio * s->omega);
     q[TRACK_ALPHA] = -HUGE_VAL;
     if (m->drive == DOSE_DRIVE_CAM) {
         double lift[3];
-        if (cam_profile(m, s->phi, lift) == 0) q[TRACK_ALPHA] = fabs(cam_pressure_angle(m, lift));
+        if (dose_cam_profile(m, s->phi, lift) == 0) q[TRACK_ALPHA] = fabs(dose_cam_pressure_angle(m, lift));
     }
 }
 
@@ -42,18 +42,18 @@ static void record(cycle_tracker_t *c, const double *q)
     }
 }
 
-void tracker_point(const dose_model_t *m, cycle_tracker_t *c)
+void dose_tracker_point(const dose_model_t *m, cycle_tracker_t *c)
 {
     values_of(m, c->last);
     record(c, c->last);
 }
 
-void tracker_start(const dose_model_t *m, cycle_tracker_t *c)
+void dose_tracker_start(const dose_model_t *m, cycle_tracker_t *c)
 {
     c->t_start = m->t;
     c->v_out0 = m->x.v_out, c->v_in0 = m->x.v_in, c->e0 = m->x.e_motor;
     for (int k = 0; k < N_TRACKED; k++) c->hi[k] = -HUGE_VAL, c->lo[k] = HUGE_VAL;
-    tracker_point(m, c);
+    dose_tracker_point(m, c);
 }
 
 /* Could the interpolant, through q0 (start), qm (middle) and q1 (end), pass a running extreme
@@ -120,7 +120,7 @@ static void sample_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, doub
     }
 }
 
-void tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
+void dose_tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
 {
     double q0[N_TRACKED], q1[N_TRACKED], qm[N_TRACKED];
     memcpy(q0, c->last, sizeof q0);

@@ -17,11 +17,11 @@ typedef struct cycle_tracker {
 } cycle_tracker_t;
 
 /* A cycle starts at the model's present state. */
-void tracker_start(const dose_model_t *m, cycle_tracker_t *c);
+void dose_tracker_start(const dose_model_t *m, cycle_tracker_t *c);
 /* The model's present state (m->x, m->u) is a point of the cycle. */
-void tracker_point(const dose_model_t *m, cycle_tracker_t *c);
+void dose_tracker_point(const dose_model_t *m, cycle_tracker_t *c);
 /* The accepted step (t_prev, t] has ended at the model's present state: its end, and for the
  * stiff methods its inside. */
-void tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t);
+void dose_tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t);
 
 #endif /* DOSE_MODEL_TRACKER_H */

@@ -38,7 +38,7 @@ static void check_cylinder(rule_report_t *r, const char *name, const cylinder_pa
         broken(r, "%s.rod = %g: must be smaller than %s.bore (%g)", name, c->rod, name, c->bore);
 }
 
-int model_validate(dose_model_t *m)
+int dose_model_validate(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
     rule_report_t r = {m->error, MODEL_ERROR_SIZE, 0, 0};

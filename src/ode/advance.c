@@ -28,7 +28,7 @@ static void output(const struct dose_ode *ode, double t_now, double *t, double *
 {
     *t = t_now;
     if (y != ode->y)
-        ode_state_at(ode, t_now, y);
+        dose_ode_state_at(ode, t_now, y);
 }
 
 /* The caller's point moves to the root; the integrator keeps its step. */
@@ -71,7 +71,7 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
     int rc;
 
     if (!ode->have_f) {
-        rc = ode_call_rhs(ode, ode->t, ode->y, ode->f);
+        rc = dose_ode_call_rhs(ode, ode->t, ode->y, ode->f);
         if (rc != 0) /* nothing to shrink at the start point */
             return rc == ODE_NONFINITE ? DOSE_ENONFINITE : DOSE_ECALLBACK;
         ode->have_f = 1;
@@ -145,7 +145,7 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
 
         if (ode->ng > 0) {
             double troot;
-            rc = ode_roots_search(ode, ode->t_old, ode->t, &troot);
+            rc = dose_ode_roots_search(ode, ode->t_old, ode->t, &troot);
             if (rc < 0) {
                 /* the roots of this step are unknown: stay before it */
                 ode->t_user = ode->t_old;
@@ -162,7 +162,7 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
     return DOSE_OK;
 }
 
-int ode_drive(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
+int dose_ode_integrate(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
 {
     int rc;
     if (ode == NULL || t == NULL || y == NULL || !isfinite(tout))
@@ -180,7 +180,7 @@ int ode_drive(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
     }
 
     if (ode->ng > 0 && ode->roots.need_baseline) {
-        rc = ode_roots_baseline(ode);
+        rc = dose_ode_roots_baseline(ode);
         if (rc < 0) {
             output(ode, ode->t_user, t, y);
             return rc;
@@ -193,7 +193,7 @@ int ode_drive(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
         double tend = (tout - ode->t) * ode->dir < 0.0 ? tout : ode->t;
         if (ode->ng > 0) {
             double troot;
-            rc = ode_roots_search(ode, ode->t_user, tend, &troot);
+            rc = dose_ode_roots_search(ode, ode->t_user, tend, &troot);
             if (rc < 0) {
                 output(ode, ode->t_user, t, y);
                 return rc;
@@ -222,5 +222,5 @@ int ode_drive(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
 
 int dose_ode_advance(dose_ode_t *ode, double tout, double *t, double *y)
 {
-    return ode_drive(ode, tout, 0, t, y);
+    return dose_ode_integrate(ode, tout, 0, t, y);
 }

@@ -17,7 +17,7 @@ static int all_finite(const double *v, size_t n)
     return 1;
 }
 
-int ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt)
+int dose_ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt)
 {
     int rc;
     ode->stats.nfev++;
@@ -31,7 +31,7 @@ int ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt)
 
 /* Root functions are evaluated on the interpolant, never to take a step: a smaller step would
  * not help, so any nonzero return is fatal, and a non-finite g is an error of its own. */
-int ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g)
+int dose_ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g)
 {
     if (ode->g(t, y, g, ode->user) != 0)
         return DOSE_ECALLBACK;

@@ -80,7 +80,7 @@ static double sq(double x) { return x * x; }
 /* HINIT for order 5 (hinit.c). */
 static int dopri5_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    return ode_initial_step(ode, tout, hmax, 5.0, hout);
+    return dose_ode_initial_step(ode, tout, hmax, 5.0, hout);
 }
 
 static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
@@ -101,28 +101,28 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
 
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * A21 * k1[i];
-    if ((rc = ode_call_rhs(ode, t + C2 * h, y1, k2)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C2 * h, y1, k2)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    if ((rc = ode_call_rhs(ode, t + C3 * h, y1, k3)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C3 * h, y1, k3)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    if ((rc = ode_call_rhs(ode, t + C4 * h, y1, k4)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C4 * h, y1, k4)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    if ((rc = ode_call_rhs(ode, t + C5 * h, y1, k5)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C5 * h, y1, k5)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         ysti[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    if ((rc = ode_call_rhs(ode, t + h, ysti, k6)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, ysti, k6)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
     /* FSAL: the 7th stage is f at the new point, the next step's first stage. */
-    if ((rc = ode_call_rhs(ode, t + h, y1, k7)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, y1, k7)) != 0)
         return rc;
 
     /* err = sqrt(1/n sum (e_i / sk_i)^2), sk_i = atol_i + rtol max(|y0_i|, |y1_i|) */
@@ -218,7 +218,7 @@ static void dopri5_dense(const struct dose_ode *ode, double t, double *y)
         y[i] = c0[i] + theta * (c1[i] + theta1 * (c2[i] + theta * (c3[i] + theta1 * c4[i])));
 }
 
-const ode_method_t ode_method_dopri5 = {
+const ode_method_t dose_ode_method_dopri5 = {
     "dopri5", dopri5_reset, dopri5_initial_step, dopri5_attempt,
     dopri5_control, dopri5_accepted, dopri5_dense, NULL
 };

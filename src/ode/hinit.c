@@ -12,7 +12,7 @@
 
 static double sq(double x) { return x * x; }
 
-int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout)
+int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout)
 {
     const size_t n = ode->n;
     const double *y = ode->y, *f0 = ode->f, *atol = ode->atol;
@@ -40,7 +40,7 @@ int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double orde
     for (;;) {
         for (i = 0; i < n; i++)
             y1[i] = y[i] + h * f0[i];
-        rc = ode_call_rhs(ode, ode->t + h, y1, f1);
+        rc = dose_ode_call_rhs(ode, ode->t + h, y1, f1);
         if (rc <= 0)
             break;
         ode->nfail++;

@@ -6,7 +6,7 @@
 
 #include "ode/lu.h"
 
-int ode_lu_factor(size_t n, double *a, int *rows)
+int dose_lu_factor(size_t n, double *a, int *rows)
 {
     size_t i, j, k;
     for (k = 0; k < n; k++)

@@ -22,15 +22,15 @@
  * diagonal: each row of the eliminated matrix divided by its pivot) above it; rows[k] is the
  * row of A that became row k of P A. Returns 0, or k + 1 when the pivot of column k is zero or
  * not finite (singular: the contents of a are then unusable). */
-int ode_lu_factor(size_t n, double *a, int *rows);
+int dose_lu_factor(size_t n, double *a, int *rows);
 
-/* L y = x, then D U x = y, in place, with the factors of ode_lu_factor (x already gathered
+/* L y = x, then D U x = y, in place, with the factors of dose_lu_factor (x already gathered
  * through rows). Both substitutions in column (axpy) order: the updates of one column are
  * independent of each other, so the chain of dependent operations is n long instead of n^2 / 2
  * as in the dot-product order. With U of unit diagonal, D^-1 y is one independent product per
  * component and the chain of the back substitution is one multiply-add per row, not two
  * operations: the stiff method solves 6 to 8 times per step, each solve waiting for the last. */
-static ODE_ALWAYS_INLINE void ode_lu_substitute(const size_t n, const double *restrict a,
+static ODE_ALWAYS_INLINE void dose_lu_substitute(const size_t n, const double *restrict a,
                                                 double *restrict x)
 {
     size_t i, k;

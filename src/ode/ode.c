@@ -75,7 +75,7 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
     ode->rhs = f;
     ode->user = user;
     ode->mem_size = size;
-    ode->method = &ode_method_dopri5;
+    ode->method = &dose_ode_method_dopri5;
     ode->method_id = DOSE_METHOD_DOPRI5;
     ode->rtol = DEFAULT_RTOL;
     ode->hmax = HUGE_VAL;
@@ -165,7 +165,7 @@ int dose_ode_init(dose_ode_t *ode, double t0, const double *y0)
     return DOSE_OK;
 }
 
-void ode_state_at(const struct dose_ode *ode, double t, double *y)
+void dose_ode_state_at(const struct dose_ode *ode, double t, double *y)
 {
     if (t == ode->t || !ode->have_step)
         memcpy(y, ode->y, ode->n * sizeof *y);
@@ -179,10 +179,10 @@ int dose_ode_set_method(dose_ode_t *ode, int method)
     if (ode == NULL)
         return DOSE_EINVAL;
     switch (method) {
-    case DOSE_METHOD_DOPRI5: m = &ode_method_dopri5; break;
-    case DOSE_METHOD_RK4: m = &ode_method_rk4; break;
-    case DOSE_METHOD_RODAS4: m = &ode_method_rodas4; break;
-    case DOSE_METHOD_RODAS5P: m = &ode_method_rodas5p; break;
+    case DOSE_METHOD_DOPRI5: m = &dose_ode_method_dopri5; break;
+    case DOSE_METHOD_RK4: m = &dose_ode_method_rk4; break;
+    case DOSE_METHOD_RODAS4: m = &dose_ode_method_rodas4; break;
+    case DOSE_METHOD_RODAS5P: m = &dose_ode_method_rodas5p; break;
     default: return DOSE_EINVAL;
     }
     if (m == ode->method)
@@ -191,7 +191,7 @@ int dose_ode_set_method(dose_ode_t *ode, int method)
         /* Go on from the caller's point with the new method, as after dose_ode_init there. */
         double tu = ode->t_user;
         if (tu != ode->t) {
-            ode_state_at(ode, tu, ode->yroot);
+            dose_ode_state_at(ode, tu, ode->yroot);
             memcpy(ode->y, ode->yroot, ode->n * sizeof *ode->y);
         }
         ode->method = m;
@@ -323,7 +323,7 @@ int dose_ode_dense(const dose_ode_t *ode, double t, double *y)
     hi = dose_larger(ode->t_old, ode->t);
     if (t < lo || t > hi)
         return DOSE_EINVAL;
-    ode_state_at(ode, t, y);
+    dose_ode_state_at(ode, t, y);
     return DOSE_OK;
 }
 

@@ -78,10 +78,10 @@ typedef struct ode_method {
     const void *tableau;
 } ode_method_t;
 
-extern const ode_method_t ode_method_dopri5;
-extern const ode_method_t ode_method_rk4;
-extern const ode_method_t ode_method_rodas4;
-extern const ode_method_t ode_method_rodas5p;
+extern const ode_method_t dose_ode_method_dopri5;
+extern const ode_method_t dose_ode_method_rk4;
+extern const ode_method_t dose_ode_method_rodas4;
+extern const ode_method_t dose_ode_method_rodas5p;
 
 /* A sign change of one g_i between lo and hi, in the direction the caller asked for. */
 struct ode_root_candidate {
@@ -176,25 +176,25 @@ struct dose_ode {
 #define ODE_UROUND 2.3e-16
 
 /* hinit.c: Hairer's first step size for a method of the given order */
-int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout);
+int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout);
 
 /* callbacks.c: the callback contract in one place */
-int ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt);
-int ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g);
+int dose_ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt);
+int dose_ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g);
 
 /* roots.c */
 /* Evaluate g at the caller's point (t_user): the reference signs; exact zeros are inactive. */
-int ode_roots_baseline(struct dose_ode *ode);
+int dose_ode_roots_baseline(struct dose_ode *ode);
 /* Search [ta, tb] (ta == t_user, inside the last accepted step) for the earliest root.
  * 0: none, the baseline moved to tb; DOSE_ROOT: *troot set, root info filled, baseline moved
  * there; < 0: a root-function failure. */
-int ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot);
+int dose_ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot);
 
 /* advance.c: dose_ode_advance (one_step = 0) and dose_ode_step (one_step = 1) */
-int ode_drive(struct dose_ode *ode, double tout, int one_step, double *t, double *y);
+int dose_ode_integrate(struct dose_ode *ode, double tout, int one_step, double *t, double *y);
 
 /* ode.c */
 /* The state at time t inside the last accepted step (exactly y at its end). */
-void ode_state_at(const struct dose_ode *ode, double t, double *y);
+void dose_ode_state_at(const struct dose_ode *ode, double t, double *y);
 
 #endif /* DOSE_ODE_INTERNAL_H */

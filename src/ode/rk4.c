@@ -40,19 +40,19 @@ static int rk4_attempt(struct dose_ode *ode, double h, double *err)
 
     for (i = 0; i < n; i++)
         y1[i] = y[i] + hh * k1[i];
-    if ((rc = ode_call_rhs(ode, t + hh, y1, k2)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + hh, y1, k2)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + hh * k2[i];
-    if ((rc = ode_call_rhs(ode, t + hh, y1, k3)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + hh, y1, k3)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * k3[i];
-    if ((rc = ode_call_rhs(ode, t + h, y1, k4)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, y1, k4)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-    if ((rc = ode_call_rhs(ode, t + h, y1, ode->fnew)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, y1, ode->fnew)) != 0)
         return rc;
     *err = 0.0;
     return 0;
@@ -87,6 +87,6 @@ static void rk4_dense(const struct dose_ode *ode, double t, double *y)
         y[i] = ode->cont[0][i] + b1 * ode->cont[1][i] + b2 * ode->cont[2][i] + b3 * ode->cont[3][i];
 }
 
-const ode_method_t ode_method_rk4 = {
+const ode_method_t dose_ode_method_rk4 = {
     "rk4", rk4_reset, rk4_initial_step, rk4_attempt, rk4_control, rk4_accepted, rk4_dense, NULL
 };

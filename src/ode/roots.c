@@ -44,11 +44,11 @@ static double time_tol(const struct dose_ode *ode, double t)
 
 static int eval_g(struct dose_ode *ode, double t, double *g)
 {
-    ode_state_at(ode, t, ode->yroot);
-    return ode_call_roots(ode, t, ode->yroot, g);
+    dose_ode_state_at(ode, t, ode->yroot);
+    return dose_ode_call_roots(ode, t, ode->yroot, g);
 }
 
-int ode_roots_baseline(struct dose_ode *ode)
+int dose_ode_roots_baseline(struct dose_ode *ode)
 {
     struct ode_roots *r = &ode->roots;
     size_t i;
@@ -364,7 +364,7 @@ static int report(struct dose_ode *ode, size_t ncand, double *troot)
     return DOSE_ROOT;
 }
 
-int ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot)
+int dose_ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot)
 {
     struct ode_roots *r = &ode->roots;
     const unsigned pieces = ode->root_samples + 1u;

@@ -81,7 +81,7 @@ static double sq(double x) { return x * x; }
 /* HINIT of Hairer's codes for the method's order (hinit.c); rodas itself starts at 1e-6. */
 static int rosenbrock_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    return ode_initial_step(ode, tout, hmax, (double)tableau(ode)->order, hout);
+    return dose_ode_initial_step(ode, tout, hmax, (double)tableau(ode)->order, hout);
 }
 
 /* J and fx at the step's start (t, y), f0 = f(t, y). */
@@ -105,7 +105,7 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
             delt = scale > 0.0 ? SQRT_UROUND * scale : sqrt(FD_UROUND * 1.0e-5);
             yp[j] = ysafe + delt;
             delt = yp[j] - ysafe; /* the increment actually representable */
-            if ((rc = ode_call_rhs(ode, t, yp, fp)) != 0)
+            if ((rc = dose_ode_call_rhs(ode, t, yp, fp)) != 0)
                 return rc;
             for (i = 0; i < n; i++)
                 jac[i * n + j] = (fp[i] - f0[i]) / delt;
@@ -117,7 +117,7 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
     } else {
         double tp = t + sqrt(FD_UROUND * fmax(1.0e-5, fabs(t)));
         delt = tp - t;
-        if ((rc = ode_call_rhs(ode, tp, y, fp)) != 0)
+        if ((rc = dose_ode_call_rhs(ode, tp, y, fp)) != 0)
             return rc;
         for (i = 0; i < n; i++)
             fx[i] = (fp[i] - f0[i]) / delt;
@@ -179,7 +179,7 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
     }
     if (finite_probe != 0.0)
         return ODE_NONFINITE;
-    if (ode_lu_factor(m, lu, rows) != 0)
+    if (dose_lu_factor(m, lu, rows) != 0)
         return ODE_RECOVER;
     for (a = 0; a < m; a++)
         rows[a] = order[rows[a]];
@@ -198,7 +198,7 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
     ODE_UNROLL
     for (a = 0; a < m; a++)
         v[a] = k[rows[a]];
-    ode_lu_substitute(m, lu, v);
+    dose_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
         const double *restrict row = jqa + (q - m) * m;
         double s = k[order[q]];
@@ -269,7 +269,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
             }
         }
         if (i > 0) {
-            if ((rc = ode_call_rhs(ode, t + tab->alpha[i] * h, yn, dy)) != 0)
+            if ((rc = dose_ode_call_rhs(ode, t + tab->alpha[i] * h, yn, dy)) != 0)
                 return rc;
             fi = dy;
         }
@@ -341,7 +341,7 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
         return ODE_NONFINITE;
     *errout = err;
     /* f at the new point, the next step's f0: only needed when the step is accepted */
-    if (err <= 1.0 && (rc = ode_call_rhs(ode, ode->t + h, yn, ode->fnew)) != 0)
+    if (err <= 1.0 && (rc = dose_ode_call_rhs(ode, ode->t + h, yn, ode->fnew)) != 0)
         return rc;
     return 0;
 }
@@ -432,12 +432,12 @@ static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
     }
 }
 
-const ode_method_t ode_method_rodas4 = {
+const ode_method_t dose_ode_method_rodas4 = {
     "rodas4", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
-    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &rosenbrock_rodas4
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas4
 };
 
-const ode_method_t ode_method_rodas5p = {
+const ode_method_t dose_ode_method_rodas5p = {
     "rodas5p", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
-    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &rosenbrock_rodas5p
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas5p
 };

@@ -22,7 +22,7 @@ typedef struct rosenbrock_tableau {
     double dense[ROS_MAX_DENSE][ROS_MAX_STAGES];  /* w_r = sum_j dense_rj k_j */
 } rosenbrock_tableau_t;
 
-extern const rosenbrock_tableau_t rosenbrock_rodas4;
-extern const rosenbrock_tableau_t rosenbrock_rodas5p;
+extern const rosenbrock_tableau_t dose_rosenbrock_rodas4;
+extern const rosenbrock_tableau_t dose_rosenbrock_rodas5p;
 
 #endif /* DOSE_ODE_ROSENBROCK_H */

@@ -7,7 +7,7 @@
 
 /* RODAS4: rodas.f of Hairer & Wanner (1996), ROCOE with METH = 1 ("see book page 452"); the
  * dense output of its CONTRO routine. Order 4, embedded 3, dense output of order 3. */
-const rosenbrock_tableau_t rosenbrock_rodas4 = {
+const rosenbrock_tableau_t dose_rosenbrock_rodas4 = {
     6, 5, 4, 0.25,
     {0.0, 0.386, 0.21, 0.63, 1.0, 1.0},
     {0.25, -0.1043, 0.1035, -0.03620000000000023, 0.0, 0.0},
@@ -41,7 +41,7 @@ const rosenbrock_tableau_t rosenbrock_rodas4 = {
  * benchmarks within the Julia Differential Equations package", BIT Numerical Mathematics 63
  * (2023); coefficients to 17 digits as published with the method. Order 5, embedded 4, dense
  * output of order 3 (4 for linear problems). */
-const rosenbrock_tableau_t rosenbrock_rodas5p = {
+const rosenbrock_tableau_t dose_rosenbrock_rodas5p = {
     8, 6, 5, 0.21193756319429014,
     {0.0, 0.6358126895828704, 0.4095798393397535, 0.9769306725060716, 0.4288403609558664,
      1.0, 1.0, 1.0},

@@ -12,5 +12,5 @@
 
 int dose_ode_step(dose_ode_t *ode, double tout, double *t, double *y)
 {
-    return ode_drive(ode, tout, 1, t, y);
+    return dose_ode_integrate(ode, tout, 1, t, y);
 }
