@@ -5,11 +5,11 @@
 #include <math.h>
 #include <string.h>
 
+#include "constants.h"
 #include "model/cam_law.h"
 #include "model/elements.h"
 #include "model/model_internal.h"
 
-#define TWO_PI 6.28318530717958647692
 
 enum {
     Y_PHI = CAM_PHI, Y_OMEGA = CAM_OMEGA, Y_P_DISP = CAM_P_DISP, Y_V_OUT = CAM_V_OUT,
@@ -34,7 +34,7 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
 {
     const model_params_t *p = &m->params;
     if ((int)p->cam_law == CAM_USER && m->cam_hook != NULL) {
-        double phi_rev = phi - TWO_PI * floor(phi / TWO_PI);
+        double phi_rev = phi - DOSE_TWO_PI * floor(phi / DOSE_TWO_PI);
         if (m->cam_hook(phi_rev, s, m->cam_user) != 0)
             return dose_model_fail(m, DOSE_ECALLBACK, "cam hook failed at phi = %g rad", phi_rev);
         if (!isfinite(s[0]) || !isfinite(s[1]) || !isfinite(s[2]))
@@ -74,7 +74,7 @@ static int next_phase(const dose_model_t *m, int phase, int step)
 void dose_cam_locate_phase(dose_model_t *m, double phi, int dir)
 {
     const model_derived_t *d = &m->derived;
-    double revolution = TWO_PI * floor(phi / TWO_PI);
+    double revolution = DOSE_TWO_PI * floor(phi / DOSE_TWO_PI);
     double phi_rev = phi - revolution;
     double eps = 64.0 * 2.2e-16 * fmax(1.0, fabs(phi));
     int phase = CAM_PHASE_RISE;
@@ -330,7 +330,7 @@ static void state_scales(const dose_model_t *m, double *scale)
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
     double pressure = fmax(p->delivery_pressure, p->supply_pressure);
-    scale[Y_PHI] = 6.28318530717958647692;
+    scale[Y_PHI] = DOSE_TWO_PI;
     scale[Y_OMEGA] = p->motor_sync_speed / p->gear_ratio;
     scale[Y_P_DISP] = pressure;
     scale[Y_V_OUT] = d->v_geometric;

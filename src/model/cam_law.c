@@ -1,11 +1,11 @@
 /* Built-in cam laws (docs/model.md, "Cam law"). */
+#include "constants.h"
 #include "model/cam_law.h"
 
 #include <math.h>
 
 #include "model/params.h"
 
-#define PI 3.14159265358979323846
 
 void dose_cam_lift(int law, double tau, double f[3])
 {
@@ -17,14 +17,14 @@ void dose_cam_lift(int law, double tau, double f[3])
         f[2] = tau * (60.0 - 180.0 * tau + 120.0 * t2);
         break;
     case CAM_CYCLOIDAL:
-        f[0] = tau - sin(2.0 * PI * tau) / (2.0 * PI);
-        f[1] = 1.0 - cos(2.0 * PI * tau);
-        f[2] = 2.0 * PI * sin(2.0 * PI * tau);
+        f[0] = tau - sin(2.0 * DOSE_PI * tau) / (2.0 * DOSE_PI);
+        f[1] = 1.0 - cos(2.0 * DOSE_PI * tau);
+        f[2] = 2.0 * DOSE_PI * sin(2.0 * DOSE_PI * tau);
         break;
     case CAM_HARMONIC:
-        f[0] = 0.5 * (1.0 - cos(PI * tau));
-        f[1] = 0.5 * PI * sin(PI * tau);
-        f[2] = 0.5 * PI * PI * cos(PI * tau);
+        f[0] = 0.5 * (1.0 - cos(DOSE_PI * tau));
+        f[1] = 0.5 * DOSE_PI * sin(DOSE_PI * tau);
+        f[2] = 0.5 * DOSE_PI * DOSE_PI * cos(DOSE_PI * tau);
         break;
     default: /* CAM_POLY7, the paper's law */
         f[0] = t3 * tau * (35.0 - 84.0 * tau + 70.0 * t2 - 20.0 * t3);

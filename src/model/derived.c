@@ -2,10 +2,10 @@
  * that the right-hand side, which runs millions of times a cycle, only reads them. */
 #include <math.h>
 
+#include "constants.h"
 #include "model/elements.h"
 #include "model/model_internal.h"
 
-#define PI 3.14159265358979323846
 
 static void derive_cam_phases(model_derived_t *d, const model_params_t *p)
 {
@@ -27,23 +27,23 @@ void dose_model_derive(dose_model_t *m)
     model_derived_t *d = &m->derived;
     int hydraulic = m->drive == DOSE_DRIVE_HYDRAULIC;
 
-    d->A2 = PI * disp->bore * disp->bore / 4.0;
-    d->A4 = PI * (disp->bore * disp->bore - disp->rod * disp->rod) / 4.0;
-    d->B6 = PI * disp->seal_friction * disp->bore * disp->seal_height / 2.0;
-    d->B8 = PI * disp->seal_friction * (disp->bore + disp->rod) * disp->seal_height / 2.0;
+    d->A2 = DOSE_PI * disp->bore * disp->bore / 4.0;
+    d->A4 = DOSE_PI * (disp->bore * disp->bore - disp->rod * disp->rod) / 4.0;
+    d->B6 = DOSE_PI * disp->seal_friction * disp->bore * disp->seal_height / 2.0;
+    d->B8 = DOSE_PI * disp->seal_friction * (disp->bore + disp->rod) * disp->seal_height / 2.0;
     d->K2 = dose_effective_compressibility(disp->bore, disp->wall_thickness, disp->wall_modulus,
                                       disp->liquid_modulus);
     if (hydraulic) {
-        d->A1 = PI * pow_->bore * pow_->bore / 4.0;
-        d->A3 = PI * (pow_->bore * pow_->bore - pow_->rod * pow_->rod) / 4.0;
+        d->A1 = DOSE_PI * pow_->bore * pow_->bore / 4.0;
+        d->A3 = DOSE_PI * (pow_->bore * pow_->bore - pow_->rod * pow_->rod) / 4.0;
         d->B4 = pow_->viscous + disp->viscous;
-        d->B5 = PI * pow_->seal_friction * pow_->bore * pow_->seal_height / 2.0;
-        d->B7 = PI * pow_->seal_friction * (pow_->bore + pow_->rod) * pow_->seal_height / 2.0;
+        d->B5 = DOSE_PI * pow_->seal_friction * pow_->bore * pow_->seal_height / 2.0;
+        d->B7 = DOSE_PI * pow_->seal_friction * (pow_->bore + pow_->rod) * pow_->seal_height / 2.0;
         d->K1 = dose_effective_compressibility(pow_->bore, pow_->wall_thickness, pow_->wall_modulus,
                                           pow_->liquid_modulus);
         if ((int)p->pump_type == PUMP_VANE) {
-            d->g1 = p->pump_displacement / (2.0 * PI);
-            d->g2 = p->pump_displacement * p->pump_efficiency / (2.0 * PI);
+            d->g1 = p->pump_displacement / (2.0 * DOSE_PI);
+            d->g2 = p->pump_displacement * p->pump_efficiency / (2.0 * DOSE_PI);
         } else {
             double bm2 = p->pump_gear_width * p->pump_gear_module * p->pump_gear_module;
             d->g1 = bm2 * (p->pump_gear_teeth + 1.0);

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "constants.h"
 #include "model/elements.h"
 #include "model/model_internal.h"
 
@@ -226,7 +227,7 @@ static void state_scales(const dose_model_t *m, double *scale)
     double omega = p->motor_sync_speed / p->gear_ratio;
     double pressure = fmax(fmax(p->delivery_pressure, p->supply_pressure), p->pump_inlet_pressure);
     double plunger_speed = d->g2 * omega / d->A1; /* the pump's flow pushing the power piston */
-    scale[Y_PHI] = 6.28318530717958647692;
+    scale[Y_PHI] = DOSE_TWO_PI;
     scale[Y_OMEGA] = omega;
     scale[Y_X] = p->plunger_stroke;
     scale[Y_V] = plunger_speed > 0.0 ? plunger_speed : p->plunger_stroke;

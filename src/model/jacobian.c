@@ -16,12 +16,12 @@
 #include <math.h>
 #include <string.h>
 
+#include "constants.h"
 #include "minmax.h"
 #include "model/cam_law.h"
 #include "model/elements.h"
 #include "model/model_internal.h"
 
-#define PI 3.14159265358979323846
 #define CBRT_EPS 6.0555e-06 /* DBL_EPSILON^(1/3): central-difference step, relative */
 
 /* ---- valves ---------------------------------------------------------------------------------
@@ -213,9 +213,9 @@ static double lift_third(int law, double tau)
     case CAM_POLY5:
         return 60.0 - 360.0 * tau + 360.0 * tau * tau;
     case CAM_CYCLOIDAL:
-        return 4.0 * PI * PI * cos(2.0 * PI * tau);
+        return 4.0 * DOSE_PI * DOSE_PI * cos(2.0 * DOSE_PI * tau);
     case CAM_HARMONIC:
-        return -0.5 * PI * PI * PI * sin(PI * tau);
+        return -0.5 * DOSE_PI * DOSE_PI * DOSE_PI * sin(DOSE_PI * tau);
     default: /* CAM_POLY7 */
         return tau * (840.0 - 5040.0 * tau + 8400.0 * tau * tau - 4200.0 * tau * tau * tau);
     }

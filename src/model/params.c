@@ -1,5 +1,6 @@
 /* The one table of parameters: name, unit, description, default for each drive, bounds, labels.
  * Every other place (dose_set, the command line, Python, the docs) reads this table. */
+#include "constants.h"
 #include "model/params.h"
 
 #include <math.h>
@@ -7,7 +8,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 #define INF HUGE_VAL
 
 enum { CAM = DOSE_USED_BY_CAM, HYD = DOSE_USED_BY_HYDRAULIC, BOTH = CAM | HYD };
@@ -116,14 +116,14 @@ static const param_entry_t table[] = {
      AT(vapor_pressure), SAME(2.3e3), 0, INF, REAL, BOTH, NULL, 0},
     {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook", AT(cam_law),
      SAME(0.0), 0, 4, ENUM, CAM, law_labels, 5},
-    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(cam_rise), SAME(PI), 0, 2 * PI,
+    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(cam_rise), SAME(DOSE_PI), 0, 2 * DOSE_PI,
      REAL | GT, CAM, NULL, 0},
     {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(cam_dwell_top), SAME(0.0), 0,
-     2 * PI, REAL, CAM, NULL, 0},
-    {"cam.return", "rad", "cam angle of the return (intake stroke)", AT(cam_return), SAME(PI), 0,
-     2 * PI, REAL | GT, CAM, NULL, 0},
+     2 * DOSE_PI, REAL, CAM, NULL, 0},
+    {"cam.return", "rad", "cam angle of the return (intake stroke)", AT(cam_return), SAME(DOSE_PI), 0,
+     2 * DOSE_PI, REAL | GT, CAM, NULL, 0},
     {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(cam_dwell_bottom),
-     SAME(0.0), 0, 2 * PI, REAL, CAM, NULL, 0},
+     SAME(0.0), 0, 2 * DOSE_PI, REAL, CAM, NULL, 0},
     {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(cam_base_radius), SAME(0.04), 0,
      INF, REAL | GT, CAM, NULL, 0},
     {"cam.eccentricity", "m", "eccentricity e of the follower", AT(cam_eccentricity), SAME(0.0),

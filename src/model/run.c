@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "constants.h"
 #include "model/model_internal.h"
 #include "model/tracker.h"
 
@@ -179,7 +180,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
     run_context_t *run = &m->run;
     memset(run, 0, sizeof *run);
     run->control = control;
-    if (control == CONTROL_CYCLE) run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
+    if (control == CONTROL_CYCLE) run->phi_cycle_end = m->x.phi + DOSE_TWO_PI;
     m->ops->begin_segment(m);
     if ((rc = restart(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
 

@@ -5,9 +5,9 @@
 #include <stdarg.h>
 #include <stdio.h>
 
+#include "constants.h"
 #include "model/model_internal.h"
 
-#define TWO_PI 6.28318530717958647692
 
 typedef struct rule_report {
     char *buf;
@@ -53,7 +53,7 @@ int dose_model_validate(dose_model_t *m)
         check_cylinder(&r, "power", &p->power);
     } else {
         double sum = p->cam_rise + p->cam_dwell_top + p->cam_return + p->cam_dwell_bottom;
-        if (fabs(sum - TWO_PI) > 1e-9 * TWO_PI)
+        if (fabs(sum - DOSE_TWO_PI) > 1e-9 * DOSE_TWO_PI)
             broken(&r, "cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = %.12g: must be 2*pi "
                        "(%g + %g + %g + %g)",
                    sum, p->cam_rise, p->cam_dwell_top, p->cam_return, p->cam_dwell_bottom);
