@@ -37,9 +37,9 @@ SHARED := $(BUILD)/libdose.so.$(VERSION)
 STATIC := $(BUILD)/libdose.a
 MAP := src/libdose.map
 
-LIB_SRCS := $(sort $(wildcard src/*.c src/*/*.c))
+LIB_SRCS := $(sort $(wildcard src/*.c src/*/*.c src/*/*/*.c))
 LIB_OBJS := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
-LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h)
+LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h src/*/*/*.h)
 
 CLI_SRCS := $(sort $(wildcard cli/*.c))
 CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/cli/%.o,$(CLI_SRCS))

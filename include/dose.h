@@ -56,22 +56,26 @@ DOSE_API int dose_version(void);
 /** Run-time version as "MAJOR.MINOR.PATCH". Static storage; never NULL. */
 DOSE_API const char *dose_version_string(void);
 
-enum {
-    DOSE_OK = 0,
-    DOSE_ROOT = 1,            /* dose_ode_advance stopped at a root of a g_i */
-    DOSE_EINVAL = -1,         /* a NULL pointer, NaN or otherwise invalid argument */
-    DOSE_ENOMEM = -2,         /* allocation failed, or caller memory too small */
-    DOSE_ESTEP = -3,          /* step size underflow: the integrator cannot go on */
-    DOSE_EMAXSTEPS = -4,      /* the step budget of one call was used up */
-    DOSE_ECALLBACK = -5,      /* a user callback (rhs, root, jacobian, hook, observer) failed */
-    DOSE_ENONFINITE = -6,     /* the right-hand side or a hook produced NaN or infinity */
-    DOSE_EUNKNOWN = -7,       /* unknown parameter name or enumeration label */
-    DOSE_ERANGE = -8,         /* a value outside its documented bounds */
-    DOSE_EINCONSISTENT = -9,  /* parameters that are valid alone contradict each other */
-    DOSE_ESTALL = -10,        /* a cycle did not end within cycle.t_max */
-    DOSE_ESTATE = -11,        /* call out of order (e.g. advance before init) */
-    DOSE_ESINGULAR = -12      /* the stiff method's iteration matrix stayed singular */
-};
+/* The status and error codes, each with its dose_strerror text: one list for both.
+ * X(name, value, text) */
+#define DOSE_STATUS_CODES(X)                                                                       \
+    X(DOSE_OK, 0, "success")                                                                       \
+    X(DOSE_ROOT, 1, "stopped at a root of an event function") /* dose_ode_advance at a root */     \
+    X(DOSE_EINVAL, -1, "invalid argument") /* a NULL pointer, NaN or otherwise invalid argument */ \
+    X(DOSE_ENOMEM, -2, "out of memory or caller memory too small")                                 \
+    X(DOSE_ESTEP, -3, "step size underflow") /* the integrator cannot go on */                     \
+    X(DOSE_EMAXSTEPS, -4, "maximum number of steps reached") /* the step budget of one call */     \
+    X(DOSE_ECALLBACK, -5, "a user callback failed") /* rhs, root, jacobian, hook, observer */      \
+    X(DOSE_ENONFINITE, -6, "non-finite value (NaN or infinity) computed") /* rhs or hook */        \
+    X(DOSE_EUNKNOWN, -7, "unknown name") /* unknown parameter name or enumeration label */         \
+    X(DOSE_ERANGE, -8, "value out of range") /* a value outside its documented bounds */           \
+    X(DOSE_EINCONSISTENT, -9, "inconsistent parameters") /* valid alone, contradict each other */  \
+    X(DOSE_ESTALL, -10, "cycle stalled: cycle.t_max reached") /* a cycle did not end in time */    \
+    X(DOSE_ESTATE, -11, "call out of order") /* e.g. advance before init */                        \
+    X(DOSE_ESINGULAR, -12, "singular iteration matrix") /* the stiff method's, stayed singular */
+
+#define DOSE_STATUS_ENUMERATOR_(name, value, text) name = (value),
+enum { DOSE_STATUS_CODES(DOSE_STATUS_ENUMERATOR_) };
 
 /** A short, static description of a status or error code; never NULL. */
 DOSE_API const char *dose_strerror(int code);
@@ -165,6 +169,22 @@ DOSE_API int dose_ode_get_stats(const dose_ode_t *ode, dose_ode_stats_t *stats);
 /** Zero the counters of dose_ode_get_stats (the stiffness flag too). */
 DOSE_API int dose_ode_reset_stats(dose_ode_t *ode);
 
+/** What an integration method can do (dose_ode_method_info; since 1.2). A program (and the model)
+ *  chooses by these, never by the method's number. */
+typedef struct dose_ode_method_info {
+    uint32_t size;       /* caller sets sizeof(dose_ode_method_info_t) */
+    const char *name;    /* "dopri5", "rk4", "rodas4", "rodas5p" (static storage) */
+    int order;           /* order of the solution */
+    int error_order;     /* order of the embedded error estimate (0: no error control) */
+    int dense_order;     /* order of the dense output */
+    int uses_jacobian;   /* a (user or difference) Jacobian enters every step: implicit in it */
+    int fixed_step;      /* steps of the size dose_ode_set_initial_step gives, no error control */
+    int long_steps;      /* stable on stiff problems: steps may span much of a slow transient */
+} dose_ode_method_info_t;
+
+/** The capabilities of method (DOSE_METHOD_*); DOSE_EINVAL for an unknown one. Since 1.2. */
+DOSE_API int dose_ode_method_info(int method, dose_ode_method_info_t *info);
+
 /* ---------------------------------------------------------------------------------------------
  * 3. The dosing model
  * ------------------------------------------------------------------------------------------- */
@@ -211,8 +231,8 @@ typedef struct dose_param_info {
     const char *unit;           /* SI unit, "" for dimensionless */
     const char *doc;            /* one-line description */
     const char *const *labels;  /* enumerations: nlabels labels, else NULL */
-    double default_cam;         /* default for DOSE_DRIVE_CAM */
-    double default_hydraulic;   /* default for DOSE_DRIVE_HYDRAULIC */
+    double default_cam;         /* default for DOSE_DRIVE_CAM (dose_param_default: any drive) */
+    double default_hydraulic;   /* default for DOSE_DRIVE_HYDRAULIC (kept for 1.0 callers) */
     double min, max;            /* bounds (see DOSE_PARAM_MIN_OPEN / _MAX_OPEN; +-inf if none) */
 } dose_param_info_t;
 
@@ -332,6 +352,33 @@ DOSE_API int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, 
 DOSE_API int dose_get_sample(const dose_model_t *m, dose_sample_t *s);
 /** Integrator statistics accumulated since creation or the last reset of them. */
 DOSE_API int dose_get_stats(const dose_model_t *m, dose_ode_stats_t *stats);
+
+/* ---- drives by number and name, defaults per drive (since 1.2) ---------------------------- */
+
+/** What a drive has, beyond the plunger and the dispenser every drive moves
+ *  (dose_drive_info_t.reports): which state and figure members carry its values. */
+enum {
+    DOSE_REPORTS_SHAFT = 1,         /* a motor turns a driven shaft: phi, omega, torques, e_motor */
+    DOSE_REPORTS_POWER_CHAMBER = 2, /* a power cylinder: p_pow, p7, q_unload, p_pow_max */
+    DOSE_REPORTS_CAM = 4            /* a cam: pressure_angle, pressure_angle_max */
+};
+
+typedef struct dose_drive_info {
+    uint32_t size;            /* caller sets sizeof(dose_drive_info_t) */
+    const char *name;         /* "cam", "hydraulic": as the command line spells it (static) */
+    const char *description;  /* one line */
+    int reports;              /* DOSE_REPORTS_* */
+} dose_drive_info_t;
+
+/** The number of drives of this library; the drives are numbered 0 .. count - 1 (0 is
+ *  DOSE_DRIVE_CAM, 1 DOSE_DRIVE_HYDRAULIC) and a parameter's DOSE_USED_BY_* bit is 1 << drive. */
+DOSE_API int dose_drive_count(void);
+DOSE_API int dose_drive_info(int drive, dose_drive_info_t *info);
+/** The number of the drive of that name, or DOSE_EUNKNOWN. */
+DOSE_API int dose_drive_find(const char *name);
+/** The default of parameter `index` for a drive (any drive of dose_drive_count; the
+ *  dose_param_info_t fields default_cam and default_hydraulic stay for callers of 1.0/1.1). */
+DOSE_API int dose_param_default(int index, int drive, double *value);
 
 #ifdef __cplusplus
 }

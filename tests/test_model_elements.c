@@ -1,7 +1,7 @@
 /* The elements one by one: motor, valves, compressibility, cam laws. */
 #include "test_util.h"
 
-#include "model/cam_law.h"
+#include "model/drives/cam_law.h"
 #include "model/elements.h"
 #include "model/params.h"
 

@@ -1,4 +1,4 @@
-/* The analytic Jacobians of both drives (src/model/jacobian.c) against central differences of the
+/* The analytic Jacobians of both drives (src/model/drives/hydraulic_jacobian.c, cam_jacobian.c) against central differences of the
  * right-hand side, at many states in every mode, phase, direction and valve state; the valves'
  * entries near their kink; the stiff method's use of them. */
 #include <math.h>
@@ -8,11 +8,12 @@
 #include "model_fixtures.h"
 #include "test_util.h"
 
-#include "model/cam_law.h"
+#include "model/drives/cam.h"
+#include "model/drives/hydraulic.h"
 #include "model/model_internal.h"
 
 #define PI 3.14159265358979323846
-#define N_MAX MODEL_MAX_STATES
+#define N_MAX DOSE_MODEL_MAX_STATES
 
 /* Central differences of the drive's right-hand side, column j with step 1e-6 of the state's
  * typical size (the model's own scales) or of |y_j| if larger. */
@@ -44,7 +45,7 @@ static int compare_at(dose_model_t *m, const double *y, const char *what)
     difference_jacobian(m, y, jd);
     /* at rest the hydraulic drive's x and v are constants of the segment: the analytic Jacobian
      * leaves their columns out on purpose (jacobian.c), while the right-hand side still reads them */
-    if (m->drive == DOSE_DRIVE_HYDRAULIC && m->mode != DOSE_MODE_SLIDE_FWD && m->mode != DOSE_MODE_SLIDE_BWD)
+    if (m->ops->jacobian == dose_hydraulic_jacobian && m->mode != DOSE_MODE_SLIDE_FWD && m->mode != DOSE_MODE_SLIDE_BWD)
         for (size_t i = 0; i < n; i++) jd[i * n + HYD_X] = jd[i * n + HYD_V] = 0.0;
     for (size_t i = 0; i < n; i++) {
         double row = fabs(f[i]);
@@ -105,7 +106,7 @@ static void test_hydraulic_jacobian_matches_differences(void **state)
     assert_non_null(m);
     assert_true(m->ops->jacobian == dose_hydraulic_jacobian);
     hydraulic_states(m, "hydraulic");
-    m->pressure_atol = 0.06; /* as at rtol 1e-8: nothing here is near a valve's kink */
+    m->thresholds.pressure = 0.06; /* as at rtol 1e-8: nothing here is near a valve's kink */
     hydraulic_states(m, "hydraulic, rtol 1e-8");
     set_or_fail(m, "pump.type", 0.0);
     set_or_fail(m, "gear.ratio", 3.0);
@@ -152,14 +153,14 @@ static int cam_states(dose_model_t *m, const char *label)
     const double fractions[] = {0.07, 0.31, 0.5, 0.77, 0.95};
     const double omegas[] = {10.4, -3.1, 0.9};
     for (int phase = 0; phase < 4; phase++) {
-        if (m->derived.phase_length[phase] <= 0.0) continue;
+        if (cam_data(m)->phase_length[phase] <= 0.0) continue;
         for (size_t f = 0; f < sizeof fractions / sizeof fractions[0]; f++)
             for (size_t w = 0; w < sizeof omegas / sizeof omegas[0]; w++)
                 for (size_t a = 0; a < sizeof p_disp_values / sizeof p_disp_values[0]; a++) {
-                    double phi = m->derived.phase_start[phase] + fractions[f] * m->derived.phase_length[phase];
+                    double phi = cam_data(m)->phase_start[phase] + fractions[f] * cam_data(m)->phase_length[phase];
                     m->x.phi = phi, m->x.omega = omegas[w], m->x.p_disp = p_disp_values[a];
                     dose_cam_locate_phase(m, phi, omegas[w] > 0.0 ? 1 : -1);
-                    assert_int_equal(m->cam_phase, phase);
+                    assert_int_equal(cam_data(m)->phase, phase);
                     m->ops->begin_segment(m); /* direction and friction sign of the segment */
                     double y[CAM_N_STATES];
                     m->ops->pack(m, y);
@@ -189,7 +190,7 @@ static void test_cam_jacobian_matches_differences(void **state)
         snprintf(label, sizeof label, "cam law %d", laws[k]);
         assert_int_equal(cam_states(m, label), 4 * 5 * 3 * 5);
         m->u = 0.35; /* a partial motor torque (dose_step) */
-        m->pressure_atol = 0.06;
+        m->thresholds.pressure = 0.06;
         assert_int_equal(cam_states(m, label), 4 * 5 * 3 * 5);
         dose_model_free(m);
     }
@@ -213,7 +214,7 @@ static void test_cam_jacobian_with_hooks(void **state)
 /* A cam state in the rise with the chamber at p_disp; the Jacobian and right-hand side there. */
 static void cam_at(dose_model_t *m, double fraction, double p_disp, double *y, double *f, double *jac)
 {
-    double phi = fraction * m->derived.phase_length[CAM_PHASE_RISE];
+    double phi = fraction * cam_data(m)->phase_length[CAM_PHASE_RISE];
     m->x.phi = phi, m->x.omega = 10.4, m->x.p_disp = p_disp;
     dose_cam_locate_phase(m, phi, 1);
     m->ops->begin_segment(m);
@@ -230,7 +231,7 @@ static void test_valve_entries_near_the_kink(void **state)
     const double pp = get_or_fail(m, "line.delivery_pressure"), g = get_or_fail(m, "valve.delivery_conductance");
     const double tol = 0.06;
     double y[N], f[N], jac[N * N], lift[3];
-    m->pressure_atol = tol;
+    m->thresholds.pressure = tol;
 
     /* the rise's end: the plunger asks a small flow q_eq = A2 v of the delivery valve */
     const double fraction = 0.977;
@@ -265,7 +266,7 @@ static void test_valve_entries_near_the_kink(void **state)
     assert_close(jac[CAM_V_OUT * N + CAM_P_DISP], g / (sqrt(0.3) + sqrt(dp_eq)), 1e-9);
 
     /* the plunger drawing back (return phase): within the band the valve is seen closed */
-    double phi = m->derived.phase_start[CAM_PHASE_RETURN] + 0.3 * m->derived.phase_length[CAM_PHASE_RETURN];
+    double phi = cam_data(m)->phase_start[CAM_PHASE_RETURN] + 0.3 * cam_data(m)->phase_length[CAM_PHASE_RETURN];
     m->x.phi = phi, m->x.omega = 10.4, m->x.p_disp = pp + 0.3;
     dose_cam_locate_phase(m, phi, 1);
     m->ops->begin_segment(m);
@@ -276,7 +277,7 @@ static void test_valve_entries_near_the_kink(void **state)
 
     /* without a tolerance (outside a run) every entry is the exact derivative, and finite even an
      * ulp above the kink */
-    m->pressure_atol = 0.0;
+    m->thresholds.pressure = 0.0;
     cam_at(m, fraction, nextafter(pp, 2.0 * pp), y, f, jac);
     for (size_t i = 0; i < N * N; i++) assert_true(isfinite(jac[i]));
     assert_true(jac[CAM_V_OUT * N + CAM_P_DISP] > 0.0);

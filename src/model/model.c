@@ -16,7 +16,7 @@ int dose_model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(m->error, MODEL_ERROR_SIZE, fmt, ap);
+    vsnprintf(m->error, DOSE_MODEL_ERROR_SIZE, fmt, ap);
     va_end(ap);
     return code;
 }
@@ -25,20 +25,34 @@ static void clear_error(const dose_model_t *m) { m->error[0] = '\0'; }
 
 size_t dose_model_size(void)
 {
-    size_t ode_bytes = dose_ode_size(MODEL_MAX_STATES);
+    size_t ode_bytes = dose_ode_size(DOSE_MODEL_MAX_STATES);
     return ode_bytes == 0 ? 0 : ALIGN_UP(sizeof(dose_model_t)) + ode_bytes;
+}
+
+/* A drive of the registry that fits the model's fixed storage (a third drive is checked here). */
+static const dose_drive_t *usable_drive(int drive)
+{
+    const dose_drive_t *d = dose_drive_at(drive);
+    if (d == NULL) return NULL;
+    size_t all_params = dose_drive_params_offset(dose_drive_count());
+    if (all_params > sizeof(((dose_model_t *)0)->drive_params) || d->data_size > sizeof(((dose_model_t *)0)->drive_data) ||
+        d->n_states > DOSE_MODEL_MAX_STATES || d->n_roots > DOSE_MODEL_MAX_ROOTS)
+        return NULL;
+    return d;
 }
 
 dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
 {
-    if (mem == NULL || (drive != DOSE_DRIVE_CAM && drive != DOSE_DRIVE_HYDRAULIC)) return NULL;
+    const dose_drive_t *ops = usable_drive(drive);
+    if (mem == NULL || ops == NULL) return NULL;
     if (((uintptr_t)mem & (sizeof(double) - 1)) != 0 || size < dose_model_size()) return NULL;
     dose_model_t *m = mem;
     memset(m, 0, sizeof *m);
     m->drive = drive;
-    m->ops = drive == DOSE_DRIVE_CAM ? &dose_drive_cam : &dose_drive_hydraulic;
+    m->ops = ops;
+    m->own_params = dose_drive_params_offset(drive);
     m->error = m->error_storage;
-    dose_params_set_defaults(&m->params, drive);
+    dose_params_set_defaults(m);
     dose_model_derive(m);
     void *ode_mem = (char *)mem + ALIGN_UP(sizeof(dose_model_t));
     m->ode = dose_ode_init_in(ode_mem, size - ALIGN_UP(sizeof(dose_model_t)), m->ops->n_states,
@@ -53,7 +67,7 @@ dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
 
 dose_model_t *dose_model_new(int drive)
 {
-    if (drive != DOSE_DRIVE_CAM && drive != DOSE_DRIVE_HYDRAULIC) return NULL;
+    if (usable_drive(drive) == NULL) return NULL;
     size_t size = dose_model_size();
     void *mem = malloc(size);
     if (mem == NULL) return NULL;
@@ -93,11 +107,11 @@ int dose_set(dose_model_t *m, const char *name, double value)
     if (m == NULL) return DOSE_EINVAL;
     int index = lookup(m, name);
     if (index < 0) return index;
-    int rc = dose_params_check_value(index, value, m->error, MODEL_ERROR_SIZE);
+    int rc = dose_params_check_value(index, value, m->error, DOSE_MODEL_ERROR_SIZE);
     if (rc != DOSE_OK) return rc;
-    *dose_params_slot(&m->params, index) = value;
+    *dose_params_slot(m, index) = value;
     dose_model_derive(m);
-    if (m->pristine) m->ops->initial_state(m);
+    if (m->follows_defaults) m->ops->initial_state(m);
     clear_error(m);
     return DOSE_OK;
 }
@@ -117,9 +131,9 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
         dose_param_info_t info = {sizeof info, 0, 0, 0, NULL, NULL, NULL, NULL, 0, 0, 0, 0};
         dose_param_info(index, &info);
         if (info.nlabels > 0) {
-            int n = snprintf(m->error, MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
-            for (int k = 0; k < info.nlabels && n > 0 && n < MODEL_ERROR_SIZE; k++)
-                n += snprintf(m->error + n, MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
+            int n = snprintf(m->error, DOSE_MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
+            for (int k = 0; k < info.nlabels && n > 0 && n < DOSE_MODEL_ERROR_SIZE; k++)
+                n += snprintf(m->error + n, DOSE_MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
                               info.labels[k]);
             return DOSE_EUNKNOWN;
         }
@@ -134,7 +148,7 @@ int dose_get(const dose_model_t *m, const char *name, double *value)
     int index = lookup(m, name);
     if (index < 0) return index;
     if (value == NULL) return dose_model_fail(m, DOSE_EINVAL, "dose_get(%s): value pointer is NULL", name);
-    *value = dose_params_value(&m->params, index);
+    *value = dose_params_value(m, index);
     return DOSE_OK;
 }
 
@@ -182,7 +196,7 @@ int dose_reset(dose_model_t *m)
     if (m == NULL) return DOSE_EINVAL;
     m->t = 0.0;
     m->u = 0.0;
-    m->pristine = 1;
+    m->follows_defaults = 1;
     m->ops->initial_state(m);
     clear_error(m);
     return DOSE_OK;
@@ -195,7 +209,6 @@ int dose_get_state(const dose_model_t *m, dose_state_t *s)
         return dose_model_fail(m, DOSE_EINVAL, "dose_get_state: state.size is not set (use sizeof(dose_state_t))");
     dose_state_t full;
     memset(&full, 0, sizeof full);
-    full.size = s->size < sizeof full ? s->size : (uint32_t)sizeof full;
     full.mode = m->mode;
     full.t = m->t;
     full.phi = m->x.phi;
@@ -204,16 +217,16 @@ int dose_get_state(const dose_model_t *m, dose_state_t *s)
     full.v = m->x.v;
     full.p_pow = m->x.p_pow;
     full.p_disp = m->x.p_disp;
-    full.p7 = m->drive == DOSE_DRIVE_HYDRAULIC ? m->params.power_overflow_pressure : 0.0;
+    full.p7 = m->derived.p7;
     full.p8 = m->params.dispenser_overflow_pressure;
     full.v_out = m->x.v_out;
     full.v_in = m->x.v_in;
     full.e_motor = m->x.e_motor;
     full.u = m->u;
-    memcpy(s, &full, full.size);
-    return DOSE_OK;
+    return dose_struct_copy_out(s, &full, sizeof full);
 }
 
+/* The rules every drive shares: finite values, u in [0, 1]; then the drive's. */
 static int check_state(const dose_model_t *m, const dose_state_t *s)
 {
     const double values[] = {s->t, s->phi, s->omega, s->x, s->v, s->p_pow, s->p_disp,
@@ -225,29 +238,7 @@ static int check_state(const dose_model_t *m, const dose_state_t *s)
             return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: %s = %g: must be finite", names[i], values[i]);
     if (s->u < 0.0 || s->u > 1.0)
         return dose_model_fail(m, DOSE_ERANGE, "dose_set_state: u = %g: must be in [0, 1]", s->u);
-    if (m->drive == DOSE_DRIVE_CAM) return DOSE_OK; /* x, v, mode follow from phi and omega */
-    double L = m->params.plunger_stroke;
-    if (s->x < 0.0 || s->x > L)
-        return dose_model_fail(m, DOSE_ERANGE, "dose_set_state: x = %g: must be in [0, plunger.stroke = %g]", s->x, L);
-    switch (s->mode) {
-    case DOSE_MODE_SLIDE_FWD:
-        if (s->v < 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_FWD needs v >= 0");
-        return DOSE_OK;
-    case DOSE_MODE_SLIDE_BWD:
-        if (s->v > 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_BWD needs v <= 0");
-        return DOSE_OK;
-    case DOSE_MODE_STUCK:
-    case DOSE_MODE_AT_BOTTOM:
-    case DOSE_MODE_AT_TOP:
-        if (s->v != 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: a resting mode needs v = 0");
-        if (s->mode == DOSE_MODE_AT_BOTTOM && s->x != 0.0)
-            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_BOTTOM needs x = 0");
-        if (s->mode == DOSE_MODE_AT_TOP && s->x != L)
-            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_TOP needs x = plunger.stroke");
-        return DOSE_OK;
-    default:
-        return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode = %d: not a DOSE_MODE_* value", s->mode);
-    }
+    return m->ops->check_state(m, s);
 }
 
 int dose_set_state(dose_model_t *m, const dose_state_t *s)
@@ -267,17 +258,8 @@ int dose_set_state(dose_model_t *m, const dose_state_t *s)
     m->x.v_out = s->v_out;
     m->x.v_in = s->v_in;
     m->x.e_motor = s->e_motor;
-    if (m->drive == DOSE_DRIVE_HYDRAULIC) {
-        m->x.x = s->x;
-        m->x.v = s->v;
-        m->x.p_pow = s->p_pow;
-        m->mode = s->mode;
-    } else {
-        /* x, v and the mode follow from phi and omega through the cam law */
-        dose_cam_locate_phase(m, s->phi, s->omega >= 0.0 ? 1 : -1);
-        m->ops->begin_segment(m);
-    }
-    m->pristine = 0;
+    m->ops->apply_state(m, s);
+    m->follows_defaults = 0;
     clear_error(m);
     return DOSE_OK;
 }
@@ -287,20 +269,15 @@ int dose_get_sample(const dose_model_t *m, dose_sample_t *s)
     if (m == NULL || s == NULL) return DOSE_EINVAL;
     if (s->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_get_sample: sample.size is not set (use sizeof(dose_sample_t))");
-    double y[MODEL_MAX_STATES];
+    double y[DOSE_MODEL_MAX_STATES];
     dose_sample_t full;
     m->ops->pack(m, y);
     m->ops->sample(m, y, &full);
-    full.size = s->size < sizeof full ? s->size : (uint32_t)sizeof full;
-    memcpy(s, &full, full.size);
-    return DOSE_OK;
+    return dose_struct_copy_out(s, &full, sizeof full);
 }
 
 int dose_get_stats(const dose_model_t *m, dose_ode_stats_t *stats)
 {
-    if (m == NULL || stats == NULL || stats->size < sizeof(uint32_t)) return DOSE_EINVAL;
-    dose_ode_stats_t full = m->stats_total;
-    full.size = stats->size < sizeof full ? stats->size : (uint32_t)sizeof full;
-    memcpy(stats, &full, full.size);
-    return DOSE_OK;
+    if (m == NULL || stats == NULL) return DOSE_EINVAL;
+    return dose_struct_copy_out(stats, &m->stats_total, sizeof m->stats_total);
 }

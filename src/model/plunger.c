@@ -37,3 +37,29 @@ void dose_dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_
     *q_out = dose_valve_flow(p->delivery_conductance, p_disp - p->delivery_pressure, p->transition_pressure);
     *q_in = dose_valve_flow(p->supply_conductance, p->supply_pressure - p_disp, p->transition_pressure);
 }
+
+int dose_plunger_check_state(const dose_model_t *m, const dose_state_t *s)
+{
+    double L = m->params.plunger_stroke;
+    if (s->x < 0.0 || s->x > L)
+        return dose_model_fail(m, DOSE_ERANGE, "dose_set_state: x = %g: must be in [0, plunger.stroke = %g]", s->x, L);
+    switch (s->mode) {
+    case DOSE_MODE_SLIDE_FWD:
+        if (s->v < 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_FWD needs v >= 0");
+        return DOSE_OK;
+    case DOSE_MODE_SLIDE_BWD:
+        if (s->v > 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode SLIDE_BWD needs v <= 0");
+        return DOSE_OK;
+    case DOSE_MODE_STUCK:
+    case DOSE_MODE_AT_BOTTOM:
+    case DOSE_MODE_AT_TOP:
+        if (s->v != 0.0) return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: a resting mode needs v = 0");
+        if (s->mode == DOSE_MODE_AT_BOTTOM && s->x != 0.0)
+            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_BOTTOM needs x = 0");
+        if (s->mode == DOSE_MODE_AT_TOP && s->x != L)
+            return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode AT_TOP needs x = plunger.stroke");
+        return DOSE_OK;
+    default:
+        return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: mode = %d: not a DOSE_MODE_* value", s->mode);
+    }
+}

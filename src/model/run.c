@@ -4,9 +4,9 @@
 #include <math.h>
 #include <string.h>
 
-#include "constants.h"
 #include "model/model_internal.h"
 #include "model/tracker.h"
+#include "struct_copy.h"
 
 static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
                        dose_cycle_t *out)
@@ -14,14 +14,14 @@ static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const do
     if (out == NULL) return;
     dose_cycle_t full;
     memset(&full, 0, sizeof full);
-    full.size = out->size < sizeof full ? out->size : (uint32_t)sizeof full;
     const run_context_t *run = &m->run;
+    const int reports = m->ops->reports;
     full.flags = run->flags;
     if (st->stiff) full.flags |= DOSE_FLAG_STIFF;
     full.t_start = c->t_start;
     full.duration = m->t - c->t_start;
-    if (m->drive == DOSE_DRIVE_CAM)
-        full.forward_duration = run->rise_time + (run->in_rise ? m->t - run->t_rise_start : 0.0);
+    if (m->ops->forward_duration != NULL)
+        full.forward_duration = m->ops->forward_duration(m, c->t_start);
     else
         full.forward_duration = run->reached_top ? run->t_forward_end - c->t_start : 0.0;
     full.v_delivered = m->x.v_out - c->v_out0;
@@ -29,15 +29,15 @@ static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const do
     full.v_geometric = m->derived.v_geometric;
     full.volumetric_efficiency = full.v_delivered / full.v_geometric;
     full.p_disp_max = c->hi[TRACK_P_DISP], full.p_disp_min = c->lo[TRACK_P_DISP];
-    full.p_pow_max = m->drive == DOSE_DRIVE_HYDRAULIC ? c->hi[TRACK_P_POW] : 0.0;
+    full.p_pow_max = (reports & DOSE_REPORTS_POWER_CHAMBER) ? c->hi[TRACK_P_POW] : 0.0;
     full.omega_min = c->lo[TRACK_OMEGA], full.omega_max = c->hi[TRACK_OMEGA];
     full.motor_torque_max = c->hi[TRACK_TORQUE];
     full.e_motor = m->x.e_motor - c->e0;
     full.mean_power = full.duration > 0.0 ? full.e_motor / full.duration : 0.0;
-    full.pressure_angle_max = m->drive == DOSE_DRIVE_CAM ? c->hi[TRACK_ALPHA] : 0.0;
+    full.pressure_angle_max = (reports & DOSE_REPORTS_CAM) ? c->hi[TRACK_ALPHA] : 0.0;
     full.nsteps = st->naccept, full.nrejected = st->nreject, full.nfev = st->nfev;
     full.nevents = run->nevents, full.njac = st->njac, full.ndecomp = st->ndecomp;
-    memcpy(out, &full, full.size);
+    dose_struct_copy_out(out, &full, sizeof full);
 }
 
 static void accumulate_stats(dose_model_t *m, const dose_ode_stats_t *st)
@@ -61,34 +61,40 @@ static const char *mode_name(int mode)
     }
 }
 
+/* The integrator for the run: method, tolerances from the drive's state scales, and what the
+ * method can do (its capabilities, never its number) decides the rest. The thresholds the
+ * events need go down to the drive as data. */
 static int configure_solver(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
-    double scale[MODEL_MAX_STATES], atol[MODEL_MAX_STATES];
-    m->ops->state_scales(m, scale);
-    for (size_t i = 0; i < m->ops->n_states; i++) atol[i] = p->solver_rtol * scale[i];
-    int rc = dose_ode_set_method(m->ode, (int)p->solver_method);
+    const dose_drive_t *drive = m->ops;
+    double scale[DOSE_MODEL_MAX_STATES], atol[DOSE_MODEL_MAX_STATES];
+    dose_ode_method_info_t caps = {sizeof caps, NULL, 0, 0, 0, 0, 0, 0};
+    int rc = dose_ode_method_info((int)p->solver_method, &caps);
+    drive->state_scales(m, scale);
+    for (size_t i = 0; i < drive->n_states; i++) atol[i] = p->solver_rtol * scale[i];
+    if (rc == DOSE_OK) rc = dose_ode_set_method(m->ode, (int)p->solver_method);
     if (rc == DOSE_OK) rc = dose_ode_set_tolerances_v(m->ode, p->solver_rtol, atol);
-    if (rc == DOSE_OK)
-        rc = dose_ode_set_initial_step(m->ode, (int)p->solver_method == DOSE_METHOD_RK4 ? p->solver_fixed_step : 0.0);
+    if (rc == DOSE_OK) rc = dose_ode_set_initial_step(m->ode, caps.fixed_step ? p->solver_fixed_step : 0.0);
     if (rc == DOSE_OK) rc = dose_ode_set_max_steps(m->ode, 0);
-    /* The stiff method uses the drive's analytic Jacobian (jacobian.c, docs/stiff.md), which
-     * needs to know how finely the chamber pressure is resolved. */
-    if (rc == DOSE_OK)
-        rc = dose_ode_set_jacobian(m->ode, model_stiff_method(m) ? m->ops->jacobian : NULL);
-    /* both drives' right-hand sides read the state and the segment's mode, never t */
+    /* A method that uses a Jacobian gets the drive's analytic one (docs/stiff.md), which needs to
+     * know how finely the chamber pressure is resolved (the thresholds below). */
+    if (rc == DOSE_OK) rc = dose_ode_set_jacobian(m->ode, caps.uses_jacobian ? drive->jacobian : NULL);
+    /* the drives' right-hand sides read the state and the segment's mode, never t */
     if (rc == DOSE_OK) rc = dose_ode_set_autonomous(m->ode, 1);
-    m->pressure_atol = atol[m->drive == DOSE_DRIVE_CAM ? CAM_P_DISP : HYD_P_DISP];
-    m->velocity_atol = atol[m->drive == DOSE_DRIVE_CAM ? CAM_OMEGA : HYD_V];
-    /* The explicit methods' steps are held near 1e-5 s by stability, far below the time between
-     * two events: the step's ends and the integrator's dip test at them suffice, and interior
-     * samples would quadruple the cost of a cycle. The stiff methods' steps are short in the
+    m->thresholds.pressure = atol[drive->pressure_state];
+    m->thresholds.speed = atol[drive->speed_state];
+    m->long_steps = caps.long_steps;
+    /* Short steps (an explicit method's are held near 1e-5 s by stability, far below the time
+     * between two events): the step's ends and the integrator's dip test at them suffice, and
+     * interior samples would quadruple the cost of a cycle. Long steps are short in the
      * transients, where the dip test suffices as well, but span most of a stroke elsewhere (a
      * delivery stroke takes three): one sample at mid-step splits those, for 8% of a cycle's
      * cost (docs/stiff.md). */
-    if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, model_stiff_method(m) ? 1u : 0u);
+    if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, caps.long_steps ? 1u : 0u);
     if (rc != DOSE_OK)
         return dose_model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
+    m->fixed_step = caps.fixed_step;
     return dose_ode_reset_stats(m->ode);
 }
 
@@ -105,7 +111,7 @@ static int observe(dose_model_t *m, const double *y)
 static int observe_now(dose_model_t *m)
 {
     if (m->observer == NULL) return DOSE_OK;
-    double y[MODEL_MAX_STATES];
+    double y[DOSE_MODEL_MAX_STATES];
     m->ops->pack(m, y);
     return observe(m, y);
 }
@@ -115,7 +121,7 @@ static int observe_now(dose_model_t *m)
 static int observe_grid(dose_model_t *m, double t, double *next_grid)
 {
     if (m->observer == NULL || m->observer_interval <= 0.0) return DOSE_OK;
-    double y[MODEL_MAX_STATES], t_model = m->t;
+    double y[DOSE_MODEL_MAX_STATES], t_model = m->t;
     while (*next_grid <= t) {
         if (dose_ode_dense(m->ode, *next_grid, y) == DOSE_OK) {
             m->t = *next_grid;
@@ -132,7 +138,7 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
 
 static int restart(dose_model_t *m)
 {
-    double y[MODEL_MAX_STATES];
+    double y[DOSE_MODEL_MAX_STATES];
     const plant_state_t *s = &m->x;
     memset(&m->origin, 0, sizeof m->origin);
     m->origin.phi = s->phi, m->origin.v_out = s->v_out, m->origin.v_in = s->v_in, m->origin.e_motor = s->e_motor;
@@ -147,7 +153,7 @@ static int restart_after_event(dose_model_t *m)
     dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
     dose_ode_get_stats(m->ode, &st);
     /* (configure_solver sets the automatic estimate back for the next run) */
-    if ((int)m->params.solver_method != DOSE_METHOD_RK4 && st.h_last > 0.0)
+    if (!m->fixed_step && st.h_last > 0.0)
         dose_ode_set_initial_step(m->ode, st.h_last);
     return restart(m);
 }
@@ -167,20 +173,38 @@ static int prepare_run(dose_model_t *m)
     return rc;
 }
 
+/* The built-in cycle controller acts on what the drive's sensors saw (on_roots): the motor runs
+ * until the top sensor (the limit switch turns it off there, once), the cycle ends when the
+ * plunger is back at the bottom after that or the shaft completed its revolution. Returns the
+ * drive's answer, for its restart. */
+static int control_cycle(dose_model_t *m, int sensed)
+{
+    run_context_t *run = &m->run;
+    if (run->control != CONTROL_CYCLE) return sensed;
+    if ((sensed & DOSE_SENSOR_TOP) && !run->reached_top) {
+        run->reached_top = 1;
+        run->t_forward_end = m->t;
+        m->u = 0.0;
+    }
+    if (((sensed & DOSE_SENSOR_BOTTOM) && run->reached_top) || (sensed & DOSE_SENSOR_REVOLUTION))
+        run->cycle_done = 1;
+    return sensed;
+}
+
 /* Integrate from the current state to t_end with the control input u held (or the built-in
  * cycle controller), after prepare_run succeeded. */
-static int run(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
 {
     int rc;
-    if (m->pristine) m->ops->initial_state(m);
-    m->pristine = 0;
+    if (m->follows_defaults) m->ops->initial_state(m);
+    m->follows_defaults = 0;
     m->error[0] = '\0';
     m->u = u;
 
     run_context_t *run = &m->run;
     memset(run, 0, sizeof *run);
     run->control = control;
-    if (control == CONTROL_CYCLE) run->phi_cycle_end = m->x.phi + DOSE_TWO_PI;
+    m->ops->begin_run(m, control == CONTROL_CYCLE);
     m->ops->begin_segment(m);
     if ((rc = restart(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
 
@@ -191,7 +215,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
     if (m->observer_interval > 0.0 && next_grid <= m->t) next_grid += m->observer_interval;
 
     uint64_t max_steps = (uint64_t)m->params.solver_max_steps;
-    double y[MODEL_MAX_STATES];
+    double y[DOSE_MODEL_MAX_STATES];
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
         int step_rc = dose_ode_step(m->ode, t_end, &t, y);
@@ -210,7 +234,7 @@ static int run(dose_model_t *m, double t_end, control_kind_t control, double u, 
             dose_ode_root_info(m->ode, which);
             run->nevents++;
             if (m->observer != NULL && (rc = observe(m, y)) != DOSE_OK) break; /* the event itself */
-            if (m->ops->on_roots(m, which)) {
+            if (control_cycle(m, m->ops->on_roots(m, which)) & DOSE_SEGMENT_RESTART) {
                 if ((rc = restart_after_event(m)) != DOSE_OK) {
                     rc = integration_failed(m, rc, t);
                     break;
@@ -252,7 +276,7 @@ int dose_step(dose_model_t *m, double dt, double u)
     double t_end = m->t + dt;
     if (!(t_end > m->t)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
     int rc = prepare_run(m);
-    return rc != DOSE_OK ? rc : run(m, t_end, CONTROL_HELD, u, NULL);
+    return rc != DOSE_OK ? rc : integrate(m, t_end, CONTROL_HELD, u, NULL);
 }
 
 int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
@@ -261,5 +285,5 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
     if (out != NULL && out->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
     int rc = prepare_run(m);
-    return rc != DOSE_OK ? rc : run(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
+    return rc != DOSE_OK ? rc : integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
 }

@@ -24,12 +24,8 @@ static void values_of(const dose_model_t *m, double *q)
     q[TRACK_P_DISP] = s->p_disp;
     q[TRACK_P_POW] = s->p_pow;
     q[TRACK_OMEGA] = s->omega;
-    q[TRACK_TORQUE] = m->u * dose_motor_torque(m, m->params.gear_ratio * s->omega);
-    q[TRACK_ALPHA] = -HUGE_VAL;
-    if (m->drive == DOSE_DRIVE_CAM) {
-        double lift[3];
-        if (dose_cam_profile(m, s->phi, lift) == 0) q[TRACK_ALPHA] = fabs(dose_cam_pressure_angle(m, lift));
-    }
+    q[TRACK_TORQUE] = (m->ops->reports & DOSE_REPORTS_SHAFT) ? m->u * dose_motor_torque(m, m->params.gear_ratio * s->omega) : 0.0;
+    q[TRACK_ALPHA] = m->ops->pressure_angle != NULL ? m->ops->pressure_angle(m) : -HUGE_VAL;
 }
 
 /* Comparisons rather than fmax and fmin (minmax.h): this runs several times per step. A NaN
@@ -81,7 +77,7 @@ static int may_pass(const cycle_tracker_t *c, const double *q0, const double *qm
 /* The tracked values at time tk on the step's interpolant (m->x is overwritten). */
 static int values_at(dose_model_t *m, double tk, double *q)
 {
-    double y[MODEL_MAX_STATES];
+    double y[DOSE_MODEL_MAX_STATES];
     if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) return -1;
     m->ops->unpack(m, y);
     values_of(m, q);
@@ -127,7 +123,7 @@ void dose_tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, doubl
     values_of(m, q1);
     record(c, q1);
     memcpy(c->last, q1, sizeof q1);
-    if (!model_stiff_method(m)) return;
+    if (!m->long_steps) return;
 
     const plant_state_t at_step_end = m->x;
     if (values_at(m, 0.5 * (t_prev + t), qm) == 0) {

@@ -220,5 +220,5 @@ static void dopri5_dense(const struct dose_ode *ode, double t, double *y)
 
 const ode_method_t dose_ode_method_dopri5 = {
     "dopri5", dopri5_reset, dopri5_initial_step, dopri5_attempt,
-    dopri5_control, dopri5_accepted, dopri5_dense, NULL
+    dopri5_control, dopri5_accepted, dopri5_dense, NULL, {5, 4, 4, 0, 0, 0}
 };

@@ -16,6 +16,7 @@
 
 #include "minmax.h"
 #include "ode/ode_internal.h"
+#include "struct_copy.h"
 
 #define DEFAULT_RTOL 1e-6
 #define DEFAULT_ATOL 1e-9
@@ -173,18 +174,40 @@ void dose_ode_state_at(const struct dose_ode *ode, double t, double *y)
         ode->method->dense(ode, t, y);
 }
 
+/* The method of a DOSE_METHOD_* number, or NULL. */
+static const ode_method_t *method_of(int method)
+{
+    switch (method) {
+    case DOSE_METHOD_DOPRI5: return &dose_ode_method_dopri5;
+    case DOSE_METHOD_RK4: return &dose_ode_method_rk4;
+    case DOSE_METHOD_RODAS4: return &dose_ode_method_rodas4;
+    case DOSE_METHOD_RODAS5P: return &dose_ode_method_rodas5p;
+    default: return NULL;
+    }
+}
+
+int dose_ode_method_info(int method, dose_ode_method_info_t *info)
+{
+    const ode_method_t *m = method_of(method);
+    dose_ode_method_info_t full;
+    if (m == NULL || info == NULL)
+        return DOSE_EINVAL;
+    memset(&full, 0, sizeof full);
+    full.name = m->name;
+    full.order = m->caps.order;
+    full.error_order = m->caps.error_order;
+    full.dense_order = m->caps.dense_order;
+    full.uses_jacobian = m->caps.uses_jacobian;
+    full.fixed_step = m->caps.fixed_step;
+    full.long_steps = m->caps.long_steps;
+    return dose_struct_copy_out(info, &full, sizeof full);
+}
+
 int dose_ode_set_method(dose_ode_t *ode, int method)
 {
-    const ode_method_t *m;
-    if (ode == NULL)
+    const ode_method_t *m = method_of(method);
+    if (ode == NULL || m == NULL)
         return DOSE_EINVAL;
-    switch (method) {
-    case DOSE_METHOD_DOPRI5: m = &dose_ode_method_dopri5; break;
-    case DOSE_METHOD_RK4: m = &dose_ode_method_rk4; break;
-    case DOSE_METHOD_RODAS4: m = &dose_ode_method_rodas4; break;
-    case DOSE_METHOD_RODAS5P: m = &dose_ode_method_rodas5p; break;
-    default: return DOSE_EINVAL;
-    }
     if (m == ode->method)
         return DOSE_OK;
     if (ode->initialized) {
@@ -329,18 +352,9 @@ int dose_ode_dense(const dose_ode_t *ode, double t, double *y)
 
 int dose_ode_get_stats(const dose_ode_t *ode, dose_ode_stats_t *stats)
 {
-    uint32_t size;
-    if (ode == NULL || stats == NULL || stats->size < sizeof(uint32_t))
+    if (ode == NULL || stats == NULL)
         return DOSE_EINVAL;
-    /* an older caller's smaller struct gets its first `size` bytes; a newer one zeros after ours */
-    size = stats->size;
-    if (size > sizeof *stats) {
-        memset((char *)stats + sizeof *stats, 0, size - sizeof *stats);
-        size = (uint32_t)sizeof *stats;
-    }
-    memcpy((char *)stats + sizeof(uint32_t), (const char *)&ode->stats + sizeof(uint32_t),
-           size - sizeof(uint32_t));
-    return DOSE_OK;
+    return dose_struct_copy_out(stats, &ode->stats, sizeof ode->stats);
 }
 
 int dose_ode_reset_stats(dose_ode_t *ode)

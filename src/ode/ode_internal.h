@@ -76,6 +76,11 @@ typedef struct ode_method {
     void (*dense)(const struct dose_ode *ode, double t, double *y);
     /* Coefficients, for methods that share one implementation (the Rosenbrock methods). */
     const void *tableau;
+    /* What it can do (dose_ode_method_info): order, error_order, dense_order, uses_jacobian,
+     * fixed_step, long_steps. */
+    struct ode_method_caps {
+        int order, error_order, dense_order, uses_jacobian, fixed_step, long_steps;
+    } caps;
 } ode_method_t;
 
 extern const ode_method_t dose_ode_method_dopri5;

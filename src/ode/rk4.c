@@ -88,5 +88,5 @@ static void rk4_dense(const struct dose_ode *ode, double t, double *y)
 }
 
 const ode_method_t dose_ode_method_rk4 = {
-    "rk4", rk4_reset, rk4_initial_step, rk4_attempt, rk4_control, rk4_accepted, rk4_dense, NULL
+    "rk4", rk4_reset, rk4_initial_step, rk4_attempt, rk4_control, rk4_accepted, rk4_dense, NULL, {4, 0, 3, 0, 1, 0}
 };

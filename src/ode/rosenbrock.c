@@ -434,10 +434,12 @@ static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
 
 const ode_method_t dose_ode_method_rodas4 = {
     "rodas4", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
-    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas4
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas4,
+    {4, 3, 3, 1, 0, 1}
 };
 
 const ode_method_t dose_ode_method_rodas5p = {
     "rodas5p", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
-    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas5p
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas5p,
+    {5, 4, 3, 1, 0, 1}
 };

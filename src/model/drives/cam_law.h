@@ -2,6 +2,8 @@
 #ifndef DOSE_MODEL_CAM_LAW_H
 #define DOSE_MODEL_CAM_LAW_H
 
+enum { CAM_POLY7 = 0, CAM_POLY5 = 1, CAM_CYCLOIDAL = 2, CAM_HARMONIC = 3, CAM_USER = 4 };
+
 enum { CAM_PHASE_RISE = 0, CAM_PHASE_DWELL_TOP = 1, CAM_PHASE_RETURN = 2, CAM_PHASE_DWELL_BOTTOM = 3 };
 
 /* f(tau), f'(tau), f''(tau) of a built-in law (tau may stray slightly outside [0, 1]: the

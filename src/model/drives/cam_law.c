@@ -1,10 +1,10 @@
 /* Built-in cam laws (docs/model.md, "Cam law"). */
-#include "constants.h"
-#include "model/cam_law.h"
+#include "model/drives/cam_law.h"
 
 #include <math.h>
 
-#include "model/params.h"
+#include "constants.h"
+
 
 
 void dose_cam_lift(int law, double tau, double f[3])
