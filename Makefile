@@ -41,6 +41,16 @@ LIB_SRCS := $(sort $(wildcard src/*.c src/*/*.c src/*/*/*.c))
 LIB_OBJS := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
 LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h src/*/*/*.h)
 
+# A test build with one more drive, defined outside src/ (docs/drives.md):
+#   make BUILD=build/drive-test DRIVE_EXTRA=tests/drives/linear_actuator.c
+# links it into the library (and so into dosesim and the Python binding) after the built-in ones;
+# its table must be named dose_drive_ + the file's base name.
+DRIVE_EXTRA ?=
+ifneq ($(DRIVE_EXTRA),)
+LIB_OBJS += $(BUILD)/obj/extra_drive.o
+LIB_CFLAGS += -DDOSE_EXTRA_DRIVE=dose_drive_$(basename $(notdir $(DRIVE_EXTRA)))
+endif
+
 CLI_SRCS := $(sort $(wildcard cli/*.c))
 CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/cli/%.o,$(CLI_SRCS))
 DOSESIM := $(if $(CLI_SRCS),$(BUILD)/dosesim)
@@ -57,7 +67,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file
+        check-valgrind check-drive abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
 
@@ -79,6 +89,10 @@ help:
 # ---- library ---------------------------------------------------------------------------------
 
 $(BUILD)/obj/%.o: src/%.c $(LIB_HDRS) Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(LIB_CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/extra_drive.o: $(DRIVE_EXTRA) $(LIB_HDRS) Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(LIB_CFLAGS) -c $< -o $@
 
@@ -151,6 +165,18 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-install
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
+	@$(MAKE) --no-print-directory check-drive
+
+# The drive interface proved by a third drive kept in tests/drives/ (docs/drives.md): a test
+# build of the library, dosesim and the Python binding with it, run through dose_run_cycle,
+# dosesim params/run/compare and Python.
+DRIVE_BUILD := $(BUILD)/drive-test
+check-drive:
+	@$(MAKE) --no-print-directory BUILD=$(DRIVE_BUILD) DRIVE_EXTRA=tests/drives/linear_actuator.c \
+	    all $(DRIVE_BUILD)/tests/drives/test_linear_actuator
+	@echo "== $(DRIVE_BUILD)/tests/drives/test_linear_actuator"; $(TEST_WRAPPER) ./$(DRIVE_BUILD)/tests/drives/test_linear_actuator
+	@echo "== tests/drives"; DOSE_LIBRARY=$(CURDIR)/$(DRIVE_BUILD)/$(SONAME) DOSESIM=$(CURDIR)/$(DRIVE_BUILD)/dosesim \
+	    PYTHONPATH=$(CURDIR)/python $(PYTHON) -m unittest discover -s tests/drives -t tests/drives
 
 SAN_FLAGS := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 check-sanitize: check-deps

@@ -12,11 +12,12 @@
  * kept (default 3); each trial repeats the cycle for at least --min-time seconds (default 0.2). --tsv: machine-readable rows (read by
  * bench/stiff_scipy.py, which adds SciPy's solve_ivp and prints the combined table).
  *
- * The CVODE run loop (compiled only when SUNDIALS is installed: HAVE_SUNDIALS) mirrors
- * src/model/run.c: it drives the model's own model_drive_t (rhs, roots, root directions,
- * begin_segment, on_roots, pack/unpack), locates every event with CVODE's rootfinding in
- * CV_ONE_STEP mode with a stop time, lets on_roots() apply the mode changes, and calls
- * CVodeReInit at every restart that on_roots() asks for. */
+ * The CVODE run loop (compiled only when SUNDIALS is installed: HAVE_SUNDIALS) uses the
+ * library's documented internal run interface (src/model/run.h): the drive's own operations
+ * (rhs, roots, root directions, pack/unpack, state scales), dose_run_begin to start the cycle
+ * and dose_run_apply_roots for the mode changes and the cycle controller; it locates every
+ * event with CVODE's rootfinding in CV_ONE_STEP mode with a stop time and calls CVodeReInit at
+ * every restart the drive asks for. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,6 +34,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "model/model_internal.h"
+#include "model/run.h"
 #endif
 
 /* cvode: CVODE's defaults (BDF up to order 5, dense LU, difference-quotient Jacobian).
@@ -149,9 +151,9 @@ static cvode_run_t *cvode_open(int drive, double rtol, int tuned)
     if (cv == NULL) return NULL;
     cv->m = libdose_open(drive, DOSE_METHOD_DOPRI5, rtol); /* the method is not used */
     if (cv->m == NULL) goto fail;
-    const model_drive_t *ops = cv->m->ops;
+    const dose_drive_t *ops = cv->m->ops;
     sunindextype n = (sunindextype)ops->n_states;
-    double scale[MODEL_MAX_STATES];
+    double scale[DOSE_MODEL_MAX_STATES];
     int directions[DOSE_ODE_MAX_ROOTS];
     if (SUNContext_Create(NULL, &cv->ctx) != 0) goto fail;
     if ((cv->y = N_VNew_Serial(n, cv->ctx)) == NULL) goto fail;
@@ -208,26 +210,20 @@ static int cvode_restart(cvode_run_t *cv, double t_end)
     return CVodeSetStopTime(cv->mem, t_end) == CV_SUCCESS ? 0 : -1;
 }
 
-/* One dosing cycle from the default state, the loop of src/model/run.c (run() with
+/* One dosing cycle from the default state, the loop of src/model/run.c (integrate() with
  * CONTROL_CYCLE) with CVODE as the integrator. */
 static int cvode_cycle(void *ctx, row_t *r)
 {
     cvode_run_t *cv = ctx;
     dose_model_t *m = cv->m;
-    const model_drive_t *ops = m->ops;
+    const dose_drive_t *ops = m->ops;
     dose_reset(m);
     if (dose_model_validate(m) != DOSE_OK) {
         fprintf(stderr, "cvode: %s\n", m->error);
         return -1;
     }
-    if (m->pristine) ops->initial_state(m);
-    m->pristine = 0;
+    dose_run_begin(m, CONTROL_CYCLE, 1.0);
     run_context_t *run = &m->run;
-    memset(run, 0, sizeof *run);
-    run->control = CONTROL_CYCLE;
-    m->u = 1.0;
-    run->phi_cycle_end = m->x.phi + 6.28318530717958647692;
-    ops->begin_segment(m);
 
     double t_start = m->t, v_out0 = m->x.v_out, t_end = m->t + m->params.cycle_t_max;
     r->steps = r->rejected = r->njac = r->nlu = 0;
@@ -248,7 +244,7 @@ static int cvode_cycle(void *ctx, row_t *r)
             CVodeGetRootInfo(cv->mem, found);
             for (size_t i = 0; i < ops->n_roots; i++) which[i] = found[i] != 0;
             run->nevents++;
-            if (ops->on_roots(m, which)) {
+            if (dose_run_apply_roots(m, which) & DOSE_SEGMENT_RESTART) {
                 /* restart with CVODE's own initial step estimate (restarting with the last
                  * step size, as the model's run loop does, gave CVODE mixed results and one
                  * failure: bench/README.md) */

@@ -130,7 +130,8 @@ static int apply_option(options_t *o, const option_spec_t *spec, const char *val
         }
         o->drive = drive_parse(value);
         if (o->drive < 0) {
-            diag_error("--drive '%s': expected hydraulic or cam", value);
+            char names[128];
+            diag_error("--drive '%s': expected %s", value, drive_names(names, sizeof names));
             return -1;
         }
         return 0;

@@ -57,7 +57,7 @@ static void number_equal_labels(design_t *designs, size_t n)
 
 int command_compare(const options_t *o)
 {
-    size_t n = o->nconfigs ? o->nconfigs : 2;
+    size_t n = o->nconfigs ? o->nconfigs : (size_t)drive_count();
     design_t *designs = calloc(n, sizeof *designs);
     run_result_t *results = calloc(n, sizeof *results);
     warnings_t *warnings = calloc(n, sizeof *warnings);
@@ -72,7 +72,7 @@ int command_compare(const options_t *o)
     int rc = EXIT_DONE;
     size_t built = 0;
     for (; built < n && rc == EXIT_DONE; built++) {
-        int drive = o->nconfigs ? -1 : built == 0 ? DOSE_DRIVE_HYDRAULIC : DOSE_DRIVE_CAM;
+        int drive = o->nconfigs ? -1 : drive_listed((int)built);
         rc = design_build(&designs[built], o->nconfigs ? o->configs[built] : NULL, drive, o->overrides, o->noverrides);
     }
     number_equal_labels(designs, built);

@@ -85,7 +85,8 @@ static int parse_drive(reader_t *r, const char *value)
     }
     int drive = drive_parse(value);
     if (drive < 0) {
-        diag_located("%s:%ld: drive = '%s': expected hydraulic or cam", r->path, r->line, value);
+        char names[128];
+        diag_located("%s:%ld: drive = '%s': expected %s", r->path, r->line, value, drive_names(names, sizeof names));
         return -1;
     }
     *r->drive = drive;

@@ -2,41 +2,44 @@
  * degrees. The JSON keeps SI values and the library's member names instead (for scripts). */
 #include "figures.h"
 
+#include "drive.h"
+
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
-#define BOTH (DOSE_USED_BY_CAM | DOSE_USED_BY_HYDRAULIC)
+#define ANY 0 /* every drive has it */
+#define SHAFT DOSE_REPORTS_SHAFT
 #define AT(member) offsetof(dose_cycle_t, member)
 
 static const figure_t list[] = {
-    {"t_start", "start", "Start time", "ms", 1e3, 1, BOTH, 1, 0, AT(t_start)},
-    {"duration", "duration", "Cycle duration", "ms", 1e3, 1, BOTH, 1, 0, AT(duration)},
-    {"forward_duration", "delivery", "Delivery stroke", "ms", 1e3, 1, BOTH, 1, 0, AT(forward_duration)},
-    {"v_delivered", "V_out", "Volume delivered V_out", "mL", 1e6, 4, BOTH, 1, 0, AT(v_delivered)},
-    {"v_intake", "V_in", "Volume drawn V_in", "mL", 1e6, 4, BOTH, 1, 0, AT(v_intake)},
-    {"v_geometric", "V_geo", "Geometric volume A2\xc2\xb7L", "mL", 1e6, 4, BOTH, 1, 0, AT(v_geometric)},
-    {"volumetric_efficiency", "\xce\xb7_V", "Volumetric efficiency", "%", 100.0, 2, BOTH, 1, 0,
+    {"t_start", "start", "Start time", "ms", 1e3, 1, ANY, 1, 0, AT(t_start)},
+    {"duration", "duration", "Cycle duration", "ms", 1e3, 1, ANY, 1, 0, AT(duration)},
+    {"forward_duration", "delivery", "Delivery stroke", "ms", 1e3, 1, ANY, 1, 0, AT(forward_duration)},
+    {"v_delivered", "V_out", "Volume delivered V_out", "mL", 1e6, 4, ANY, 1, 0, AT(v_delivered)},
+    {"v_intake", "V_in", "Volume drawn V_in", "mL", 1e6, 4, ANY, 1, 0, AT(v_intake)},
+    {"v_geometric", "V_geo", "Geometric volume A2\xc2\xb7L", "mL", 1e6, 4, ANY, 1, 0, AT(v_geometric)},
+    {"volumetric_efficiency", "\xce\xb7_V", "Volumetric efficiency", "%", 100.0, 2, ANY, 1, 0,
      AT(volumetric_efficiency)},
-    {"p_disp_max", "p_disp max", "Dispenser pressure, max", "MPa", 1e-6, 3, BOTH, 1, 0, AT(p_disp_max)},
-    {"p_disp_min", "p_disp min", "Dispenser pressure, min", "MPa", 1e-6, 4, BOTH, 1, 0, AT(p_disp_min)},
-    {"p_pow_max", "p_pow max", "Power-cylinder pressure, max", "MPa", 1e-6, 3, DOSE_USED_BY_HYDRAULIC, 1, 0,
+    {"p_disp_max", "p_disp max", "Dispenser pressure, max", "MPa", 1e-6, 3, ANY, 1, 0, AT(p_disp_max)},
+    {"p_disp_min", "p_disp min", "Dispenser pressure, min", "MPa", 1e-6, 4, ANY, 1, 0, AT(p_disp_min)},
+    {"p_pow_max", "p_pow max", "Power-cylinder pressure, max", "MPa", 1e-6, 3, DOSE_REPORTS_POWER_CHAMBER, 1, 0,
      AT(p_pow_max)},
-    {"omega_min", "\xcf\x89 min", "Shaft speed, min", "rad/s", 1.0, 2, BOTH, 1, 0, AT(omega_min)},
-    {"omega_max", "\xcf\x89 max", "Shaft speed, max", "rad/s", 1.0, 2, BOTH, 1, 0, AT(omega_max)},
-    {"motor_torque_max", "M_motor max", "Motor torque, max", "N\xc2\xb7m", 1.0, 3, BOTH, 1, 0,
+    {"omega_min", "\xcf\x89 min", "Shaft speed, min", "rad/s", 1.0, 2, SHAFT, 1, 0, AT(omega_min)},
+    {"omega_max", "\xcf\x89 max", "Shaft speed, max", "rad/s", 1.0, 2, SHAFT, 1, 0, AT(omega_max)},
+    {"motor_torque_max", "M_motor max", "Motor torque, max", "N\xc2\xb7m", 1.0, 3, SHAFT, 1, 0,
      AT(motor_torque_max)},
-    {"e_motor", "E_motor", "Motor energy", "J", 1.0, 2, BOTH, 1, 0, AT(e_motor)},
-    {"mean_power", "P_mean", "Mean motor power", "W", 1.0, 2, BOTH, 1, 0, AT(mean_power)},
+    {"e_motor", "E_motor", "Motor energy", "J", 1.0, 2, ANY, 1, 0, AT(e_motor)},
+    {"mean_power", "P_mean", "Mean motor power", "W", 1.0, 2, ANY, 1, 0, AT(mean_power)},
     {"pressure_angle_max", "\xce\xb1 max", "Cam pressure angle, max |\xce\xb1|", "\xc2\xb0", 180.0 / PI, 2,
-     DOSE_USED_BY_CAM, 1, 0, AT(pressure_angle_max)},
-    {"nsteps", "steps", "Solver: steps", "", 1.0, 0, BOTH, 1, 1, AT(nsteps)},
-    {"nrejected", "rejected", "Solver: rejected steps", "", 1.0, 0, BOTH, 1, 1, AT(nrejected)},
-    {"nfev", "rhs evals", "Solver: right-hand-side evaluations", "", 1.0, 0, BOTH, 1, 1, AT(nfev)},
-    {"nevents", "events", "Solver: events", "", 1.0, 0, BOTH, 1, 1, AT(nevents)},
-    {"njac", "jacobians", "Solver: Jacobian evaluations", "", 1.0, 0, BOTH, 0, 1, AT(njac)},
-    {"ndecomp", "LU", "Solver: LU factorizations", "", 1.0, 0, BOTH, 0, 1, AT(ndecomp)},
+     DOSE_REPORTS_CAM, 1, 0, AT(pressure_angle_max)},
+    {"nsteps", "steps", "Solver: steps", "", 1.0, 0, ANY, 1, 1, AT(nsteps)},
+    {"nrejected", "rejected", "Solver: rejected steps", "", 1.0, 0, ANY, 1, 1, AT(nrejected)},
+    {"nfev", "rhs evals", "Solver: right-hand-side evaluations", "", 1.0, 0, ANY, 1, 1, AT(nfev)},
+    {"nevents", "events", "Solver: events", "", 1.0, 0, ANY, 1, 1, AT(nevents)},
+    {"njac", "jacobians", "Solver: Jacobian evaluations", "", 1.0, 0, ANY, 0, 1, AT(njac)},
+    {"ndecomp", "LU", "Solver: LU factorizations", "", 1.0, 0, ANY, 0, 1, AT(ndecomp)},
 };
 
 const figure_t *figures_list(size_t *count)
@@ -58,7 +61,7 @@ double figure_value(const figure_t *f, const dose_cycle_t *c)
     return v;
 }
 
-int figure_applies(const figure_t *f, int drive) { return (f->drives & (1 << drive)) != 0; }
+int figure_applies(const figure_t *f, int drive) { return (f->requires & ~drive_reports(drive)) == 0; }
 
 void figure_format(const figure_t *f, const dose_cycle_t *c, char *out, size_t size)
 {

@@ -14,7 +14,7 @@ typedef struct figure {
     const char *unit;    /* display unit ("" for counts) */
     double scale;        /* display value = SI value * scale */
     int decimals;        /* display decimals */
-    int drives;          /* DOSE_USED_BY_* mask: the drives that have this figure */
+    int requires;        /* DOSE_REPORTS_* a drive must have for this figure (0: every drive) */
     int in_table;        /* shown in tables (the rest only in JSON) */
     int is_count;        /* a uint64_t member, else a double */
     size_t offset;       /* offsetof(dose_cycle_t, member) */

@@ -136,16 +136,21 @@ void json_params(FILE *f, int drive)
         fputs(", \"unit\": ", f), escape_json(f, p.unit);
         fprintf(f, ", \"kind\": \"%s\"", kind == DOSE_PARAM_ENUM ? "enum" : kind == DOSE_PARAM_INTEGER ? "integer" : "real");
         fputs(", \"drives\": [", f);
-        fputs((p.drives & DOSE_USED_BY_HYDRAULIC) ? "\"hydraulic\"" : "", f);
-        fputs((p.drives & DOSE_USED_BY_HYDRAULIC) && (p.drives & DOSE_USED_BY_CAM) ? ", " : "", f);
-        fputs((p.drives & DOSE_USED_BY_CAM) ? "\"cam\"" : "", f);
+        for (int k = 0, listed = 0; k < drive_count(); k++)
+            if (p.drives & (1 << drive_listed(k))) {
+                fputs(listed++ ? ", " : "", f);
+                escape_json(f, drive_name(drive_listed(k)));
+            }
         fputs("]", f);
         if (drive >= 0) {
             fputs(", \"default\": ", f);
-            number(f, drive == DOSE_DRIVE_CAM ? p.default_cam : p.default_hydraulic);
+            number(f, drive_param_default(&p, i, drive));
         } else {
-            fputs(", \"default\": {\"hydraulic\": ", f), number(f, p.default_hydraulic);
-            fputs(", \"cam\": ", f), number(f, p.default_cam);
+            for (int k = 0; k < drive_count(); k++) {
+                fputs(k == 0 ? ", \"default\": {" : ", ", f);
+                escape_json(f, drive_name(drive_listed(k)));
+                fputs(": ", f), number(f, drive_param_default(&p, i, drive_listed(k)));
+            }
             fputc('}', f);
         }
         fputs(", \"min\": ", f), number(f, p.min);

@@ -210,7 +210,7 @@ static void parameters_table(FILE *f, const report_t *r)
             }
             element(f, "td", "class=\"num\"", text);
             if (!r->compare) {
-                format_param(&p, des->drive == DOSE_DRIVE_CAM ? p.default_cam : p.default_hydraulic, text, sizeof text);
+                format_param(&p, drive_param_default(&p, i, des->drive), text, sizeof text);
                 element(f, "td", "class=\"num\"", text);
                 const char *origin = design_origin(des, p.name);
                 element(f, "td", NULL, origin ? origin : "default");

@@ -169,8 +169,7 @@ void table_params(FILE *f, int drive)
     pad_left_aligned(f, "name", name_w);
     fputs("  ", f), pad_left_aligned(f, "unit", unit_w);
     if (drive < 0) {
-        fputs("  ", f), pad_right_aligned(f, "hydraulic", value_w);
-        fputs("  ", f), pad_right_aligned(f, "cam", value_w);
+        for (int k = 0; k < drive_count(); k++) fputs("  ", f), pad_right_aligned(f, drive_name(drive_listed(k)), value_w);
     } else {
         fputs("  ", f), pad_right_aligned(f, "default", value_w);
     }
@@ -181,10 +180,11 @@ void table_params(FILE *f, int drive)
         if (!drive_param_info(i, drive, &p)) continue;
         pad_left_aligned(f, p.name, name_w);
         fputs("  ", f), pad_left_aligned(f, units_pretty(p.unit, unit, sizeof unit), unit_w);
-        for (int dr = DOSE_DRIVE_HYDRAULIC; dr >= DOSE_DRIVE_CAM; dr--) {
+        for (int k = 0; k < drive_count(); k++) {
+            int dr = drive_listed(k);
             if (drive >= 0 && dr != drive) continue;
             if (p.drives & (1 << dr))
-                format_value(&p, dr == DOSE_DRIVE_CAM ? p.default_cam : p.default_hydraulic, value, sizeof value);
+                format_value(&p, drive_param_default(&p, i, dr), value, sizeof value);
             else
                 snprintf(value, sizeof value, "-");
             fputs("  ", f), pad_right_aligned(f, value, value_w);

@@ -2,6 +2,8 @@
  * say what to do about them where there is an obvious remedy. */
 #include "warnings.h"
 
+#include "drive.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,7 +92,7 @@ int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
     }
 
     warning_t *angle = start(w, w->storage + w->count * n, "pressure_angle");
-    for (size_t i = 0; d->drive == DOSE_DRIVE_CAM && i < n; i++) {
+    for (size_t i = 0; (drive_reports(d->drive) & DOSE_REPORTS_CAM) && i < n; i++) {
         double deg = r->cycles[i].pressure_angle_max * 180.0 / PI;
         if (deg > WARN_PRESSURE_ANGLE_DEG) {
             angle->cycles[angle->ncycles++] = i + 1;

@@ -55,6 +55,10 @@ PARAM_MAX_OPEN = 8
 USED_BY_CAM = 1 << DRIVE_CAM
 USED_BY_HYDRAULIC = 1 << DRIVE_HYDRAULIC
 
+REPORTS_SHAFT = 1
+REPORTS_POWER_CHAMBER = 2
+REPORTS_CAM = 4
+
 METHOD_DOPRI5 = 0
 METHOD_RK4 = 1
 METHOD_RODAS4 = 2
@@ -179,8 +183,34 @@ class Cycle(Structure):
 
 
 #: The structs by their C names (the struct-layout tests walk this).
+class OdeMethodInfo(Structure):
+    """dose_ode_method_info_t"""
+    _fields_ = [
+        ("size", c_uint32),
+        ("name", c_char_p),
+        ("order", c_int),
+        ("error_order", c_int),
+        ("dense_order", c_int),
+        ("uses_jacobian", c_int),
+        ("fixed_step", c_int),
+        ("long_steps", c_int),
+    ]
+
+
+class DriveInfo(Structure):
+    """dose_drive_info_t"""
+    _fields_ = [
+        ("size", c_uint32),
+        ("name", c_char_p),
+        ("description", c_char_p),
+        ("reports", c_int),
+    ]
+
+
 STRUCTS = {
     "dose_ode_stats_t": OdeStats,
+    "dose_ode_method_info_t": OdeMethodInfo,
+    "dose_drive_info_t": DriveInfo,
     "dose_param_info_t": ParamInfo,
     "dose_state_t": State,
     "dose_sample_t": Sample,
@@ -239,6 +269,7 @@ FUNCTIONS = {
     "dose_ode_dense": (c_int, [_ode, c_double, _pdouble]),
     "dose_ode_get_stats": (c_int, [_ode, POINTER(OdeStats)]),
     "dose_ode_reset_stats": (c_int, [_ode]),
+    "dose_ode_method_info": (c_int, [c_int, POINTER(OdeMethodInfo)]),
     # 3. the dosing model
     "dose_model_new": (_model, [c_int]),
     "dose_model_free": (None, [_model]),
@@ -263,6 +294,10 @@ FUNCTIONS = {
     "dose_set_observer": (c_int, [_model, OBSERVER_FN, c_void_p, c_double]),
     "dose_get_sample": (c_int, [_model, POINTER(Sample)]),
     "dose_get_stats": (c_int, [_model, POINTER(OdeStats)]),
+    "dose_drive_count": (c_int, []),
+    "dose_drive_info": (c_int, [c_int, POINTER(DriveInfo)]),
+    "dose_drive_find": (c_int, [c_char_p]),
+    "dose_param_default": (c_int, [c_int, c_int, _pdouble]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

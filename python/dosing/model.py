@@ -9,6 +9,7 @@ import ctypes
 import dataclasses
 import enum
 import math
+import operator
 import threading
 from collections.abc import Mapping
 
@@ -22,9 +23,62 @@ __all__ = ["Model", "Mode", "ParamInfo", "Parameter", "Cycle", "State", "Sample"
            "parameters", "param_info", "version", "version_number", "library_path", "strerror",
            "kloss", "DRIVES", "COLUMNS"]
 
-#: Drive names accepted by Model (the paper's D).
-DRIVES = {"cam": _lib.DRIVE_CAM, "hydraulic": _lib.DRIVE_HYDRAULIC}
-_DRIVE_NAMES = {v: k for k, v in DRIVES.items()}
+class _DriveTable(Mapping):
+    """Drive name -> number, as the library lists its drives (dose_drive_count, dose_drive_info),
+    in the order of their numbers; read from the library on first use."""
+
+    _lock = threading.Lock()
+
+    def __init__(self):
+        self._drives = None  # ((name, number, description, reports), ...)
+
+    def _table(self):
+        if self._drives is None:
+            with self._lock:
+                if self._drives is None:
+                    lib = _lib.lib()
+                    drives = []
+                    for d in range(lib.dose_drive_count()):
+                        info = _lib.new(_lib.DriveInfo)
+                        rc = lib.dose_drive_info(d, ctypes.byref(info))
+                        if rc != 0:
+                            raise DoseError("dose_drive_info(%d) failed: %s" % (d, _lib.strerror(rc)), rc,
+                                            "dose_drive_info")
+                        drives.append((info.name.decode(), d, info.description.decode(), info.reports))
+                    self._drives = tuple(drives)
+        return self._drives
+
+    def __getitem__(self, name):
+        for drive in self._table():
+            if drive[0] == name:
+                return drive[1]
+        raise KeyError(name)
+
+    def __iter__(self):
+        return iter([drive[0] for drive in self._table()])
+
+    def __len__(self):
+        return len(self._table())
+
+    def __repr__(self):
+        return repr(dict(self))
+
+    def name(self, number):
+        """The name of drive `number`, or None."""
+        table = self._table()
+        return table[number][0] if 0 <= number < len(table) else None
+
+    def description(self, name):
+        return self._table()[self[name]][2]
+
+    def reports(self, number):
+        """Its DOSE_REPORTS_* flags."""
+        return self._table()[number][3]
+
+
+#: Drive names accepted by Model (the paper's D: "cam" 0, "hydraulic" 1, and any other drive the
+#: library has), a read-only mapping name -> number.
+DRIVES = _DriveTable()
 
 
 class Mode(enum.IntEnum):
@@ -82,17 +136,18 @@ class ParamInfo:
     kind: str                 # "real", "integer" or "enum"
     labels: tuple             # enumerations: the labels (value = label index), else ()
     drives: frozenset         # {"cam", "hydraulic"}: the drives that use it
-    default_cam: float
+    default_cam: float        # (dose_param_info's, for 1.0 callers; default() has every drive's)
     default_hydraulic: float
     min: float
     max: float
     min_open: bool            # value must be > min (else >= min)
     max_open: bool            # value must be < max (else <= max)
+    defaults: tuple = ()      # ((drive name, default), ...) for every drive (dose_param_default)
 
     def default(self, drive):
-        """The default value for a drive ("cam" or "hydraulic"), typed as Model returns it."""
-        raw = self.default_cam if _drive_number(drive) == _lib.DRIVE_CAM else self.default_hydraulic
-        return _typed(self, raw)
+        """The default value for a drive ("cam", "hydraulic", ...), typed as Model returns it."""
+        name = DRIVES.name(_drive_number(drive))
+        return _typed(self, dict(self.defaults)[name])
 
     @property
     def bounds(self):
@@ -124,6 +179,14 @@ def _param_infos():
                         raise DoseError("dose_param_info(%d) failed: %s" % (i, _lib.strerror(rc)), rc,
                                         "dose_param_info")
                     flags = c.flags
+                    defaults = []
+                    for name, d in DRIVES.items():
+                        value = ctypes.c_double()
+                        rc = lib.dose_param_default(i, d, ctypes.byref(value))
+                        if rc != 0:
+                            raise DoseError("dose_param_default(%d, %d) failed: %s" % (i, d, _lib.strerror(rc)),
+                                            rc, "dose_param_default")
+                        defaults.append((name, value.value))
                     infos.append(ParamInfo(
                         index=i,
                         name=c.name.decode(),
@@ -138,6 +201,7 @@ def _param_infos():
                         max=c.max,
                         min_open=bool(flags & _lib.PARAM_MIN_OPEN),
                         max_open=bool(flags & _lib.PARAM_MAX_OPEN),
+                        defaults=tuple(defaults),
                     ))
                 _infos = (tuple(infos), {p.name: p for p in infos})
     return _infos
@@ -149,7 +213,7 @@ def parameters(drive=None):
     infos = _param_infos()[0]
     if drive is None:
         return list(infos)
-    name = _DRIVE_NAMES[_drive_number(drive)]
+    name = DRIVES.name(_drive_number(drive))
     return [p for p in infos if name in p.drives]
 
 
@@ -178,8 +242,12 @@ def _drive_number(drive):
             return DRIVES[drive]
         except KeyError:
             raise ValueError("drive = %r: must be one of %s" % (drive, ", ".join(map(repr, DRIVES)))) from None
-    if drive in _DRIVE_NAMES:
-        return int(drive)
+    try:
+        number = operator.index(drive)
+    except TypeError:
+        number = None
+    if number is not None and DRIVES.name(number) is not None:
+        return int(number)
     raise ValueError("drive = %r: must be one of %s" % (drive, ", ".join(map(repr, DRIVES))))
 
 
@@ -510,7 +578,7 @@ class Model:
     @property
     def drive(self):
         """"hydraulic" or "cam"."""
-        return _DRIVE_NAMES[self._drive]
+        return DRIVES.name(self._drive)
 
     # -- errors --
 
@@ -734,7 +802,7 @@ class Model:
         that was set before.
 
         Exceptions inside f are re-raised as for set_motor."""
-        if self._drive != _lib.DRIVE_CAM:
+        if not DRIVES.reports(self._drive) & _lib.REPORTS_CAM:
             raise ValueError("set_cam: a cam hook needs drive='cam' (this model is %s)" % self.drive)
         if f is None:
             self._check(self._cdll.dose_set_cam(self._handle, _lib.CAM_FN(), None), "dose_set_cam")

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "model/run.h"
 #include "model/tracker.h"
 #include "struct_copy.h"
 
@@ -185,27 +186,34 @@ static int control_cycle(dose_model_t *m, int sensed)
         run->reached_top = 1;
         run->t_forward_end = m->t;
         m->u = 0.0;
+        m->ops->begin_segment(m); /* the input changed: the segment's decisions are taken again */
     }
     if (((sensed & DOSE_SENSOR_BOTTOM) && run->reached_top) || (sensed & DOSE_SENSOR_REVOLUTION))
         run->cycle_done = 1;
     return sensed;
 }
 
+void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
+{
+    if (m->follows_defaults) m->ops->initial_state(m);
+    m->follows_defaults = 0;
+    m->error[0] = '\0';
+    m->u = u;
+    memset(&m->run, 0, sizeof m->run);
+    m->run.control = control;
+    m->ops->begin_run(m, control == CONTROL_CYCLE);
+    m->ops->begin_segment(m);
+}
+
+int dose_run_apply_roots(dose_model_t *m, const int *which) { return control_cycle(m, m->ops->on_roots(m, which)); }
+
 /* Integrate from the current state to t_end with the control input u held (or the built-in
  * cycle controller), after prepare_run succeeded. */
 static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
 {
     int rc;
-    if (m->follows_defaults) m->ops->initial_state(m);
-    m->follows_defaults = 0;
-    m->error[0] = '\0';
-    m->u = u;
-
     run_context_t *run = &m->run;
-    memset(run, 0, sizeof *run);
-    run->control = control;
-    m->ops->begin_run(m, control == CONTROL_CYCLE);
-    m->ops->begin_segment(m);
+    dose_run_begin(m, control, u);
     if ((rc = restart(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
 
     cycle_tracker_t tracker;
@@ -234,7 +242,7 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
             dose_ode_root_info(m->ode, which);
             run->nevents++;
             if (m->observer != NULL && (rc = observe(m, y)) != DOSE_OK) break; /* the event itself */
-            if (control_cycle(m, m->ops->on_roots(m, which)) & DOSE_SEGMENT_RESTART) {
+            if (dose_run_apply_roots(m, which) & DOSE_SEGMENT_RESTART) {
                 if ((rc = restart_after_event(m)) != DOSE_OK) {
                     rc = integration_failed(m, rc, t);
                     break;

@@ -60,6 +60,16 @@ static void layout(void)
     MEMBER(dose_cycle_t, mean_power); MEMBER(dose_cycle_t, pressure_angle_max);
     MEMBER(dose_cycle_t, nsteps); MEMBER(dose_cycle_t, nrejected); MEMBER(dose_cycle_t, nfev);
     MEMBER(dose_cycle_t, nevents); MEMBER(dose_cycle_t, njac); MEMBER(dose_cycle_t, ndecomp);
+
+    SIZE(dose_ode_method_info_t);
+    MEMBER(dose_ode_method_info_t, size); MEMBER(dose_ode_method_info_t, name);
+    MEMBER(dose_ode_method_info_t, order); MEMBER(dose_ode_method_info_t, error_order);
+    MEMBER(dose_ode_method_info_t, dense_order); MEMBER(dose_ode_method_info_t, uses_jacobian);
+    MEMBER(dose_ode_method_info_t, fixed_step); MEMBER(dose_ode_method_info_t, long_steps);
+
+    SIZE(dose_drive_info_t);
+    MEMBER(dose_drive_info_t, size); MEMBER(dose_drive_info_t, name);
+    MEMBER(dose_drive_info_t, description); MEMBER(dose_drive_info_t, reports);
 }
 
 #define F(field) printf(" %s=%.17g", #field, (double)c.field)
