@@ -221,10 +221,13 @@ static const dose_param_entry_t actuator_entries[] = {
 };
 static const dose_param_section_t actuator_sections[] = {{NULL, actuator_entries, 1}};
 static const char *const actuator_unused[] = {"motor.", "gear.", "shaft.", NULL};
+/* a softer return spring than the shared default: the return stroke then draws the chamber
+ * full without cavitating */
+static const dose_param_default_entry_t actuator_defaults[] = {{"spring.rate", 1000.0}, {"spring.preload", 0.010}};
 
 const dose_drive_t dose_drive_linear_actuator = {
     "linear", "a linear actuator pushes the plunger with a constant force; a spring returns it", 0,
-    actuator_sections, 1, sizeof(actuator_params_t), NULL, 0, actuator_unused,
+    actuator_sections, 1, sizeof(actuator_params_t), actuator_defaults, 2, actuator_unused,
     0, LA_N_STATES, LR_N_ROOTS, actuator_root_directions, LA_P_DISP, LA_V,
     actuator_derive, actuator_validate, actuator_initial_state, dose_plunger_check_state, actuator_apply_state,
     actuator_state_scales, actuator_pack, actuator_unpack, actuator_rhs, actuator_jacobian, actuator_roots,
