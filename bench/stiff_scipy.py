@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """bench/stiff_scipy.py - the default dosing cycles with SciPy's solve_ivp, next to libdose.
 
-The dosing model of the model specification (MODEL.md sections 2-5 with the defaults of section
-6; docs/model.md) written again in Python for scipy.integrate.solve_ivp, the way a Python user
+The dosing model (docs/model.md sections 1-5 with the defaults of the parameter table,
+src/model/params.c) written again in Python for scipy.integrate.solve_ivp, the way a Python user
 would: one right-hand side per drive, the mode's events as event functions (terminal for mode
 changes, cam phase boundaries and the cycle end; non-terminal, only located, for the valves, the
 unloading kink and cavitation), and a loop that applies the mode change after each terminal
@@ -42,7 +42,7 @@ from scipy.integrate import solve_ivp
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 
-# ---- parameters (MODEL.md section 6) and derived constants (section 2) ---------------------------
+# ---- parameters (docs/model.md section 9, the table of src/model/params.c) and derived constants (section 2) ---------------------------
 
 
 def default_params(drive):

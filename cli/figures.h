@@ -1,4 +1,4 @@
-/* The cycle figures of MODEL.md section 7 as the program shows them: one list that the table,
+/* The cycle figures of docs/model.md section 8 as the program shows them: one list that the table,
  * the JSON and the report all read, so that they never disagree on names, units or rounding. */
 #ifndef DOSESIM_FIGURES_H
 #define DOSESIM_FIGURES_H

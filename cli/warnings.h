@@ -30,7 +30,7 @@ typedef struct warnings {
     size_t *storage;      /* cycle numbers of all items */
 } warnings_t;
 
-/* The pressure angle above which a cam follower risks jamming (MODEL.md section 5). */
+/* The pressure angle above which a cam follower risks jamming (docs/model.md section 5, "Cam drive"). */
 #define WARN_PRESSURE_ANGLE_DEG 30.0
 
 /* Collect the warnings of a run. Returns 0, or -1 when out of memory. */

@@ -7,7 +7,7 @@
 
 #define PI 3.14159265358979323846
 
-/* Reference figures of the default designs (MODEL.md section 6, an independent implementation). */
+/* Reference figures of the default designs (the model specification's, from an independent implementation; docs/model.md section 9). */
 static void test_default_hydraulic_cycle_matches_reference(void **state)
 {
     (void)state;

@@ -34,7 +34,7 @@ static void test_table_is_complete_and_documented(void **state)
         "cycle.t_max", "solver.method", "solver.rtol", "solver.max_steps"};
     for (size_t i = 0; i < sizeof spec_names / sizeof spec_names[0]; i++) {
         int index = dose_param_find(spec_names[i]);
-        if (index < 0) fail_msg("parameter %s of MODEL.md is missing", spec_names[i]);
+        if (index < 0) fail_msg("parameter %s of the model specification is missing", spec_names[i]);
         dose_param_info_t info = info_of(index);
         assert_string_equal(info.name, spec_names[i]);
         assert_non_null(info.unit);

@@ -259,7 +259,7 @@ def _struct_fields(struct_type):
 
 @dataclasses.dataclass(frozen=True)
 class Cycle:
-    """The figures of one cycle (dose_cycle_t; MODEL.md section 7). SI units."""
+    """The figures of one cycle (dose_cycle_t; docs/model.md section 8). SI units."""
     flags: int
     t_start: float                 # s
     duration: float                # s

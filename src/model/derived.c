@@ -1,4 +1,4 @@
-/* Derived constants (docs/model.md, "Derived constants"): computed once per parameter change so
+/* Derived constants (docs/model.md section 2, "Derived constants"): computed once per parameter change so
  * that the right-hand side, which runs millions of times a cycle, only reads them. The shared
  * ones here, then the drive's (its derive operation). */
 #include <math.h>

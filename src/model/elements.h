@@ -1,4 +1,4 @@
-/* The elements of the dosing system (docs/model.md, "Elements"): pure functions of their inputs. */
+/* The elements of the dosing system (docs/model.md section 3, "Elements"): pure functions of their inputs. */
 #ifndef DOSE_MODEL_ELEMENTS_H
 #define DOSE_MODEL_ELEMENTS_H
 

@@ -14,7 +14,7 @@
 #define DOSE_DRIVE_PARAMS_DOUBLES 64
 #define DOSE_DRIVE_DATA_DOUBLES 32
 
-/* The shared derived constants (docs/model.md, "Derived constants"); a drive keeps its own in
+/* The shared derived constants (docs/model.md section 2, "Derived constants"); a drive keeps its own in
  * its data struct. */
 typedef struct model_derived {
     double A2, A4;                  /* dispenser piston areas, m^2 */

@@ -1,5 +1,5 @@
 /* The elements both drives share: motor torque, forces on the plunger, the dispenser's check
- * valves (docs/model.md, "Elements"). */
+ * valves (docs/model.md section 3, "Elements"). */
 #include <math.h>
 
 #include "model/elements.h"

@@ -4,7 +4,7 @@
  * ("Lund-stabilized") controller, HINIT, the stiffness test and Shampine's dense output.
  *
  * Expressions keep the reference code's order of operations so that the step sequence (and the
- * counts on its test problems) come out the same. ../shared DESIGN.md section 3 lists the numbers.
+ * counts on its test problems) come out the same. docs/ode.md ("DOPRI5") lists the numbers.
  */
 #include <math.h>
 

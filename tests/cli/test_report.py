@@ -64,7 +64,7 @@ class Report(TempDirTestCase):
         self.assertEqual(units["Volume delivered V_out"], "mL")
         self.assertEqual(units["Dispenser pressure, max"], "MPa")
         self.assertNotIn("Stiffness", text)  # the default stiff method trips no stiffness warning
-        # DOPRI5 on the default design is stiff (MODEL.md section 6): the report says so
+        # DOPRI5 on the default design is stiff (docs/model.md section 9): the report says so
         _, explicit = self.report("run", "--cycles", "1", "--method", "dopri5")
         self.assertIn("Stiffness", all_text(explicit))
 

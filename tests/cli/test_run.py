@@ -43,7 +43,7 @@ class DefaultRun(unittest.TestCase):
             assert_cycle_equal(self, got, want, f"cycle {i + 1}")
 
     def test_model_md_reference_figures(self):
-        # MODEL.md section 6: a hydraulic cycle lasts about 1.53 s and delivers about 6.26 mL
+        # docs/model.md section 9: a hydraulic cycle lasts about 1.53 s and delivers about 6.26 mL
         first = json.loads(self.json.stdout)["cycles"][0]
         self.assertAlmostEqual(first["duration"], 1.53, delta=0.03)
         self.assertAlmostEqual(first["v_delivered"] * 1e6, 6.26, delta=0.05)

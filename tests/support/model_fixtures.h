@@ -14,7 +14,7 @@ dose_state_t new_state(void);
 /* Run n cycles, the last one's figures in *last; fails the test unless every cycle succeeds. */
 void run_cycles(dose_model_t *m, int n, dose_cycle_t *last);
 
-/* The cam follower's forces rebuilt from the parameters (MODEL.md section 5), so that tests check
+/* The cam follower's forces rebuilt from the parameters (docs/model.md section 5), so that tests check
  * the library's sums against their own: the load A2 p - A4 p8 + c (x0 + x), and the friction's
  * magnitude F0 + B4 |v| + B6 |p| + B8 |p8| (at v = 0 the breakaway force). */
 double follower_load_force(const dose_model_t *m, double x, double p_disp);

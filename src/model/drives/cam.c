@@ -1,5 +1,5 @@
 /* The cam drive (D = 0): motor -> gearbox -> cam -> follower. The plunger follows the cam law
- * kinematically; the shaft equation carries the follower's inertia (docs/model.md, "Cam drive").
+ * kinematically; the shaft equation carries the follower's inertia (docs/model.md section 5, "Cam drive").
  * Each cam phase is one segment of the integration: the law's pieces and the friction's sign are
  * frozen for the segment, and phase boundaries are events where the integrator restarts. */
 #include <math.h>
@@ -208,7 +208,7 @@ static int cam_roots(double t, const double *y, double *g, void *user)
     /* The shaft comes to rest where omega passes zero, but only beyond its absolute tolerance
      * counts: after a breakaway omega starts from 0 with a barely positive acceleration, and
      * the integrator's omega is 0 within atol_omega, of either sign (as the plunger's halts,
-     * docs/model.md, "Events"). */
+     * docs/model.md section 6, "Events"). */
     g[CR_HALT] = cd->stuck ? 1.0 : m->thresholds.speed + (double)cd->direction * y[CY_OMEGA];
     g[CR_BREAKAWAY] = -1.0;
     if (cd->stuck) {
@@ -248,7 +248,7 @@ static void cam_track_rise(dose_model_t *m)
 }
 
 /* At rest the shaft stays if static friction holds the torque on it, else it turns the way the
- * torque does (the plunger's rule at a halt, docs/model.md, "The shaft at rest", on the shaft
+ * torque does (the plunger's rule at a halt, docs/model.md section 5, "The shaft at rest", on the shaft
  * the follower turns); turning, the way it turns. */
 static void cam_settle(dose_model_t *m)
 {

@@ -42,7 +42,7 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3]);
 double dose_cam_phase_tau(const dose_model_t *m, double phi);
 /* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */
 void dose_cam_locate_phase(dose_model_t *m, double phi, int dir);
-/* The cam's pressure angle alpha for a lift s, s', s'' (docs/model.md, "Cam drive"). */
+/* The cam's pressure angle alpha for a lift s, s', s'' (docs/model.md section 5, "Cam drive"). */
 double dose_cam_pressure_angle(const dose_model_t *m, const double lift[3]);
 int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user);
 

@@ -1,4 +1,4 @@
-/* Built-in cam laws (docs/model.md, "Cam law"). */
+/* Built-in cam laws (docs/model.md section 5, "Cam law"). */
 #include "model/drives/cam_law.h"
 
 #include <math.h>

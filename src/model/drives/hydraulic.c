@@ -1,5 +1,5 @@
 /* The hydraulic drive (D = 1): motor -> pump -> power cylinder -> plunger, spring return, with the
- * plunger's stick/slide/stop modes as a hybrid automaton (docs/model.md, "Hydraulic drive"). */
+ * plunger's stick/slide/stop modes as a hybrid automaton (docs/model.md section 4, "Hydraulic drive"). */
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -124,7 +124,7 @@ static int hydraulic_roots(double t, const double *y, double *g, void *user)
      * force just exceeds the static friction), so for a while v is far below its absolute
      * tolerance and the integrator's v is 0 within that tolerance, of either sign. A halt is
      * only meaningful beyond it: v = -/+ atol_v, a shift of the halt by atol_v / |v'| (1e-9 s
-     * at rtol 1e-6), below the resolution of the halt itself (docs/model.md, "Events"). */
+     * at rtol 1e-6), below the resolution of the halt itself (docs/model.md section 6, "Events"). */
     g[HR_HALT_FWD] = mode == DOSE_MODE_SLIDE_FWD ? y[HY_V] + m->thresholds.speed : 1.0;
     g[HR_HALT_BWD] = mode == DOSE_MODE_SLIDE_BWD ? y[HY_V] - m->thresholds.speed : -1.0;
     g[HR_BREAK_FWD] = mode == DOSE_MODE_STUCK || mode == DOSE_MODE_AT_BOTTOM ? force - breakaway : -1.0;
@@ -156,7 +156,7 @@ static int hydraulic_on_roots(dose_model_t *m, const int *which)
     plant_state_t *s = &m->x;
     /* Valve and unloading switches are located but need no restart: the right-hand side is
      * continuous there. Each reports its first crossing in a segment only: the explicit method's
-     * chatter around a closing valve is not a switch (docs/model.md, "Events"). */
+     * chatter around a closing valve is not a switch (docs/model.md section 6, "Events"). */
     int restart = 0, sensed = 0;
     static const int quiet_after_firing[] = {HR_VALVE_OUT, HR_VALVE_IN, HR_UNLOAD, HR_CAVITATION};
     dose_silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);

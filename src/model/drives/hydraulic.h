@@ -13,7 +13,7 @@ typedef struct hydraulic_params {
     double power_overflow_pressure;
 } hydraulic_params_t;
 
-/* Derived constants of the hydraulic drive (docs/model.md, "Derived constants"). */
+/* Derived constants of the hydraulic drive (docs/model.md section 2, "Derived constants"). */
 typedef struct hydraulic_data {
     double K1;     /* the power chamber's effective compressibility, 1/Pa */
     double g1, g2; /* pump torque and delivery per radian, m^3/rad */
