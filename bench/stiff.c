@@ -219,7 +219,7 @@ static int cvode_cycle(void *ctx, row_t *r)
     const dose_drive_t *ops = m->ops;
     dose_reset(m);
     if (dose_model_validate(m) != DOSE_OK) {
-        fprintf(stderr, "cvode: %s\n", m->error);
+        fprintf(stderr, "cvode: %s\n", dose_last_error(m));
         return -1;
     }
     dose_run_begin(m, CONTROL_CYCLE, 1.0);

@@ -16,12 +16,18 @@ int dose_model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(m->error, DOSE_MODEL_ERROR_SIZE, fmt, ap);
+    vsnprintf(m->error->text, sizeof m->error->text, fmt, ap);
+    m->error->code = code;
     va_end(ap);
     return code;
 }
 
-static void clear_error(const dose_model_t *m) { m->error[0] = '\0'; }
+/* A call that changed the model succeeded: no failure to report. */
+static void clear_error(dose_model_t *m)
+{
+    m->error->code = DOSE_OK;
+    m->error->text[0] = '\0';
+}
 
 size_t dose_model_size(void)
 {
@@ -51,7 +57,7 @@ dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
     m->drive = drive;
     m->ops = ops;
     m->own_params = dose_drive_params_offset(drive);
-    m->error = m->error_storage;
+    m->error = &m->error_storage;
     dose_params_set_defaults(m);
     dose_model_derive(m);
     void *ode_mem = (char *)mem + ALIGN_UP(sizeof(dose_model_t));
@@ -89,7 +95,7 @@ int dose_model_drive(const dose_model_t *m) { return m == NULL ? DOSE_EINVAL : m
 
 const char *dose_last_error(const dose_model_t *m)
 {
-    return m == NULL ? "no model (NULL)" : m->error;
+    return m == NULL ? "no model (NULL)" : m->error->text;
 }
 
 /* ---- parameters ---------------------------------------------------------------------------- */
@@ -107,8 +113,8 @@ int dose_set(dose_model_t *m, const char *name, double value)
     if (m == NULL) return DOSE_EINVAL;
     int index = lookup(m, name);
     if (index < 0) return index;
-    int rc = dose_params_check_value(index, value, m->error, DOSE_MODEL_ERROR_SIZE);
-    if (rc != DOSE_OK) return rc;
+    int rc = dose_params_check_value(index, value, m->error->text, sizeof m->error->text);
+    if (rc != DOSE_OK) return m->error->code = rc;
     *dose_params_slot(m, index) = value;
     dose_model_derive(m);
     if (m->follows_defaults) m->ops->initial_state(m);
@@ -131,11 +137,12 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
         dose_param_info_t info = {sizeof info, 0, 0, 0, NULL, NULL, NULL, NULL, 0, 0, 0, 0};
         dose_param_info(index, &info);
         if (info.nlabels > 0) {
-            int n = snprintf(m->error, DOSE_MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
+            char *msg = m->error->text;
+            int n = snprintf(msg, DOSE_MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
             for (int k = 0; k < info.nlabels && n > 0 && n < DOSE_MODEL_ERROR_SIZE; k++)
-                n += snprintf(m->error + n, DOSE_MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
+                n += snprintf(msg + n, DOSE_MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
                               info.labels[k]);
-            return DOSE_EUNKNOWN;
+            return m->error->code = DOSE_EUNKNOWN;
         }
         return dose_model_fail(m, DOSE_EINVAL, "%s = '%s': not a number", name, text);
     }
@@ -167,6 +174,7 @@ int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user)
     if (m == NULL) return DOSE_EINVAL;
     m->motor_hook = f;
     m->motor_user = f ? user : NULL;
+    clear_error(m);
     return DOSE_OK;
 }
 
@@ -175,6 +183,7 @@ int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user)
     if (m == NULL) return DOSE_EINVAL;
     m->cam_hook = f;
     m->cam_user = f ? user : NULL;
+    clear_error(m);
     return DOSE_OK;
 }
 
@@ -186,6 +195,7 @@ int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double in
     m->observer = f;
     m->observer_user = f ? user : NULL;
     m->observer_interval = f ? interval : 0.0;
+    clear_error(m);
     return DOSE_OK;
 }
 

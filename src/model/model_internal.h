@@ -30,6 +30,12 @@ typedef struct model_derived {
     double v_geometric;             /* A2*L */
 } model_derived_t;
 
+/* The last failure of a call on a model (dose_last_error). */
+typedef struct model_error {
+    int code;                        /* its DOSE_E* code, 0 after a success that clears it */
+    char text[DOSE_MODEL_ERROR_SIZE];
+} model_error_t;
+
 /* The physical state in named form; the drives pack it into the integrator's vector. */
 typedef struct plant_state {
     double phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor;
@@ -93,10 +99,11 @@ struct dose_model {
 
     run_context_t run;
     dose_ode_stats_t stats_total; /* finished runs */
-    /* The last failure's message. The one member a call on a const model may change
-     * (docs/api.md, "Errors"): reached through this pointer to error_storage. */
-    char *error;
-    char error_storage[DOSE_MODEL_ERROR_SIZE];
+    /* The last failure: its code and message, set together by dose_model_fail. The one member
+     * a call on a const model may change (docs/api.md, "Errors"): reached through this pointer
+     * to error_storage. */
+    model_error_t *error;
+    model_error_t error_storage;
     dose_ode_t *ode;             /* lives in the same block, after the struct */
 };
 
@@ -123,6 +130,7 @@ static inline void dose_silence_fired(dose_model_t *m, const int *which, const i
 }
 
 void dose_model_derive(dose_model_t *m);
+/* Record a failure: its code and message together (the message from fmt); returns code. */
 int dose_model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))

@@ -161,7 +161,7 @@ static int restart_after_event(dose_model_t *m)
 
 static int integration_failed(dose_model_t *m, int rc, double t)
 {
-    if (m->error[0] != '\0' && rc == DOSE_ECALLBACK) return rc; /* the hook said what failed */
+    if (rc == DOSE_ECALLBACK && m->error->code == DOSE_ECALLBACK) return rc; /* the hook said what failed */
     return dose_model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
 }
 
@@ -197,7 +197,8 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
 {
     if (m->follows_defaults) m->ops->initial_state(m);
     m->follows_defaults = 0;
-    m->error[0] = '\0';
+    m->error->code = DOSE_OK;
+    m->error->text[0] = '\0';
     m->u = u;
     memset(&m->run, 0, sizeof m->run);
     m->run.control = control;

@@ -24,8 +24,8 @@ void dose_rule_broken(dose_rule_report_t *r, const char *fmt, ...)
 int dose_model_validate(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
-    dose_rule_report_t r = {m->error, DOSE_MODEL_ERROR_SIZE, 0, 0};
-    m->error[0] = '\0';
+    dose_rule_report_t r = {m->error->text, sizeof m->error->text, 0, 0};
+    m->error->text[0] = '\0';
 
     if (!(p->dispenser.rod < p->dispenser.bore))
         dose_rule_broken(&r, "dispenser.rod = %g: must be smaller than dispenser.bore (%g)", p->dispenser.rod,
@@ -35,5 +35,5 @@ int dose_model_validate(dose_model_t *m)
                              "motor.inertia*gear.ratio^2 + shaft.inertia must be > 0",
                          p->motor_inertia, p->gear_ratio, p->shaft_inertia);
     m->ops->validate(m, &r);
-    return r.broken ? DOSE_EINCONSISTENT : DOSE_OK;
+    return r.broken ? (m->error->code = DOSE_EINCONSISTENT) : DOSE_OK;
 }
