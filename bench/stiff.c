@@ -225,7 +225,7 @@ static int cvode_cycle(void *ctx, row_t *r)
     dose_run_begin(m, CONTROL_CYCLE, 1.0);
     run_context_t *run = &m->run;
 
-    double t_start = m->t, v_out0 = m->x.v_out, t_end = m->t + m->params.cycle_t_max;
+    double t_start = m->t, v_out0 = m->plant.v_out, t_end = m->t + m->params.cycle_t_max;
     r->steps = r->rejected = r->njac = r->nlu = 0;
     cv->nrhs = 0;
     if (CVodeSetInitStep(cv->mem, 0.0) != CV_SUCCESS || cvode_restart(cv, t_end) != 0) return -1;
@@ -259,7 +259,7 @@ static int cvode_cycle(void *ctx, row_t *r)
     r->nfev = cv->nrhs; /* every call: steps, Newton iterations and Jacobian columns */
     r->nevents = run->nevents;
     r->duration = m->t - t_start;
-    r->v_delivered = m->x.v_out - v_out0;
+    r->v_delivered = m->plant.v_out - v_out0;
     if (!run->cycle_done) {
         fprintf(stderr, "cvode: the cycle did not end (t = %g s)\n", m->t);
         return -1;

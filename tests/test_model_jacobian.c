@@ -158,7 +158,7 @@ static int cam_states(dose_model_t *m, const char *label)
             for (size_t w = 0; w < sizeof omegas / sizeof omegas[0]; w++)
                 for (size_t a = 0; a < sizeof p_disp_values / sizeof p_disp_values[0]; a++) {
                     double phi = cam_data(m)->phase_start[phase] + fractions[f] * cam_data(m)->phase_length[phase];
-                    m->x.phi = phi, m->x.omega = omegas[w], m->x.p_disp = p_disp_values[a];
+                    m->plant.phi = phi, m->plant.omega = omegas[w], m->plant.p_disp = p_disp_values[a];
                     dose_cam_locate_phase(m, phi, omegas[w] > 0.0 ? 1 : -1);
                     assert_int_equal(cam_data(m)->phase, phase);
                     m->ops->begin_segment(m); /* direction and friction sign of the segment */
@@ -215,7 +215,7 @@ static void test_cam_jacobian_with_hooks(void **state)
 static void cam_at(dose_model_t *m, double fraction, double p_disp, double *y, double *f, double *jac)
 {
     double phi = fraction * cam_data(m)->phase_length[CAM_PHASE_RISE];
-    m->x.phi = phi, m->x.omega = 10.4, m->x.p_disp = p_disp;
+    m->plant.phi = phi, m->plant.omega = 10.4, m->plant.p_disp = p_disp;
     dose_cam_locate_phase(m, phi, 1);
     m->ops->begin_segment(m);
     m->ops->pack(m, y);
@@ -267,7 +267,7 @@ static void test_valve_entries_near_the_kink(void **state)
 
     /* the plunger drawing back (return phase): within the band the valve is seen closed */
     double phi = cam_data(m)->phase_start[CAM_PHASE_RETURN] + 0.3 * cam_data(m)->phase_length[CAM_PHASE_RETURN];
-    m->x.phi = phi, m->x.omega = 10.4, m->x.p_disp = pp + 0.3;
+    m->plant.phi = phi, m->plant.omega = 10.4, m->plant.p_disp = pp + 0.3;
     dose_cam_locate_phase(m, phi, 1);
     m->ops->begin_segment(m);
     m->ops->pack(m, y);

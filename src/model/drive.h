@@ -80,7 +80,7 @@ typedef struct dose_drive {
     void (*apply_state)(struct dose_model *m, const dose_state_t *s);
     /* Typical magnitudes of the states: the absolute tolerances are rtol times these. */
     void (*state_scales)(const struct dose_model *m, double *scale);
-    /* The integrator's vector from the model's state and back (m->x, m->origin). */
+    /* The integrator's vector from the model's state and back (m->plant, m->origin). */
     void (*pack)(const struct dose_model *m, double *y);
     void (*unpack)(struct dose_model *m, const double *y);
     dose_rhs_fn rhs;         /* user pointer: the model */

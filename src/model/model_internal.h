@@ -75,7 +75,7 @@ struct dose_model {
     double t, u;
     int mode;
     int follows_defaults;   /* still the default initial state: follows parameter changes */
-    plant_state_t x;
+    plant_state_t plant;
     /* The shaft angle and the integrals V_out, V_in and E_m grow without bound over a run; the
      * integrator carries their change since the segment's start, this origin (set at every
      * restart, run.c), so that its relative tolerance applies to what a segment adds rather

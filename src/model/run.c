@@ -25,15 +25,15 @@ static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const do
         full.forward_duration = m->ops->forward_duration(m, c->t_start);
     else
         full.forward_duration = run->reached_top ? run->t_forward_end - c->t_start : 0.0;
-    full.v_delivered = m->x.v_out - c->v_out0;
-    full.v_intake = m->x.v_in - c->v_in0;
+    full.v_delivered = m->plant.v_out - c->v_out0;
+    full.v_intake = m->plant.v_in - c->v_in0;
     full.v_geometric = m->derived.v_geometric;
     full.volumetric_efficiency = full.v_delivered / full.v_geometric;
     full.p_disp_max = c->hi[TRACK_P_DISP], full.p_disp_min = c->lo[TRACK_P_DISP];
     full.p_pow_max = (reports & DOSE_REPORTS_POWER_CHAMBER) ? c->hi[TRACK_P_POW] : 0.0;
     full.omega_min = c->lo[TRACK_OMEGA], full.omega_max = c->hi[TRACK_OMEGA];
     full.motor_torque_max = c->hi[TRACK_TORQUE];
-    full.e_motor = m->x.e_motor - c->e0;
+    full.e_motor = m->plant.e_motor - c->e0;
     full.mean_power = full.duration > 0.0 ? full.e_motor / full.duration : 0.0;
     full.pressure_angle_max = (reports & DOSE_REPORTS_CAM) ? c->hi[TRACK_ALPHA] : 0.0;
     full.nsteps = st->naccept, full.nrejected = st->nreject, full.nfev = st->nfev;
@@ -140,7 +140,7 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
 static int restart(dose_model_t *m)
 {
     double y[DOSE_MODEL_MAX_STATES];
-    const plant_state_t *s = &m->x;
+    const plant_state_t *s = &m->plant;
     memset(&m->origin, 0, sizeof m->origin);
     m->origin.phi = s->phi, m->origin.v_out = s->v_out, m->origin.v_in = s->v_in, m->origin.e_motor = s->e_motor;
     m->ops->pack(m, y);
@@ -267,7 +267,7 @@ done:
     if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
         run->flags |= DOSE_FLAG_STALLED;
         rc = dose_model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
-                        m->params.cycle_t_max, mode_name(m->mode), m->x.x);
+                        m->params.cycle_t_max, mode_name(m->mode), m->plant.x);
     }
     if (tracker.lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
     dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};

@@ -20,7 +20,7 @@
 
 static void values_of(const dose_model_t *m, double *q)
 {
-    const plant_state_t *s = &m->x;
+    const plant_state_t *s = &m->plant;
     q[TRACK_P_DISP] = s->p_disp;
     q[TRACK_P_POW] = s->p_pow;
     q[TRACK_OMEGA] = s->omega;
@@ -47,7 +47,7 @@ void dose_tracker_point(const dose_model_t *m, cycle_tracker_t *c)
 void dose_tracker_start(const dose_model_t *m, cycle_tracker_t *c)
 {
     c->t_start = m->t;
-    c->v_out0 = m->x.v_out, c->v_in0 = m->x.v_in, c->e0 = m->x.e_motor;
+    c->v_out0 = m->plant.v_out, c->v_in0 = m->plant.v_in, c->e0 = m->plant.e_motor;
     for (int k = 0; k < N_TRACKED; k++) c->hi[k] = -HUGE_VAL, c->lo[k] = HUGE_VAL;
     dose_tracker_point(m, c);
 }
@@ -74,7 +74,7 @@ static int may_pass(const cycle_tracker_t *c, const double *q0, const double *qm
     return 0;
 }
 
-/* The tracked values at time tk on the step's interpolant (m->x is overwritten). */
+/* The tracked values at time tk on the step's interpolant (m->plant is overwritten). */
 static int values_at(dose_model_t *m, double tk, double *q)
 {
     double y[DOSE_MODEL_MAX_STATES];
@@ -125,10 +125,10 @@ void dose_tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, doubl
     memcpy(c->last, q1, sizeof q1);
     if (!m->long_steps) return;
 
-    const plant_state_t at_step_end = m->x;
+    const plant_state_t at_step_end = m->plant;
     if (values_at(m, 0.5 * (t_prev + t), qm) == 0) {
         record(c, qm);
         if (may_pass(c, q0, qm, q1, m->params.solver_rtol)) sample_step(m, c, t_prev, t, q0, qm, q1);
     }
-    m->x = at_step_end;
+    m->plant = at_step_end;
 }

@@ -18,7 +18,7 @@ typedef struct cycle_tracker {
 
 /* A cycle starts at the model's present state. */
 void dose_tracker_start(const dose_model_t *m, cycle_tracker_t *c);
-/* The model's present state (m->x, m->u) is a point of the cycle. */
+/* The model's present state (m->plant, m->u) is a point of the cycle. */
 void dose_tracker_point(const dose_model_t *m, cycle_tracker_t *c);
 /* The accepted step (t_prev, t] has ended at the model's present state: its end, and for the
  * stiff methods its inside. */

@@ -69,10 +69,10 @@ enum { K2 = 0, K3, K4, K5, K6, YSTI };
 
 static void dopri5_reset(struct dose_ode *ode)
 {
-    ode->ms.dopri5.facold = FACOLD0;
-    ode->ms.dopri5.hlamb = 0.0;
-    ode->ms.dopri5.iasti = 0;
-    ode->ms.dopri5.nonsti = 0;
+    ode->method_state.dopri5.facold = FACOLD0;
+    ode->method_state.dopri5.hlamb = 0.0;
+    ode->method_state.dopri5.iasti = 0;
+    ode->method_state.dopri5.nonsti = 0;
 }
 
 static double sq(double x) { return x * x; }
@@ -141,7 +141,7 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
 /* PI controller: fac = err^expo1 / facold^beta (limited to [1/fac2, 1/fac1] after /safe). */
 static double dopri5_control(struct dose_ode *ode, double h, double err)
 {
-    struct ode_dopri5_state *s = &ode->ms.dopri5;
+    struct ode_dopri5_state *s = &ode->method_state.dopri5;
     const double expo1 = 0.2 - BETA * 0.75;
     const double facc1 = 1.0 / FAC1, facc2 = 1.0 / FAC2;
     double fac11 = pow(err, expo1);
@@ -158,7 +158,7 @@ static double dopri5_control(struct dose_ode *ode, double h, double err)
 /* Stiffness test: h*|lambda| estimated from the last two stages, which share the time t + h. */
 static void dopri5_stiffness(struct dose_ode *ode, double h)
 {
-    struct ode_dopri5_state *s = &ode->ms.dopri5;
+    struct ode_dopri5_state *s = &ode->method_state.dopri5;
     const double *k7 = ode->fnew, *k6 = ode->stage[K6];
     const double *y1 = ode->ynew, *ysti = ode->stage[YSTI];
     double stnum = 0.0, stden = 0.0;

@@ -174,7 +174,7 @@ struct dose_ode {
         struct ode_dopri5_state dopri5;
         struct ode_rk4_state rk4;
         struct ode_rosenbrock_state rosenbrock;
-    } ms;
+    } method_state;
 };
 
 /* Unit roundoff of the step-underflow test (Hairer's UROUND). */

@@ -14,7 +14,7 @@
 
 enum { K2 = 0, K3, K4 };
 
-static void rk4_reset(struct dose_ode *ode) { ode->ms.rk4.h = 0.0; }
+static void rk4_reset(struct dose_ode *ode) { ode->method_state.rk4.h = 0.0; }
 
 static int rk4_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
@@ -22,7 +22,7 @@ static int rk4_initial_step(struct dose_ode *ode, double tout, double hmax, doub
     h = fmin(h, hmax);
     if (!(h > 0.0))
         return DOSE_ESTEP;
-    ode->ms.rk4.h = h;
+    ode->method_state.rk4.h = h;
     *hout = tout >= ode->t ? h : -h;
     return 0;
 }
@@ -62,7 +62,7 @@ static int rk4_attempt(struct dose_ode *ode, double h, double *err)
 static double rk4_control(struct dose_ode *ode, double h, double err)
 {
     (void)err;
-    return h >= 0.0 ? ode->ms.rk4.h : -ode->ms.rk4.h;
+    return h >= 0.0 ? ode->method_state.rk4.h : -ode->method_state.rk4.h;
 }
 
 static void rk4_accepted(struct dose_ode *ode, double h)

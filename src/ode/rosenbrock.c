@@ -67,7 +67,7 @@ static const rosenbrock_tableau_t *tableau(const struct dose_ode *ode)
 
 static void rosenbrock_reset(struct dose_ode *ode)
 {
-    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    struct ode_rosenbrock_state *s = &ode->method_state.rosenbrock;
     s->jac_valid = 0;
     s->nsing = 0;
     s->naccpt = 0;
@@ -143,7 +143,7 @@ static void rosenbrock_partition(struct dose_ode *ode)
         else
             order[--q] = (int)j;
     }
-    ode->ms.rosenbrock.nactive = m;
+    ode->method_state.rosenbrock.nactive = m;
 }
 
 /* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
@@ -153,7 +153,7 @@ static void rosenbrock_partition(struct dose_ode *ode)
  * and NaN otherwise), or ODE_RECOVER when E_AA is singular. */
 static int iteration_matrix(struct dose_ode *ode, double fac)
 {
-    const size_t n = ode->n, m = ode->ms.rosenbrock.nactive;
+    const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
     const double *jac = ode->jacobian;
     const int *order = ode->active;
     int *rows = ode->pivots;
@@ -221,7 +221,7 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
 
 static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
 {
-    switch (ode->ms.rosenbrock.nactive) {
+    switch (ode->method_state.rosenbrock.nactive) {
     SOLVE_FIXED(1)
     SOLVE_FIXED(2)
     SOLVE_FIXED(3)
@@ -231,7 +231,7 @@ static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
     SOLVE_FIXED(7)
     SOLVE_FIXED(8)
     default:
-        solve_partitioned(ode, ode->ms.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
+        solve_partitioned(ode, ode->method_state.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
     }
 }
 
@@ -292,7 +292,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
 static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
 {
     const rosenbrock_tableau_t *tab = tableau(ode);
-    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    struct ode_rosenbrock_state *s = &ode->method_state.rosenbrock;
     const size_t n = ode->n;
     const double rtol = ode->rtol;
     const double *restrict y = ode->y, *restrict atol = ode->atol;
@@ -349,7 +349,7 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
 /* One power per step: Gustafsson's (err^2 / erracc)^(1/q) is err_root^2 / erracc_root. */
 static double rosenbrock_control(struct dose_ode *ode, double h, double err)
 {
-    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    struct ode_rosenbrock_state *s = &ode->method_state.rosenbrock;
     const double err_root = pow(err, 1.0 / (double)tableau(ode)->order);
     double fac = dose_larger(dose_smaller(err_root / SAFE, FACL), FACR);
     double hnew = h / fac;
@@ -405,7 +405,7 @@ static void rosenbrock_accepted(struct dose_ode *ode, double h)
         dense_coefficients(ode, tab, 6, 2);
     else
         dense_coefficients(ode, tab, ROS_MAX_STAGES, ROS_MAX_DENSE);
-    ode->ms.rosenbrock.jac_valid = 0;
+    ode->method_state.rosenbrock.jac_valid = 0;
 }
 
 static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)

@@ -45,14 +45,14 @@ static double net_force(const dose_model_t *m, double x, double p_disp)
 
 static void actuator_pack(const dose_model_t *m, double *y)
 {
-    const plant_state_t *s = &m->x, *o = &m->origin;
+    const plant_state_t *s = &m->plant, *o = &m->origin;
     y[LA_X] = s->x, y[LA_V] = s->v, y[LA_P_DISP] = s->p_disp;
     y[LA_V_OUT] = s->v_out - o->v_out, y[LA_V_IN] = s->v_in - o->v_in, y[LA_E_ACT] = s->e_motor - o->e_motor;
 }
 
 static void actuator_unpack(dose_model_t *m, const double *y)
 {
-    plant_state_t *s = &m->x;
+    plant_state_t *s = &m->plant;
     const plant_state_t *o = &m->origin;
     s->x = y[LA_X], s->v = y[LA_V], s->p_disp = y[LA_P_DISP];
     s->v_out = o->v_out + y[LA_V_OUT], s->v_in = o->v_in + y[LA_V_IN], s->e_motor = o->e_motor + y[LA_E_ACT];
@@ -133,8 +133,8 @@ static void actuator_begin_segment(dose_model_t *m)
 {
     memset(m->quiet_sign, 0, sizeof m->quiet_sign);
     if (actuator_sliding(m->mode)) return;
-    m->x.v = 0.0;
-    double force = net_force(m, m->x.x, m->x.p_disp), breakaway = dose_plunger_breakaway(m, 0.0, m->x.p_disp);
+    m->plant.v = 0.0;
+    double force = net_force(m, m->plant.x, m->plant.p_disp), breakaway = dose_plunger_breakaway(m, 0.0, m->plant.p_disp);
     if (force > breakaway && m->mode != DOSE_MODE_AT_TOP) m->mode = DOSE_MODE_SLIDE_FWD;
     else if (-force > breakaway && m->mode != DOSE_MODE_AT_BOTTOM) m->mode = DOSE_MODE_SLIDE_BWD;
 }
@@ -146,14 +146,14 @@ static int actuator_on_roots(dose_model_t *m, const int *which)
     dose_silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
     if (which[LR_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
     if (which[LR_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {
-        m->x.x = m->params.plunger_stroke, m->x.v = 0.0, m->mode = DOSE_MODE_AT_TOP;
+        m->plant.x = m->params.plunger_stroke, m->plant.v = 0.0, m->mode = DOSE_MODE_AT_TOP;
         answer = DOSE_SEGMENT_RESTART | DOSE_SENSOR_TOP;
     } else if (which[LR_BOTTOM] && m->mode == DOSE_MODE_SLIDE_BWD) {
-        m->x.x = 0.0, m->x.v = 0.0, m->mode = DOSE_MODE_AT_BOTTOM;
+        m->plant.x = 0.0, m->plant.v = 0.0, m->mode = DOSE_MODE_AT_BOTTOM;
         answer = DOSE_SEGMENT_RESTART | DOSE_SENSOR_BOTTOM;
     } else if ((which[LR_HALT_FWD] && m->mode == DOSE_MODE_SLIDE_FWD) ||
                (which[LR_HALT_BWD] && m->mode == DOSE_MODE_SLIDE_BWD)) {
-        m->x.v = 0.0, m->mode = DOSE_MODE_STUCK;
+        m->plant.v = 0.0, m->mode = DOSE_MODE_STUCK;
         answer = DOSE_SEGMENT_RESTART;
     } else if (which[LR_BREAK_FWD] && m->mode != DOSE_MODE_AT_TOP) {
         m->mode = DOSE_MODE_SLIDE_FWD;
@@ -180,8 +180,8 @@ static void actuator_sample(const dose_model_t *m, const double *y, dose_sample_
 
 static void actuator_initial_state(dose_model_t *m)
 {
-    memset(&m->x, 0, sizeof m->x);
-    m->x.p_disp = m->params.supply_pressure;
+    memset(&m->plant, 0, sizeof m->plant);
+    m->plant.p_disp = m->params.supply_pressure;
     m->mode = DOSE_MODE_AT_BOTTOM;
 }
 
@@ -210,7 +210,7 @@ static void actuator_validate(const dose_model_t *m, dose_rule_report_t *r)
 
 static void actuator_apply_state(dose_model_t *m, const dose_state_t *s)
 {
-    m->x.x = s->x, m->x.v = s->v, m->mode = s->mode;
+    m->plant.x = s->x, m->plant.v = s->v, m->mode = s->mode;
 }
 
 static void actuator_begin_run(dose_model_t *m, int cycle) { (void)m, (void)cycle; }

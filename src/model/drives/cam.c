@@ -105,14 +105,14 @@ void dose_cam_locate_phase(dose_model_t *m, double phi, int dir)
 /* The integrator's vector: phi, V_out, V_in and E_m from the segment's origin. */
 static void cam_pack(const dose_model_t *m, double *y)
 {
-    const plant_state_t *s = &m->x, *o = &m->origin;
+    const plant_state_t *s = &m->plant, *o = &m->origin;
     y[CY_PHI] = s->phi - o->phi, y[CY_OMEGA] = s->omega, y[CY_P_DISP] = s->p_disp;
     y[CY_V_OUT] = s->v_out - o->v_out, y[CY_V_IN] = s->v_in - o->v_in, y[CY_E_MOTOR] = s->e_motor - o->e_motor;
 }
 
 static void cam_unpack(dose_model_t *m, const double *y)
 {
-    plant_state_t *s = &m->x;
+    plant_state_t *s = &m->plant;
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[CY_PHI], s->omega = y[CY_OMEGA], s->p_disp = y[CY_P_DISP];
     s->v_out = o->v_out + y[CY_V_OUT], s->v_in = o->v_in + y[CY_V_IN], s->e_motor = o->e_motor + y[CY_E_MOTOR];
@@ -235,7 +235,7 @@ static int cam_mode_of_motion(const dose_model_t *m, int v_sign)
     if (cd->stuck && v_sign != 0) return DOSE_MODE_STUCK;
     if (v_sign > 0) return DOSE_MODE_SLIDE_FWD;
     if (v_sign < 0) return DOSE_MODE_SLIDE_BWD;
-    return m->x.x >= 0.5 * m->params.plunger_stroke ? DOSE_MODE_AT_TOP : DOSE_MODE_AT_BOTTOM;
+    return m->plant.x >= 0.5 * m->params.plunger_stroke ? DOSE_MODE_AT_TOP : DOSE_MODE_AT_BOTTOM;
 }
 
 static void cam_track_rise(dose_model_t *m)
@@ -255,11 +255,11 @@ static void cam_settle(dose_model_t *m)
     cam_data_t *cd = cam_data_mut(m);
     double lift[3], held, torque;
     cd->stuck = 0;
-    if (m->x.omega > 0.0) cd->direction = 1;
-    if (m->x.omega < 0.0) cd->direction = -1;
+    if (m->plant.omega > 0.0) cd->direction = 1;
+    if (m->plant.omega < 0.0) cd->direction = -1;
     /* (a failing hook is reported by the right-hand side) */
-    if (m->x.omega != 0.0 || dose_cam_profile(m, m->x.phi, lift) != 0) return;
-    torque = cam_rest_torque(m, lift, m->x.p_disp, &held);
+    if (m->plant.omega != 0.0 || dose_cam_profile(m, m->plant.phi, lift) != 0) return;
+    torque = cam_rest_torque(m, lift, m->plant.p_disp, &held);
     if (fabs(torque) <= held) cd->stuck = 1;
     else if (torque != 0.0) cd->direction = torque > 0.0 ? 1 : -1;
 }
@@ -297,7 +297,7 @@ static int cam_on_roots(dose_model_t *m, const int *which)
         restart = 1;
     }
     if (which[CR_HALT] && !cd->stuck) {
-        m->x.omega = 0.0;
+        m->plant.omega = 0.0;
         restart = 1;
     }
     if (which[CR_BREAKAWAY] && cd->stuck) restart = 1;
@@ -339,9 +339,9 @@ static void cam_sample(const dose_model_t *m, const double *y, dose_sample_t *s)
 static void cam_initial_state(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
-    memset(&m->x, 0, sizeof m->x);
-    m->x.omega = p->motor_sync_speed / p->gear_ratio;
-    m->x.p_disp = p->supply_pressure;
+    memset(&m->plant, 0, sizeof m->plant);
+    m->plant.omega = p->motor_sync_speed / p->gear_ratio;
+    m->plant.p_disp = p->supply_pressure;
     dose_cam_locate_phase(m, 0.0, +1);
     cam_begin_segment(m);
 }
@@ -410,13 +410,13 @@ static void cam_begin_run(dose_model_t *m, int cycle)
 {
     cam_data_t *cd = cam_data_mut(m);
     cd->in_rise = 0, cd->t_rise_start = 0.0, cd->rise_time = 0.0, cd->phi_cycle_end = 0.0;
-    if (cycle) cd->phi_cycle_end = m->x.phi + DOSE_TWO_PI;
+    if (cycle) cd->phi_cycle_end = m->plant.phi + DOSE_TWO_PI;
 }
 
 static double cam_tracked_pressure_angle(const dose_model_t *m)
 {
     double lift[3];
-    return dose_cam_profile(m, m->x.phi, lift) == 0 ? fabs(dose_cam_pressure_angle(m, lift)) : -HUGE_VAL;
+    return dose_cam_profile(m, m->plant.phi, lift) == 0 ? fabs(dose_cam_pressure_angle(m, lift)) : -HUGE_VAL;
 }
 
 /* The delivery stroke of a cam cycle: the time spent in the rise. */

@@ -37,7 +37,7 @@ static int hydraulic_is_sliding(int mode) { return mode == DOSE_MODE_SLIDE_FWD |
 /* The integrator's vector: phi, V_out, V_in and E_m from the segment's origin. */
 static void hydraulic_pack(const dose_model_t *m, double *y)
 {
-    const plant_state_t *s = &m->x, *o = &m->origin;
+    const plant_state_t *s = &m->plant, *o = &m->origin;
     y[HY_PHI] = s->phi - o->phi, y[HY_OMEGA] = s->omega, y[HY_X] = s->x, y[HY_V] = s->v;
     y[HY_P_POW] = s->p_pow, y[HY_P_DISP] = s->p_disp;
     y[HY_V_OUT] = s->v_out - o->v_out, y[HY_V_IN] = s->v_in - o->v_in, y[HY_E_MOTOR] = s->e_motor - o->e_motor;
@@ -45,7 +45,7 @@ static void hydraulic_pack(const dose_model_t *m, double *y)
 
 static void hydraulic_unpack(dose_model_t *m, const double *y)
 {
-    plant_state_t *s = &m->x;
+    plant_state_t *s = &m->plant;
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[HY_PHI], s->omega = y[HY_OMEGA], s->x = y[HY_X], s->v = y[HY_V];
     s->p_pow = y[HY_P_POW], s->p_disp = y[HY_P_DISP];
@@ -135,7 +135,7 @@ static int hydraulic_roots(double t, const double *y, double *g, void *user)
 /* From rest (stuck mid-stroke or on a stop), slide if the force exceeds the breakaway force. */
 static int hydraulic_settle(const dose_model_t *m, int rest_mode)
 {
-    const plant_state_t *s = &m->x;
+    const plant_state_t *s = &m->plant;
     double force = dose_plunger_driving_force(m, s->x, s->p_pow, s->p_disp);
     double breakaway = dose_plunger_breakaway(m, s->p_pow, s->p_disp);
     if (force > breakaway && rest_mode != DOSE_MODE_AT_TOP) return DOSE_MODE_SLIDE_FWD;
@@ -146,14 +146,14 @@ static int hydraulic_settle(const dose_model_t *m, int rest_mode)
 static void hydraulic_begin_segment(dose_model_t *m)
 {
     memset(m->quiet_sign, 0, sizeof m->quiet_sign);
-    if (!hydraulic_is_sliding(m->mode)) m->x.v = 0.0;
+    if (!hydraulic_is_sliding(m->mode)) m->plant.v = 0.0;
     if (m->mode == DOSE_MODE_STUCK || m->mode == DOSE_MODE_AT_BOTTOM || m->mode == DOSE_MODE_AT_TOP)
         m->mode = hydraulic_settle(m, m->mode);
 }
 
 static int hydraulic_on_roots(dose_model_t *m, const int *which)
 {
-    plant_state_t *s = &m->x;
+    plant_state_t *s = &m->plant;
     /* Valve and unloading switches are located but need no restart: the right-hand side is
      * continuous there. Each reports its first crossing in a segment only: the explicit method's
      * chatter around a closing valve is not a switch (docs/model.md section 6, "Events"). */
@@ -213,10 +213,10 @@ static void hydraulic_sample(const dose_model_t *m, const double *y, dose_sample
 static void hydraulic_initial_state(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
-    memset(&m->x, 0, sizeof m->x);
-    m->x.omega = p->motor_sync_speed / p->gear_ratio;
-    m->x.p_pow = hydraulic_params(m)->pump_inlet_pressure;
-    m->x.p_disp = p->supply_pressure;
+    memset(&m->plant, 0, sizeof m->plant);
+    m->plant.omega = p->motor_sync_speed / p->gear_ratio;
+    m->plant.p_pow = hydraulic_params(m)->pump_inlet_pressure;
+    m->plant.p_disp = p->supply_pressure;
     m->mode = DOSE_MODE_AT_BOTTOM;
 }
 
@@ -276,9 +276,9 @@ static int hydraulic_check_state(const dose_model_t *m, const dose_state_t *s) {
 
 static void hydraulic_apply_state(dose_model_t *m, const dose_state_t *s)
 {
-    m->x.x = s->x;
-    m->x.v = s->v;
-    m->x.p_pow = s->p_pow;
+    m->plant.x = s->x;
+    m->plant.v = s->v;
+    m->plant.p_pow = s->p_pow;
     m->mode = s->mode;
 }
 
