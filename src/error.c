@@ -2,8 +2,7 @@
 #include "dose.h"
 
 #define DOSE_STATUS_CASE_(name, value, text) \
-    case name:                               \
-        return text;
+    case name: return text;
 
 const char *dose_strerror(int code)
 {

@@ -48,9 +48,21 @@ static void check_protocol(fill_fn fill, void *context, size_t full, size_t seco
     for (size_t k = sizeof(uint32_t); k < full; k++) assert_int_equal(smaller[k], POISON);
 }
 
-static int fill_param_info(void *buf, void *context) { (void)context; return dose_param_info(3, buf); }
-static int fill_drive_info(void *buf, void *context) { (void)context; return dose_drive_info(DOSE_DRIVE_CAM, buf); }
-static int fill_method_info(void *buf, void *context) { (void)context; return dose_ode_method_info(DOSE_METHOD_RODAS5P, buf); }
+static int fill_param_info(void *buf, void *context)
+{
+    (void)context;
+    return dose_param_info(3, buf);
+}
+static int fill_drive_info(void *buf, void *context)
+{
+    (void)context;
+    return dose_drive_info(DOSE_DRIVE_CAM, buf);
+}
+static int fill_method_info(void *buf, void *context)
+{
+    (void)context;
+    return dose_ode_method_info(DOSE_METHOD_RODAS5P, buf);
+}
 static int fill_state(void *buf, void *context) { return dose_get_state(context, buf); }
 static int fill_sample(void *buf, void *context) { return dose_get_sample(context, buf); }
 static int fill_model_stats(void *buf, void *context) { return dose_get_stats(context, buf); }
@@ -78,7 +90,8 @@ static void test_library_wide_structs(void **state)
 {
     (void)state;
     check_protocol(fill_param_info, NULL, sizeof(dose_param_info_t), offsetof(dose_param_info_t, drives), "param_info");
-    check_protocol(fill_drive_info, NULL, sizeof(dose_drive_info_t), offsetof(dose_drive_info_t, description), "drive_info");
+    check_protocol(fill_drive_info, NULL, sizeof(dose_drive_info_t), offsetof(dose_drive_info_t, description),
+                   "drive_info");
     check_protocol(fill_method_info, NULL, sizeof(dose_ode_method_info_t), offsetof(dose_ode_method_info_t, order),
                    "method_info");
 }
@@ -93,7 +106,8 @@ static void test_model_structs(void **state)
         assert_int_equal(dose_step(m, 1e-3, 1.0), DOSE_OK);
         check_protocol(fill_state, m, sizeof(dose_state_t), offsetof(dose_state_t, t), "state");
         check_protocol(fill_sample, m, sizeof(dose_sample_t), offsetof(dose_sample_t, t), "sample");
-        check_protocol(fill_model_stats, m, sizeof(dose_ode_stats_t), offsetof(dose_ode_stats_t, nsteps), "model stats");
+        check_protocol(fill_model_stats, m, sizeof(dose_ode_stats_t), offsetof(dose_ode_stats_t, nsteps),
+                       "model stats");
         dose_cycle_t c;
         memset(&c, 0, sizeof c);
         c.size = sizeof c;

@@ -17,8 +17,7 @@ void dose_model_derive(dose_model_t *m)
     d->A4 = DOSE_PI * (disp->bore * disp->bore - disp->rod * disp->rod) / 4.0;
     d->B6 = DOSE_PI * disp->seal_friction * disp->bore * disp->seal_height / 2.0;
     d->B8 = DOSE_PI * disp->seal_friction * (disp->bore + disp->rod) * disp->seal_height / 2.0;
-    d->K2 = dose_effective_compressibility(disp->bore, disp->wall_thickness, disp->wall_modulus,
-                                           disp->liquid_modulus);
+    d->K2 = dose_effective_compressibility(disp->bore, disp->wall_thickness, disp->wall_modulus, disp->liquid_modulus);
     d->A1 = d->A3 = d->B5 = d->B7 = d->p7 = 0.0; /* no power piston unless the drive has one */
     d->B4 = disp->viscous;
     d->inertia = p->motor_inertia * p->gear_ratio * p->gear_ratio + p->shaft_inertia;

@@ -53,15 +53,15 @@ typedef struct dose_drive {
     /* parameters */
     const dose_param_section_t *param_sections;
     int nsections;
-    size_t params_size;      /* bytes of its parameter struct (<= DOSE_DRIVE_PARAMS_BYTES) */
+    size_t params_size;                         /* bytes of its parameter struct (<= DOSE_DRIVE_PARAMS_BYTES) */
     const dose_param_default_entry_t *defaults; /* its defaults for shared parameters */
     int ndefaults;
     /* shared parameters it does not use, by prefix ("motor." ...), NULL-terminated, or NULL */
     const char *const *unused_prefixes;
 
-    size_t data_size;        /* bytes of its data struct (<= DOSE_DRIVE_DATA_BYTES) */
-    size_t n_states;         /* <= DOSE_MODEL_MAX_STATES */
-    size_t n_roots;          /* <= DOSE_MODEL_MAX_ROOTS */
+    size_t data_size; /* bytes of its data struct (<= DOSE_DRIVE_DATA_BYTES) */
+    size_t n_states;  /* <= DOSE_MODEL_MAX_STATES */
+    size_t n_roots;   /* <= DOSE_MODEL_MAX_ROOTS */
     const int *root_directions;
     /* the states whose absolute tolerances resolve the events: the dispenser pressure (a valve's
      * kink) and the speed whose sign change is a halt */
@@ -83,8 +83,8 @@ typedef struct dose_drive {
     /* The integrator's vector from the model's state and back (m->plant, m->origin). */
     void (*pack)(const struct dose_model *m, double *y);
     void (*unpack)(struct dose_model *m, const double *y);
-    dose_rhs_fn rhs;         /* user pointer: the model */
-    dose_jac_fn jacobian;    /* df/dy of rhs in the same frozen segment */
+    dose_rhs_fn rhs;      /* user pointer: the model */
+    dose_jac_fn jacobian; /* df/dy of rhs in the same frozen segment */
     dose_root_fn roots;
     /* A run starts (its cycle state reset, cycle: 1 under the built-in cycle controller). */
     void (*begin_run)(struct dose_model *m, int cycle);

@@ -121,9 +121,8 @@ int dose_jac_motor_torque_slope(const dose_model_t *m, double omega_m, double *t
     double mu = m->motor_hook(up, m->motor_user), md = m->motor_hook(down, m->motor_user);
     if (!isfinite(m0) || !isfinite(mu) || !isfinite(md))
         return dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque near motor speed %g rad/s",
-                          omega_m);
+                               omega_m);
     *torque = m0;
     *slope = (mu - md) / (up - down);
     return 0;
 }
-

@@ -13,10 +13,7 @@ void dose_jac_valve_slopes(const dose_model_t *m, double p_disp, double a2v, dou
  * that ulp). */
 double dose_jac_orifice_slope(double conductance, double dp, double line);
 /* d|z|/dz = sign(z); at z = 0 the side given by tie (+1/-1). */
-static inline double dose_jac_abs_slope(double z, double tie)
-{
-    return z > 0.0 ? 1.0 : z < 0.0 ? -1.0 : tie;
-}
+static inline double dose_jac_abs_slope(double z, double tie) { return z > 0.0 ? 1.0 : z < 0.0 ? -1.0 : tie; }
 /* Motor torque M_m and dM_m/d(omega_m) at motor speed omega_m. Nonzero (with the error set)
  * when a user hook returns a non-finite value. */
 int dose_jac_motor_torque_slope(const dose_model_t *m, double omega_m, double *torque, double *slope);

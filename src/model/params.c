@@ -21,59 +21,53 @@ static const char *const method_labels[] = {"dopri5", "rk4", "rodas4", "rodas5p"
 
 /* The defaults are the hydraulic drive's; the cam drive gives its own where they differ. */
 static const dose_param_entry_t shared[] = {
-    {"motor.sync_speed", "rad/s", "synchronous speed w0 of the motor", AT(motor_sync_speed),
-     157.08, 0, INF, REAL | GT, NULL, 0},
+    {"motor.sync_speed", "rad/s", "synchronous speed w0 of the motor", AT(motor_sync_speed), 157.08, 0, INF, REAL | GT,
+     NULL, 0},
     {"motor.breakdown_torque", "N*m", "breakdown (maximum) torque M_k of the Kloss characteristic",
      AT(motor_breakdown_torque), 5.7, 0, INF, REAL | GT, NULL, 0},
-    {"motor.critical_slip", "1", "slip s_k at the breakdown torque", AT(motor_critical_slip),
-     0.36, 0, 10, REAL | GT, NULL, 0},
-    {"motor.inertia", "kg*m^2", "moment of inertia of the motor rotor", AT(motor_inertia),
-     8e-4, 0, INF, REAL, NULL, 0},
-    {"gear.ratio", "1", "gear ratio i = motor speed / driven-shaft speed", AT(gear_ratio), 1.0,
-     0, INF, REAL | GT, NULL, 0},
-    {"gear.efficiency", "1", "efficiency of the gearbox", AT(gear_efficiency), 1.0, 0, 1,
-     REAL | GT, NULL, 0},
-    {"shaft.inertia", "kg*m^2", "moment of inertia of the driven shaft (pump or cam) and its load",
-     AT(shaft_inertia), 2e-4, 0, INF, REAL, NULL, 0},
-    {"shaft.viscous_friction", "N*m*s/rad", "viscous friction b of the driven shaft",
-     AT(shaft_viscous_friction), 1e-4, 0, INF, REAL, NULL, 0},
-    {"plunger.stroke", "m", "stroke L of the plunger", AT(plunger_stroke), 0.020, 0, INF,
-     REAL | GT, NULL, 0},
-    {"plunger.mass", "kg", "reduced mass m of the moving parts", AT(plunger_mass), 1.5, 0, INF,
-     REAL | GT, NULL, 0},
-    {"spring.rate", "N/m", "rate c of the return spring", AT(spring_rate), 5000.0, 0, INF,
-     REAL, NULL, 0},
-    {"spring.preload", "m", "pre-compression x0 of the return spring at x = 0", AT(spring_preload),
-     0.020, 0, INF, REAL, NULL, 0},
-    {"friction.static", "N", "static friction force F0 of the moving parts", AT(friction_static),
-     20.0, 0, INF, REAL, NULL, 0},
+    {"motor.critical_slip", "1", "slip s_k at the breakdown torque", AT(motor_critical_slip), 0.36, 0, 10, REAL | GT,
+     NULL, 0},
+    {"motor.inertia", "kg*m^2", "moment of inertia of the motor rotor", AT(motor_inertia), 8e-4, 0, INF, REAL, NULL, 0},
+    {"gear.ratio", "1", "gear ratio i = motor speed / driven-shaft speed", AT(gear_ratio), 1.0, 0, INF, REAL | GT, NULL,
+     0},
+    {"gear.efficiency", "1", "efficiency of the gearbox", AT(gear_efficiency), 1.0, 0, 1, REAL | GT, NULL, 0},
+    {"shaft.inertia", "kg*m^2", "moment of inertia of the driven shaft (pump or cam) and its load", AT(shaft_inertia),
+     2e-4, 0, INF, REAL, NULL, 0},
+    {"shaft.viscous_friction", "N*m*s/rad", "viscous friction b of the driven shaft", AT(shaft_viscous_friction), 1e-4,
+     0, INF, REAL, NULL, 0},
+    {"plunger.stroke", "m", "stroke L of the plunger", AT(plunger_stroke), 0.020, 0, INF, REAL | GT, NULL, 0},
+    {"plunger.mass", "kg", "reduced mass m of the moving parts", AT(plunger_mass), 1.5, 0, INF, REAL | GT, NULL, 0},
+    {"spring.rate", "N/m", "rate c of the return spring", AT(spring_rate), 5000.0, 0, INF, REAL, NULL, 0},
+    {"spring.preload", "m", "pre-compression x0 of the return spring at x = 0", AT(spring_preload), 0.020, 0, INF, REAL,
+     NULL, 0},
+    {"friction.static", "N", "static friction force F0 of the moving parts", AT(friction_static), 20.0, 0, INF, REAL,
+     NULL, 0},
     DOSE_CYLINDER_PARAMS("dispenser", dispenser, AT(dispenser), 0.020, 2e-6, 0.005, 2.2e9),
-    {"line.supply_pressure", "Pa", "pressure in the supply tank (absolute)", AT(supply_pressure),
-     1.5e5, 0, INF, REAL, NULL, 0},
-    {"line.delivery_pressure", "Pa", "pressure of the consumer (absolute)", AT(delivery_pressure),
-     6.0e6, 0, INF, REAL, NULL, 0},
+    {"line.supply_pressure", "Pa", "pressure in the supply tank (absolute)", AT(supply_pressure), 1.5e5, 0, INF, REAL,
+     NULL, 0},
+    {"line.delivery_pressure", "Pa", "pressure of the consumer (absolute)", AT(delivery_pressure), 6.0e6, 0, INF, REAL,
+     NULL, 0},
     {"line.dispenser_overflow_pressure", "Pa", "constant pressure p8 in the dispenser's rod chamber",
      AT(dispenser_overflow_pressure), 1e5, 0, INF, REAL, NULL, 0},
     {"valve.supply_conductance", "m^4/(s*N^0.5)", "conductance G_supply of the supply check valve",
      AT(supply_conductance), 2e-7, 0, INF, REAL, NULL, 0},
-    {"valve.delivery_conductance", "m^4/(s*N^0.5)",
-     "conductance G_press of the delivery check valve", AT(delivery_conductance), 6e-8, 0,
-     INF, REAL, NULL, 0},
-    {"valve.transition_pressure", "Pa",
-     "regularization pressure of the valves' square-root law (0: the exact law)",
+    {"valve.delivery_conductance", "m^4/(s*N^0.5)", "conductance G_press of the delivery check valve",
+     AT(delivery_conductance), 6e-8, 0, INF, REAL, NULL, 0},
+    {"valve.transition_pressure", "Pa", "regularization pressure of the valves' square-root law (0: the exact law)",
      AT(transition_pressure), 0.0, 0, INF, REAL, NULL, 0},
-    {"liquid.vapor_pressure", "Pa", "vapour pressure of the liquid (cavitation below it)",
-     AT(vapor_pressure), 2.3e3, 0, INF, REAL, NULL, 0},
-    {"cycle.t_max", "s", "longest a cycle may last before it is reported as stalled",
-     AT(cycle_t_max), 10.0, 0, INF, REAL | GT, NULL, 0},
-    {"solver.method", "", "integration method: 0 dopri5, 1 rk4 (fixed step), 2 rodas4 (stiff, order 4), 3 rodas5p (stiff, order 5; the default)",
+    {"liquid.vapor_pressure", "Pa", "vapour pressure of the liquid (cavitation below it)", AT(vapor_pressure), 2.3e3, 0,
+     INF, REAL, NULL, 0},
+    {"cycle.t_max", "s", "longest a cycle may last before it is reported as stalled", AT(cycle_t_max), 10.0, 0, INF,
+     REAL | GT, NULL, 0},
+    {"solver.method", "",
+     "integration method: 0 dopri5, 1 rk4 (fixed step), 2 rodas4 (stiff, order 4), 3 rodas5p (stiff, order 5; the "
+     "default)",
      AT(solver_method), 3.0, 0, 3, ENUM, method_labels, 4},
-    {"solver.rtol", "1", "relative tolerance of the integrator", AT(solver_rtol), 1e-6, 1e-12,
-     0.1, REAL, NULL, 0},
-    {"solver.max_steps", "1", "most integration steps one dose_step or dose_run_cycle may take",
-     AT(solver_max_steps), 1e7, 1, 1e12, INT, NULL, 0},
-    {"solver.fixed_step", "s", "step size of the fixed-step method (rk4)", AT(solver_fixed_step),
-     1e-6, 0, 1, REAL | GT, NULL, 0},
+    {"solver.rtol", "1", "relative tolerance of the integrator", AT(solver_rtol), 1e-6, 1e-12, 0.1, REAL, NULL, 0},
+    {"solver.max_steps", "1", "most integration steps one dose_step or dose_run_cycle may take", AT(solver_max_steps),
+     1e7, 1, 1e12, INT, NULL, 0},
+    {"solver.fixed_step", "s", "step size of the fixed-step method (rk4)", AT(solver_fixed_step), 1e-6, 0, 1, REAL | GT,
+     NULL, 0},
 };
 
 enum { N_SHARED = (int)(sizeof shared / sizeof shared[0]) };
@@ -216,11 +210,10 @@ int dose_params_check_value(int index, double value, char *msg, size_t msg_size)
     int above = (e->flags & LT) ? !(value < e->max) : !(value <= e->max);
     if (below || above) {
         if (e->max == INF)
-            snprintf(msg, msg_size, "%s = %g: must be %s %g", e->name, value, (e->flags & GT) ? ">" : ">=",
-                     e->min);
+            snprintf(msg, msg_size, "%s = %g: must be %s %g", e->name, value, (e->flags & GT) ? ">" : ">=", e->min);
         else
-            snprintf(msg, msg_size, "%s = %g: must be in %s%g, %g%s", e->name, value,
-                     (e->flags & GT) ? "(" : "[", e->min, e->max, (e->flags & LT) ? ")" : "]");
+            snprintf(msg, msg_size, "%s = %g: must be in %s%g, %g%s", e->name, value, (e->flags & GT) ? "(" : "[",
+                     e->min, e->max, (e->flags & LT) ? ")" : "]");
         return DOSE_ERANGE;
     }
     return DOSE_OK;
@@ -239,8 +232,7 @@ int dose_params_label_value(int index, const char *label, double *value)
 
 int dose_param_info(int index, dose_param_info_t *info)
 {
-    if (info == NULL || index < 0 || index >= dose_params_count() || info->size < sizeof(uint32_t))
-        return DOSE_EINVAL;
+    if (info == NULL || index < 0 || index >= dose_params_count() || info->size < sizeof(uint32_t)) return DOSE_EINVAL;
     located_t at = locate(index);
     const dose_param_entry_t *e = at.entry;
     dose_param_info_t full;
@@ -262,8 +254,7 @@ int dose_param_info(int index, dose_param_info_t *info)
 
 int dose_param_default(int index, int drive, double *value)
 {
-    if (value == NULL || index < 0 || index >= dose_params_count() || dose_drive_at(drive) == NULL)
-        return DOSE_EINVAL;
+    if (value == NULL || index < 0 || index >= dose_params_count() || dose_drive_at(drive) == NULL) return DOSE_EINVAL;
     located_t at = locate(index);
     *value = default_for(&at, drive);
     return DOSE_OK;

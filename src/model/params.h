@@ -50,6 +50,7 @@ typedef struct dose_param_entry {
 
 /* The nine entries of a cylinder's parameters (the dispenser's here, the power cylinder's in the
  * hydraulic drive), `base` the offset of its cylinder_params_t. */
+/* clang-format off */
 #define DOSE_CYLINDER_PARAMS(prefix, member, base, bore_m, dead_volume_m3, wall_m, liquid_pa)                     \
     {prefix ".bore", "m", "bore (inner diameter) of the " #member " cylinder", (base) + offsetof(cylinder_params_t, bore), \
      bore_m, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},                                    \
@@ -73,6 +74,7 @@ typedef struct dose_param_entry {
      0.008, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL, NULL, 0},                                                           \
     {prefix ".viscous", "N*s/m", "viscous friction coefficient h of the piston",                                    \
      (base) + offsetof(cylinder_params_t, viscous), 50.0, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL, NULL, 0}
+/* clang-format on */
 
 /* Every parameter of every drive at its default for the model's drive. */
 void dose_params_set_defaults(struct dose_model *m);

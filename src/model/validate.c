@@ -31,8 +31,9 @@ int dose_model_validate(dose_model_t *m)
         dose_rule_broken(&r, "dispenser.rod = %g: must be smaller than dispenser.bore (%g)", p->dispenser.rod,
                          p->dispenser.bore);
     if (!(m->derived.inertia > 0.0))
-        dose_rule_broken(&r, "motor.inertia = %g, gear.ratio = %g, shaft.inertia = %g: the total inertia "
-                             "motor.inertia*gear.ratio^2 + shaft.inertia must be > 0",
+        dose_rule_broken(&r,
+                         "motor.inertia = %g, gear.ratio = %g, shaft.inertia = %g: the total inertia "
+                         "motor.inertia*gear.ratio^2 + shaft.inertia must be > 0",
                          p->motor_inertia, p->gear_ratio, p->shaft_inertia);
     m->ops->validate(m, &r);
     return r.broken ? (m->error->code = DOSE_EINCONSISTENT) : DOSE_OK;

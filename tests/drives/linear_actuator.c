@@ -24,8 +24,16 @@ typedef struct actuator_params {
 enum { LA_X, LA_V, LA_P_DISP, LA_V_OUT, LA_V_IN, LA_E_ACT, LA_N_STATES };
 
 enum {
-    LR_VALVE_OUT, LR_VALVE_IN, LR_CAVITATION, LR_TOP, LR_BOTTOM, LR_HALT_FWD, LR_HALT_BWD,
-    LR_BREAK_FWD, LR_BREAK_BWD, LR_N_ROOTS
+    LR_VALVE_OUT,
+    LR_VALVE_IN,
+    LR_CAVITATION,
+    LR_TOP,
+    LR_BOTTOM,
+    LR_HALT_FWD,
+    LR_HALT_BWD,
+    LR_BREAK_FWD,
+    LR_BREAK_BWD,
+    LR_N_ROOTS
 };
 
 static const int actuator_root_directions[LR_N_ROOTS] = {0, 0, -1, +1, -1, -1, +1, +1, +1};
@@ -69,10 +77,12 @@ static int actuator_rhs(double t, const double *y, double *dydt, void *user)
     if (actuator_sliding(m->mode)) {
         double direction = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0;
         dydt[LA_X] = v;
-        dydt[LA_V] = (net_force(m, x, p_disp) - dose_plunger_friction(m, v, 0.0, p_disp) * direction) * d->inv_plunger_mass;
+        dydt[LA_V] =
+            (net_force(m, x, p_disp) - dose_plunger_friction(m, v, 0.0, p_disp) * direction) * d->inv_plunger_mass;
     }
     dose_dispenser_valve_flows(m, p_disp, &q_out, &q_in);
-    dydt[LA_P_DISP] = (d->A2 * v - q_out + q_in) / (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x)));
+    dydt[LA_P_DISP] =
+        (d->A2 * v - q_out + q_in) / (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x)));
     dydt[LA_V_OUT] = q_out;
     dydt[LA_V_IN] = q_in;
     dydt[LA_E_ACT] = actuator_force(m) * v;
@@ -87,7 +97,7 @@ static int actuator_jacobian(double t, const double *y, const double *fy, double
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
     double x = y[LA_X], v = y[LA_V], p_disp = y[LA_P_DISP], q1_slope, q2_slope;
-    double (*J)[N] = (double (*)[N])jac;
+    double(*J)[N] = (double(*)[N])jac;
     memset(jac, 0, N * N * sizeof *jac);
     if (actuator_sliding(m->mode)) {
         double dir = m->mode == DOSE_MODE_SLIDE_FWD ? 1.0 : -1.0, mass = p->plunger_mass;
@@ -134,9 +144,12 @@ static void actuator_begin_segment(dose_model_t *m)
     memset(m->quiet_sign, 0, sizeof m->quiet_sign);
     if (actuator_sliding(m->mode)) return;
     m->plant.v = 0.0;
-    double force = net_force(m, m->plant.x, m->plant.p_disp), breakaway = dose_plunger_breakaway(m, 0.0, m->plant.p_disp);
-    if (force > breakaway && m->mode != DOSE_MODE_AT_TOP) m->mode = DOSE_MODE_SLIDE_FWD;
-    else if (-force > breakaway && m->mode != DOSE_MODE_AT_BOTTOM) m->mode = DOSE_MODE_SLIDE_BWD;
+    double force = net_force(m, m->plant.x, m->plant.p_disp),
+           breakaway = dose_plunger_breakaway(m, 0.0, m->plant.p_disp);
+    if (force > breakaway && m->mode != DOSE_MODE_AT_TOP)
+        m->mode = DOSE_MODE_SLIDE_FWD;
+    else if (-force > breakaway && m->mode != DOSE_MODE_AT_BOTTOM)
+        m->mode = DOSE_MODE_SLIDE_BWD;
 }
 
 static int actuator_on_roots(dose_model_t *m, const int *which)
@@ -204,8 +217,10 @@ static void actuator_validate(const dose_model_t *m, dose_rule_report_t *r)
     double top = p->delivery_pressure * m->derived.A2 + p->spring_rate * (p->spring_preload + p->plunger_stroke);
     double force = ((const actuator_params_t *)dose_own_params(m))->force;
     if (!(force > top))
-        dose_rule_broken(r, "actuator.force = %g: must exceed line.delivery_pressure*A2 + spring.rate*(spring.preload "
-                            "+ plunger.stroke) = %g N, or the stroke never ends", force, top);
+        dose_rule_broken(r,
+                         "actuator.force = %g: must exceed line.delivery_pressure*A2 + spring.rate*(spring.preload "
+                         "+ plunger.stroke) = %g N, or the stroke never ends",
+                         force, top);
 }
 
 static void actuator_apply_state(dose_model_t *m, const dose_state_t *s)
@@ -226,10 +241,32 @@ static const char *const actuator_unused[] = {"motor.", "gear.", "shaft.", NULL}
 static const dose_param_default_entry_t actuator_defaults[] = {{"spring.rate", 1000.0}, {"spring.preload", 0.010}};
 
 const dose_drive_t dose_drive_linear_actuator = {
-    "linear", "a linear actuator pushes the plunger with a constant force; a spring returns it", 0,
-    actuator_sections, 1, sizeof(actuator_params_t), actuator_defaults, 2, actuator_unused,
-    0, LA_N_STATES, LR_N_ROOTS, actuator_root_directions, LA_P_DISP, LA_V,
-    actuator_derive, actuator_validate, actuator_initial_state, dose_plunger_check_state, actuator_apply_state,
-    actuator_state_scales, actuator_pack, actuator_unpack, actuator_rhs, actuator_jacobian, actuator_roots,
-    actuator_begin_run, actuator_begin_segment, actuator_on_roots, actuator_sample, NULL, NULL,
+    .name = "linear",
+    .description = "a linear actuator pushes the plunger with a constant force; a spring returns it",
+    .param_sections = actuator_sections,
+    .nsections = 1,
+    .params_size = sizeof(actuator_params_t),
+    .defaults = actuator_defaults,
+    .ndefaults = 2,
+    .unused_prefixes = actuator_unused,
+    .n_states = LA_N_STATES,
+    .n_roots = LR_N_ROOTS,
+    .root_directions = actuator_root_directions,
+    .pressure_state = LA_P_DISP,
+    .speed_state = LA_V,
+    .derive = actuator_derive,
+    .validate = actuator_validate,
+    .initial_state = actuator_initial_state,
+    .check_state = dose_plunger_check_state,
+    .apply_state = actuator_apply_state,
+    .state_scales = actuator_state_scales,
+    .pack = actuator_pack,
+    .unpack = actuator_unpack,
+    .rhs = actuator_rhs,
+    .jacobian = actuator_jacobian,
+    .roots = actuator_roots,
+    .begin_run = actuator_begin_run,
+    .begin_segment = actuator_begin_segment,
+    .on_roots = actuator_on_roots,
+    .sample = actuator_sample,
 };

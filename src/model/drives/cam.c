@@ -11,10 +11,14 @@
 #include "model/elements.h"
 #include "model/rules.h"
 
-
 enum {
-    CY_PHI = CAM_PHI, CY_OMEGA = CAM_OMEGA, CY_P_DISP = CAM_P_DISP, CY_V_OUT = CAM_V_OUT,
-    CY_V_IN = CAM_V_IN, CY_E_MOTOR = CAM_E_MOTOR, CY_N_STATES = CAM_N_STATES
+    CY_PHI = CAM_PHI,
+    CY_OMEGA = CAM_OMEGA,
+    CY_P_DISP = CAM_P_DISP,
+    CY_V_OUT = CAM_V_OUT,
+    CY_V_IN = CAM_V_IN,
+    CY_E_MOTOR = CAM_E_MOTOR,
+    CY_N_STATES = CAM_N_STATES
 };
 
 enum {
@@ -45,7 +49,7 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
         return 0;
     }
     dose_cam_phase_profile((int)cp->law, cd->phase, p->plunger_stroke, cd->phase_length[cd->phase],
-                      dose_cam_phase_tau(m, phi), s);
+                           dose_cam_phase_tau(m, phi), s);
     return 0;
 }
 
@@ -170,14 +174,15 @@ static int cam_derivatives(const dose_model_t *m, const double *y, double *dydt)
     double rest = cam_follower_rest_force(m, lift, omega, p_disp);
 
     dydt[CY_PHI] = omega;
-    dydt[CY_OMEGA] = cd->stuck ? 0.0
-                                 : (drive_torque - sp * inertial * spp * omega * omega - sp * rest -
-                                    p->shaft_viscous_friction * omega) /
-                                       (d->inertia + inertial * sp * sp);
+    dydt[CY_OMEGA] =
+        cd->stuck
+            ? 0.0
+            : (drive_torque - sp * inertial * spp * omega * omega - sp * rest - p->shaft_viscous_friction * omega) /
+                  (d->inertia + inertial * sp * sp);
     double q_out, q_in;
     dose_dispenser_valve_flows(m, p_disp, &q_out, &q_in);
     dydt[CY_P_DISP] = (d->A2 * sp * omega - q_out + q_in) /
-                     (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - lift[0])));
+                      (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - lift[0])));
     dydt[CY_V_OUT] = q_out;
     dydt[CY_V_IN] = q_in;
     dydt[CY_E_MOTOR] = motor * omega_m;
@@ -260,8 +265,10 @@ static void cam_settle(dose_model_t *m)
     /* (a failing hook is reported by the right-hand side) */
     if (m->plant.omega != 0.0 || dose_cam_profile(m, m->plant.phi, lift) != 0) return;
     torque = cam_rest_torque(m, lift, m->plant.p_disp, &held);
-    if (fabs(torque) <= held) cd->stuck = 1;
-    else if (torque != 0.0) cd->direction = torque > 0.0 ? 1 : -1;
+    if (fabs(torque) <= held)
+        cd->stuck = 1;
+    else if (torque != 0.0)
+        cd->direction = torque > 0.0 ? 1 : -1;
 }
 
 static void cam_begin_segment(dose_model_t *m)
@@ -383,8 +390,9 @@ static void cam_validate(const dose_model_t *m, dose_rule_report_t *r)
     const cam_params_t *cp = cam_params(m);
     double sum = cp->rise + cp->dwell_top + cp->return_angle + cp->dwell_bottom;
     if (fabs(sum - DOSE_TWO_PI) > 1e-9 * DOSE_TWO_PI)
-        dose_rule_broken(r, "cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = %.12g: must be 2*pi "
-                            "(%g + %g + %g + %g)",
+        dose_rule_broken(r,
+                         "cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = %.12g: must be 2*pi "
+                         "(%g + %g + %g + %g)",
                          sum, cp->rise, cp->dwell_top, cp->return_angle, cp->dwell_bottom);
     if (!(fabs(cp->eccentricity) < cp->base_radius))
         dose_rule_broken(r, "cam.eccentricity = %g: its magnitude must be smaller than cam.base_radius (%g)",
@@ -433,22 +441,18 @@ enum { REAL = DOSE_PARAM_REAL, GT = DOSE_PARAM_MIN_OPEN, LT = DOSE_PARAM_MAX_OPE
 static const char *const law_labels[] = {"poly7", "poly5", "cycloidal", "harmonic", "user"};
 
 static const dose_param_entry_t cam_entries[] = {
-    {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook", AT(law),
-     0.0, 0, 4, DOSE_PARAM_ENUM, law_labels, 5},
-    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(rise), DOSE_PI, 0, 2 * DOSE_PI,
+    {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook", AT(law), 0.0, 0, 4,
+     DOSE_PARAM_ENUM, law_labels, 5},
+    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(rise), DOSE_PI, 0, 2 * DOSE_PI, REAL | GT, NULL,
+     0},
+    {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0, 2 * DOSE_PI, REAL, NULL, 0},
+    {"cam.return", "rad", "cam angle of the return (intake stroke)", AT(return_angle), DOSE_PI, 0, 2 * DOSE_PI,
      REAL | GT, NULL, 0},
-    {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0,
-     2 * DOSE_PI, REAL, NULL, 0},
-    {"cam.return", "rad", "cam angle of the return (intake stroke)", AT(return_angle), DOSE_PI, 0,
-     2 * DOSE_PI, REAL | GT, NULL, 0},
-    {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(dwell_bottom),
-     0.0, 0, 2 * DOSE_PI, REAL, NULL, 0},
-    {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(base_radius), 0.04, 0,
-     INF, REAL | GT, NULL, 0},
-    {"cam.eccentricity", "m", "eccentricity e of the follower", AT(eccentricity), 0.0,
-     -INF, INF, REAL, NULL, 0},
-    {"cam.friction", "1", "friction coefficient f at the cam contact", AT(friction),
-     0.05, 0, 1, REAL | LT, NULL, 0},
+    {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(dwell_bottom), 0.0, 0, 2 * DOSE_PI, REAL,
+     NULL, 0},
+    {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(base_radius), 0.04, 0, INF, REAL | GT, NULL, 0},
+    {"cam.eccentricity", "m", "eccentricity e of the follower", AT(eccentricity), 0.0, -INF, INF, REAL, NULL, 0},
+    {"cam.friction", "1", "friction coefficient f at the cam contact", AT(friction), 0.05, 0, 1, REAL | LT, NULL, 0},
 };
 
 static const dose_param_section_t cam_sections[] = {
@@ -457,18 +461,42 @@ static const dose_param_section_t cam_sections[] = {
 
 /* where the cam drive's design differs from the shared defaults (the hydraulic drive's) */
 static const dose_param_default_entry_t cam_defaults[] = {
-    {"gear.ratio", 15.0},   {"gear.efficiency", 0.9}, {"shaft.inertia", 0.02},
-    {"plunger.mass", 0.8},  {"spring.rate", 2000.0},  {"spring.preload", 0.010},
+    {"gear.ratio", 15.0},  {"gear.efficiency", 0.9}, {"shaft.inertia", 0.02},
+    {"plunger.mass", 0.8}, {"spring.rate", 2000.0},  {"spring.preload", 0.010},
 };
 
 const dose_drive_t dose_drive_cam = {
-    "cam", "motor and gearbox turn a cam; its follower moves the plunger by the cam law",
-    DOSE_REPORTS_SHAFT | DOSE_REPORTS_CAM,
-    cam_sections, 1, sizeof(cam_params_t), cam_defaults, (int)(sizeof cam_defaults / sizeof cam_defaults[0]), NULL,
-    sizeof(cam_data_t), CY_N_STATES, CR_N_ROOTS, cam_root_directions, CY_P_DISP, CY_OMEGA,
-    cam_derive, cam_validate, cam_initial_state, cam_check_state, cam_apply_state,
-    cam_state_scales, cam_pack, cam_unpack, cam_rhs, dose_cam_jacobian, cam_roots,
-    cam_begin_run, cam_begin_segment, cam_on_roots, cam_sample, cam_tracked_pressure_angle, cam_forward_duration,
+    .name = "cam",
+    .description = "motor and gearbox turn a cam; its follower moves the plunger by the cam law",
+    .reports = DOSE_REPORTS_SHAFT | DOSE_REPORTS_CAM,
+    .param_sections = cam_sections,
+    .nsections = 1,
+    .params_size = sizeof(cam_params_t),
+    .defaults = cam_defaults,
+    .ndefaults = (int)(sizeof cam_defaults / sizeof cam_defaults[0]),
+    .data_size = sizeof(cam_data_t),
+    .n_states = CY_N_STATES,
+    .n_roots = CR_N_ROOTS,
+    .root_directions = cam_root_directions,
+    .pressure_state = CY_P_DISP,
+    .speed_state = CY_OMEGA,
+    .derive = cam_derive,
+    .validate = cam_validate,
+    .initial_state = cam_initial_state,
+    .check_state = cam_check_state,
+    .apply_state = cam_apply_state,
+    .state_scales = cam_state_scales,
+    .pack = cam_pack,
+    .unpack = cam_unpack,
+    .rhs = cam_rhs,
+    .jacobian = dose_cam_jacobian,
+    .roots = cam_roots,
+    .begin_run = cam_begin_run,
+    .begin_segment = cam_begin_segment,
+    .on_roots = cam_on_roots,
+    .sample = cam_sample,
+    .pressure_angle = cam_tracked_pressure_angle,
+    .forward_duration = cam_forward_duration,
 };
 
 /* quiet_sign has room for every root function (a C99 compile-time check) */

@@ -5,7 +5,6 @@
 #include "model/drives/cam_law.h"
 #include "model/model_internal.h"
 
-
 typedef struct cam_params {
     double law, rise, dwell_top, return_angle, dwell_bottom;
     double base_radius, eccentricity, friction;
@@ -23,10 +22,10 @@ typedef struct cam_data {
     int motion_sign;        /* sign of v (friction) */
     int stuck;              /* the shaft held at rest by static friction */
     /* the run */
-    double phi_cycle_end;   /* the angle that ends the revolution of a cycle */
-    int in_rise;            /* the current segment is the rise */
-    double t_rise_start;    /* when the current rise began */
-    double rise_time;       /* time spent in rises this cycle */
+    double phi_cycle_end; /* the angle that ends the revolution of a cycle */
+    int in_rise;          /* the current segment is the rise */
+    double t_rise_start;  /* when the current rise began */
+    double rise_time;     /* time spent in rises this cycle */
 } cam_data_t;
 
 /* The integrator's state vector. */

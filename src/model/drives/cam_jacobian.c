@@ -15,14 +15,10 @@
 static double lift_third(int law, double tau)
 {
     switch (law) {
-    case CAM_POLY5:
-        return 60.0 - 360.0 * tau + 360.0 * tau * tau;
-    case CAM_CYCLOIDAL:
-        return 4.0 * DOSE_PI * DOSE_PI * cos(2.0 * DOSE_PI * tau);
-    case CAM_HARMONIC:
-        return -0.5 * DOSE_PI * DOSE_PI * DOSE_PI * sin(DOSE_PI * tau);
-    default: /* CAM_POLY7 */
-        return tau * (840.0 - 5040.0 * tau + 8400.0 * tau * tau - 4200.0 * tau * tau * tau);
+    case CAM_POLY5: return 60.0 - 360.0 * tau + 360.0 * tau * tau;
+    case CAM_CYCLOIDAL: return 4.0 * DOSE_PI * DOSE_PI * cos(2.0 * DOSE_PI * tau);
+    case CAM_HARMONIC: return -0.5 * DOSE_PI * DOSE_PI * DOSE_PI * sin(DOSE_PI * tau);
+    default: /* CAM_POLY7 */ return tau * (840.0 - 5040.0 * tau + 8400.0 * tau * tau - 4200.0 * tau * tau * tau);
     }
 }
 
@@ -63,7 +59,7 @@ int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, 
     const model_derived_t *d = &m->derived;
     const cam_data_t *cd = cam_data(m);
     double phi = m->origin.phi + y[CAM_PHI], omega = y[CAM_OMEGA], p_disp = y[CAM_P_DISP];
-    double (*J)[N] = (double (*)[N])jac;
+    double(*J)[N] = (double(*)[N])jac;
     memset(jac, 0, N * N * sizeof *jac);
 
     double lift[3], s3;
@@ -89,7 +85,8 @@ int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, 
     J[CAM_PHI][CAM_OMEGA] = 1.0;
     J[CAM_OMEGA][CAM_PHI] = (num_phi - fy[CAM_OMEGA] * den_phi) / den;
     J[CAM_OMEGA][CAM_OMEGA] = (u * slope * gear * gear * p->gear_efficiency - 2.0 * sp * mu * spp * omega -
-                               sp * rest_omega - p->shaft_viscous_friction) / den;
+                               sp * rest_omega - p->shaft_viscous_friction) /
+                              den;
     J[CAM_OMEGA][CAM_P_DISP] = -sp * rest_p / den;
     if (cd->stuck) /* held at rest: omega' = 0 whatever the state */
         J[CAM_OMEGA][CAM_PHI] = J[CAM_OMEGA][CAM_OMEGA] = J[CAM_OMEGA][CAM_P_DISP] = 0.0;
@@ -108,4 +105,3 @@ int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, 
     J[CAM_E_MOTOR][CAM_OMEGA] = u * gear * (torque + omega_m * slope);
     return 0;
 }
-

@@ -5,8 +5,6 @@
 
 #include "constants.h"
 
-
-
 void dose_cam_lift(int law, double tau, double f[3])
 {
     double t2 = tau * tau, t3 = t2 * tau;
@@ -50,11 +48,7 @@ void dose_cam_phase_profile(int law, int phase, double stroke, double beta, doub
         s[1] = -stroke * f[1] / beta;
         s[2] = -stroke * f[2] / (beta * beta);
         break;
-    case CAM_PHASE_DWELL_TOP:
-        s[0] = stroke, s[1] = 0.0, s[2] = 0.0;
-        break;
-    default:
-        s[0] = 0.0, s[1] = 0.0, s[2] = 0.0;
-        break;
+    case CAM_PHASE_DWELL_TOP: s[0] = stroke, s[1] = 0.0, s[2] = 0.0; break;
+    default: s[0] = 0.0, s[1] = 0.0, s[2] = 0.0; break;
     }
 }

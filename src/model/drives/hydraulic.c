@@ -10,8 +10,15 @@
 #include "model/rules.h"
 
 enum {
-    HY_PHI = HYD_PHI, HY_OMEGA = HYD_OMEGA, HY_X = HYD_X, HY_V = HYD_V, HY_P_POW = HYD_P_POW,
-    HY_P_DISP = HYD_P_DISP, HY_V_OUT = HYD_V_OUT, HY_V_IN = HYD_V_IN, HY_E_MOTOR = HYD_E_MOTOR,
+    HY_PHI = HYD_PHI,
+    HY_OMEGA = HYD_OMEGA,
+    HY_X = HYD_X,
+    HY_V = HYD_V,
+    HY_P_POW = HYD_P_POW,
+    HY_P_DISP = HYD_P_DISP,
+    HY_V_OUT = HYD_V_OUT,
+    HY_V_IN = HYD_V_IN,
+    HY_E_MOTOR = HYD_E_MOTOR,
     HY_N_STATES = HYD_N_STATES
 };
 
@@ -93,8 +100,8 @@ static int hydraulic_rhs(double t, const double *y, double *dydt, void *user)
     double q_out, q_in, q_unload;
     hydraulic_flows(m, y, &q_out, &q_in, &q_unload);
     dydt[HY_P_POW] = (hd->g2 * omega - q_unload - d->A1 * v) / (hd->K1 * (hp->power.dead_volume + d->A1 * x));
-    dydt[HY_P_DISP] = (d->A2 * v - q_out + q_in) /
-                     (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x)));
+    dydt[HY_P_DISP] =
+        (d->A2 * v - q_out + q_in) / (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x)));
     dydt[HY_V_OUT] = q_out;
     dydt[HY_V_IN] = q_in;
     dydt[HY_E_MOTOR] = motor * omega_m;
@@ -254,8 +261,7 @@ static void hydraulic_derive(dose_model_t *m)
     d->B5 = DOSE_PI * pow_->seal_friction * pow_->bore * pow_->seal_height / 2.0;
     d->B7 = DOSE_PI * pow_->seal_friction * (pow_->bore + pow_->rod) * pow_->seal_height / 2.0;
     d->p7 = hp->power_overflow_pressure;
-    hd->K1 = dose_effective_compressibility(pow_->bore, pow_->wall_thickness, pow_->wall_modulus,
-                                            pow_->liquid_modulus);
+    hd->K1 = dose_effective_compressibility(pow_->bore, pow_->wall_thickness, pow_->wall_modulus, pow_->liquid_modulus);
     if ((int)hp->pump_type == PUMP_VANE) {
         hd->g1 = hp->pump_displacement / (2.0 * DOSE_PI);
         hd->g2 = hp->pump_displacement * hp->pump_efficiency / (2.0 * DOSE_PI);
@@ -269,10 +275,14 @@ static void hydraulic_derive(dose_model_t *m)
 static void hydraulic_validate(const dose_model_t *m, dose_rule_report_t *r)
 {
     const cylinder_params_t *c = &hydraulic_params(m)->power;
-    if (!(c->rod < c->bore)) dose_rule_broken(r, "power.rod = %g: must be smaller than power.bore (%g)", c->rod, c->bore);
+    if (!(c->rod < c->bore))
+        dose_rule_broken(r, "power.rod = %g: must be smaller than power.bore (%g)", c->rod, c->bore);
 }
 
-static int hydraulic_check_state(const dose_model_t *m, const dose_state_t *s) { return dose_plunger_check_state(m, s); }
+static int hydraulic_check_state(const dose_model_t *m, const dose_state_t *s)
+{
+    return dose_plunger_check_state(m, s);
+}
 
 static void hydraulic_apply_state(dose_model_t *m, const dose_state_t *s)
 {
@@ -290,23 +300,23 @@ static const char *const pump_labels[] = {"vane", "gear"};
 
 static const dose_param_entry_t power_and_pump[] = {
     DOSE_CYLINDER_PARAMS("power", power, AT(power), 0.040, 2e-5, 0.006, 1.5e9),
-    {"pump.type", "", "pump of the hydraulic drive: 0 vane, 1 gear", AT(pump_type), 1.0, 0, 1,
-     DOSE_PARAM_ENUM, pump_labels, 2},
-    {"pump.displacement", "m^3/rev", "displacement V of the vane pump per revolution",
-     AT(pump_displacement), 1.4e-6, 0, INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
-    {"pump.gear_width", "m", "gear width b of the gear pump", AT(pump_gear_width), 0.010, 0,
+    {"pump.type", "", "pump of the hydraulic drive: 0 vane, 1 gear", AT(pump_type), 1.0, 0, 1, DOSE_PARAM_ENUM,
+     pump_labels, 2},
+    {"pump.displacement", "m^3/rev", "displacement V of the vane pump per revolution", AT(pump_displacement), 1.4e-6, 0,
      INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
-    {"pump.gear_module", "m", "gear module m_r of the gear pump", AT(pump_gear_module),
-     0.0015, 0, INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
-    {"pump.gear_teeth", "1", "number of teeth z of the gear pump", AT(pump_gear_teeth), 10.0,
-     1, 1000, DOSE_PARAM_INTEGER, NULL, 0},
-    {"pump.efficiency", "1", "volumetric efficiency eta of the pump", AT(pump_efficiency),
-     0.9, 0, 1, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
-    {"pump.inlet_pressure", "Pa", "pressure p0 at the pump inlet (absolute)",
-     AT(pump_inlet_pressure), 1e5, 0, INF, DOSE_PARAM_REAL, NULL, 0},
+    {"pump.gear_width", "m", "gear width b of the gear pump", AT(pump_gear_width), 0.010, 0, INF,
+     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"pump.gear_module", "m", "gear module m_r of the gear pump", AT(pump_gear_module), 0.0015, 0, INF,
+     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"pump.gear_teeth", "1", "number of teeth z of the gear pump", AT(pump_gear_teeth), 10.0, 1, 1000,
+     DOSE_PARAM_INTEGER, NULL, 0},
+    {"pump.efficiency", "1", "volumetric efficiency eta of the pump", AT(pump_efficiency), 0.9, 0, 1,
+     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"pump.inlet_pressure", "Pa", "pressure p0 at the pump inlet (absolute)", AT(pump_inlet_pressure), 1e5, 0, INF,
+     DOSE_PARAM_REAL, NULL, 0},
     {"pump.unload_conductance", "m^4/(s*N^0.5)",
-     "conductance of the path that relieves the power chamber while the motor is off",
-     AT(pump_unload_conductance), 2e-7, 0, INF, DOSE_PARAM_REAL, NULL, 0},
+     "conductance of the path that relieves the power chamber while the motor is off", AT(pump_unload_conductance),
+     2e-7, 0, INF, DOSE_PARAM_REAL, NULL, 0},
 };
 
 static const dose_param_entry_t power_overflow[] = {
@@ -320,13 +330,33 @@ static const dose_param_section_t hydraulic_sections[] = {
 };
 
 const dose_drive_t dose_drive_hydraulic = {
-    "hydraulic", "motor, pump and power cylinder push the plunger; a spring returns it",
-    DOSE_REPORTS_SHAFT | DOSE_REPORTS_POWER_CHAMBER,
-    hydraulic_sections, 2, sizeof(hydraulic_params_t), NULL, 0, NULL,
-    sizeof(hydraulic_data_t), HY_N_STATES, HR_N_ROOTS, hydraulic_root_directions, HY_P_DISP, HY_V,
-    hydraulic_derive, hydraulic_validate, hydraulic_initial_state, hydraulic_check_state, hydraulic_apply_state,
-    hydraulic_state_scales, hydraulic_pack, hydraulic_unpack, hydraulic_rhs, dose_hydraulic_jacobian, hydraulic_roots,
-    hydraulic_begin_run, hydraulic_begin_segment, hydraulic_on_roots, hydraulic_sample, NULL, NULL,
+    .name = "hydraulic",
+    .description = "motor, pump and power cylinder push the plunger; a spring returns it",
+    .reports = DOSE_REPORTS_SHAFT | DOSE_REPORTS_POWER_CHAMBER,
+    .param_sections = hydraulic_sections,
+    .nsections = 2,
+    .params_size = sizeof(hydraulic_params_t),
+    .data_size = sizeof(hydraulic_data_t),
+    .n_states = HY_N_STATES,
+    .n_roots = HR_N_ROOTS,
+    .root_directions = hydraulic_root_directions,
+    .pressure_state = HY_P_DISP,
+    .speed_state = HY_V,
+    .derive = hydraulic_derive,
+    .validate = hydraulic_validate,
+    .initial_state = hydraulic_initial_state,
+    .check_state = hydraulic_check_state,
+    .apply_state = hydraulic_apply_state,
+    .state_scales = hydraulic_state_scales,
+    .pack = hydraulic_pack,
+    .unpack = hydraulic_unpack,
+    .rhs = hydraulic_rhs,
+    .jacobian = dose_hydraulic_jacobian,
+    .roots = hydraulic_roots,
+    .begin_run = hydraulic_begin_run,
+    .begin_segment = hydraulic_begin_segment,
+    .on_roots = hydraulic_on_roots,
+    .sample = hydraulic_sample,
 };
 
 /* quiet_sign has room for every root function (a C99 compile-time check) */

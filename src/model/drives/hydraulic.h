@@ -20,10 +20,7 @@ typedef struct hydraulic_data {
 } hydraulic_data_t;
 
 /* The integrator's state vector. */
-enum {
-    HYD_PHI, HYD_OMEGA, HYD_X, HYD_V, HYD_P_POW, HYD_P_DISP, HYD_V_OUT, HYD_V_IN, HYD_E_MOTOR,
-    HYD_N_STATES
-};
+enum { HYD_PHI, HYD_OMEGA, HYD_X, HYD_V, HYD_P_POW, HYD_P_DISP, HYD_V_OUT, HYD_V_IN, HYD_E_MOTOR, HYD_N_STATES };
 
 static inline const hydraulic_params_t *hydraulic_params(const dose_model_t *m) { return dose_own_params(m); }
 static inline const hydraulic_data_t *hydraulic_data(const dose_model_t *m) { return dose_own_data_const(m); }

@@ -18,7 +18,7 @@ int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double 
     const hydraulic_params_t *hp = hydraulic_params(m);
     const hydraulic_data_t *hd = hydraulic_data(m);
     double omega = y[HYD_OMEGA], x = y[HYD_X], v = y[HYD_V], p_pow = y[HYD_P_POW], p_disp = y[HYD_P_DISP];
-    double (*J)[N] = (double (*)[N])jac;
+    double(*J)[N] = (double(*)[N])jac;
     memset(jac, 0, N * N * sizeof *jac);
 
     double gear = p->gear_ratio, omega_m = gear * omega, torque, slope;
@@ -43,8 +43,8 @@ int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double 
     /* p_pow' = (g2 omega - Q_unload - A1 v) / (K1 (dV1 + A1 x)) */
     double vol_pow = hp->power.dead_volume + d->A1 * x;
     double cap_pow = hd->K1 * vol_pow;
-    double unload_slope = (1.0 - u) * dose_jac_orifice_slope(hp->pump_unload_conductance, p_pow - hp->pump_inlet_pressure,
-                                                    hp->pump_inlet_pressure);
+    double unload_slope = (1.0 - u) * dose_jac_orifice_slope(hp->pump_unload_conductance,
+                                                             p_pow - hp->pump_inlet_pressure, hp->pump_inlet_pressure);
     J[HYD_P_POW][HYD_OMEGA] = hd->g2 / cap_pow;
     J[HYD_P_POW][HYD_X] = -fy[HYD_P_POW] * d->A1 / vol_pow;
     J[HYD_P_POW][HYD_V] = -d->A1 / cap_pow;
@@ -70,4 +70,3 @@ int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double 
     }
     return 0;
 }
-
