@@ -67,7 +67,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind check-drive abi-check abi-baseline bench install uninstall clean help single-file
+        check-valgrind check-drive check-one-unit abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
 
@@ -166,6 +166,16 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
 	@$(MAKE) --no-print-directory check-drive
+	@$(MAKE) --no-print-directory check-one-unit
+
+# Every internal name is unique across the library's sources: all of them compile as one
+# translation unit (what a single-file form for firmware needs), the test drive included.
+check-one-unit:
+	@mkdir -p $(BUILD)
+	@for f in $(LIB_SRCS) tests/drives/linear_actuator.c; do echo "#include \"$$f\""; done > $(BUILD)/one_unit.c
+	$(CC) $(STD) $(WARNINGS) -Werror -Iinclude -Isrc -I. -DDOSE_EXTRA_DRIVE=dose_drive_linear_actuator \
+	    -c $(BUILD)/one_unit.c -o $(BUILD)/one_unit.o
+	@echo "check-one-unit: the library builds as one translation unit"
 
 # The drive interface proved by a third drive kept in tests/drives/ (docs/drives.md): a test
 # build of the library, dosesim and the Python binding with it, run through dose_run_cycle,

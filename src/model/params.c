@@ -69,6 +69,7 @@ static const dose_param_entry_t shared[] = {
     {"solver.fixed_step", "s", "step size of the fixed-step method (rk4)", AT(solver_fixed_step), 1e-6, 0, 1, REAL | GT,
      NULL, 0},
 };
+#undef AT
 
 enum { N_SHARED = (int)(sizeof shared / sizeof shared[0]) };
 
@@ -111,7 +112,7 @@ static int walk(int index, located_t *at)
 
 int dose_params_count(void) { return walk(-1, NULL); }
 
-static located_t locate(int index)
+static located_t locate_entry(int index)
 {
     located_t at = {NULL, -1};
     walk(index, &at);
@@ -126,11 +127,11 @@ int dose_params_find(const char *name)
 {
     if (name == NULL) return DOSE_EUNKNOWN;
     for (int i = 0, n = dose_params_count(); i < n; i++)
-        if (strcmp(locate(i).entry->name, name) == 0) return i;
+        if (strcmp(locate_entry(i).entry->name, name) == 0) return i;
     return DOSE_EUNKNOWN;
 }
 
-const char *dose_params_name(int index) { return locate(index).entry->name; }
+const char *dose_params_name(int index) { return locate_entry(index).entry->name; }
 
 /* Where the value of a located entry lives, in bytes from the start of the model. */
 static size_t value_offset(const located_t *at)
@@ -142,13 +143,13 @@ static size_t value_offset(const located_t *at)
 
 double *dose_params_slot(dose_model_t *m, int index)
 {
-    located_t at = locate(index);
+    located_t at = locate_entry(index);
     return (double *)(void *)((char *)m + value_offset(&at));
 }
 
 double dose_params_value(const dose_model_t *m, int index)
 {
-    located_t at = locate(index);
+    located_t at = locate_entry(index);
     return *(const double *)(const void *)((const char *)m + value_offset(&at));
 }
 
@@ -183,14 +184,14 @@ void dose_params_set_defaults(dose_model_t *m)
     memset(&m->params, 0, sizeof m->params);
     memset(m->drive_params, 0, sizeof m->drive_params);
     for (int i = 0, n = dose_params_count(); i < n; i++) {
-        located_t at = locate(i);
+        located_t at = locate_entry(i);
         *(double *)(void *)((char *)m + value_offset(&at)) = default_for(&at, m->drive);
     }
 }
 
 int dose_params_check_value(int index, double value, char *msg, size_t msg_size)
 {
-    const dose_param_entry_t *e = locate(index).entry;
+    const dose_param_entry_t *e = locate_entry(index).entry;
     int kind = e->flags & DOSE_PARAM_KIND_MASK;
     if (!isfinite(value)) {
         snprintf(msg, msg_size, "%s = %g: must be a finite number", e->name, value);
@@ -221,7 +222,7 @@ int dose_params_check_value(int index, double value, char *msg, size_t msg_size)
 
 int dose_params_label_value(int index, const char *label, double *value)
 {
-    const dose_param_entry_t *e = locate(index).entry;
+    const dose_param_entry_t *e = locate_entry(index).entry;
     for (int k = 0; k < e->nlabels; k++)
         if (strcmp(e->labels[k], label) == 0) {
             *value = (double)k;
@@ -233,7 +234,7 @@ int dose_params_label_value(int index, const char *label, double *value)
 int dose_param_info(int index, dose_param_info_t *info)
 {
     if (info == NULL || index < 0 || index >= dose_params_count() || info->size < sizeof(uint32_t)) return DOSE_EINVAL;
-    located_t at = locate(index);
+    located_t at = locate_entry(index);
     const dose_param_entry_t *e = at.entry;
     dose_param_info_t full;
     memset(&full, 0, sizeof full);
@@ -255,7 +256,7 @@ int dose_param_info(int index, dose_param_info_t *info)
 int dose_param_default(int index, int drive, double *value)
 {
     if (value == NULL || index < 0 || index >= dose_params_count() || dose_drive_at(drive) == NULL) return DOSE_EINVAL;
-    located_t at = locate(index);
+    located_t at = locate_entry(index);
     *value = default_for(&at, drive);
     return DOSE_OK;
 }

@@ -137,7 +137,7 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
     return DOSE_OK;
 }
 
-static int restart(dose_model_t *m)
+static int restart_integrator(dose_model_t *m)
 {
     double y[DOSE_MODEL_MAX_STATES];
     const plant_state_t *s = &m->plant;
@@ -156,7 +156,7 @@ static int restart_after_event(dose_model_t *m)
     /* (configure_solver sets the automatic estimate back for the next run) */
     if (!m->fixed_step && st.h_last > 0.0)
         dose_ode_set_initial_step(m->ode, st.h_last);
-    return restart(m);
+    return restart_integrator(m);
 }
 
 static int integration_failed(dose_model_t *m, int rc, double t)
@@ -215,7 +215,7 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
     int rc;
     run_context_t *run = &m->run;
     dose_run_begin(m, control, u);
-    if ((rc = restart(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+    if ((rc = restart_integrator(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
 
     cycle_tracker_t tracker;
     dose_tracker_start(m, &tracker);

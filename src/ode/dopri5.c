@@ -75,7 +75,6 @@ static void dopri5_reset(struct dose_ode *ode)
     ode->method_state.dopri5.nonsti = 0;
 }
 
-static double sq(double x) { return x * x; }
 
 /* HINIT for order 5 (hinit.c). */
 static int dopri5_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
@@ -132,7 +131,7 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
         /* atol_i = 0 with y_i = 0: only an exactly zero error passes */
         if (sk < 1e-300)
             sk = 1e-300;
-        err = err + sq(e / sk);
+        err = err + dose_ode_square(e / sk);
     }
     *errout = sqrt(err / (double)n);
     return 0;
@@ -167,8 +166,8 @@ static void dopri5_stiffness(struct dose_ode *ode, double h)
     if (ode->stats.naccept % ode->stiff_interval != 0 && s->iasti <= 0)
         return;
     for (i = 0; i < ode->n; i++) {
-        stnum = stnum + sq(k7[i] - k6[i]);
-        stden = stden + sq(y1[i] - ysti[i]);
+        stnum = stnum + dose_ode_square(k7[i] - k6[i]);
+        stden = stden + dose_ode_square(y1[i] - ysti[i]);
     }
     if (stden > 0.0)
         s->hlamb = fabs(h) * sqrt(stnum / stden);

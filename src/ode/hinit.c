@@ -10,7 +10,6 @@
 
 #include "ode/ode_internal.h"
 
-static double sq(double x) { return x * x; }
 
 int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout)
 {
@@ -28,8 +27,8 @@ int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double
     }
     for (i = 0; i < n; i++) {
         double sk = fmax(atol[i] + rtol * fabs(y[i]), 1e-300); /* atol = 0 at y = 0 */
-        dnf += sq(f0[i] / sk);
-        dny += sq(y[i] / sk);
+        dnf += dose_ode_square(f0[i] / sk);
+        dny += dose_ode_square(y[i] / sk);
     }
     if (dnf <= 1.0e-10 || dny <= 1.0e-10)
         h = 1.0e-6;
@@ -52,7 +51,7 @@ int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double
         return rc;
     for (i = 0; i < n; i++) {
         double sk = fmax(atol[i] + rtol * fabs(y[i]), 1e-300);
-        der2 += sq((f1[i] - f0[i]) / sk);
+        der2 += dose_ode_square((f1[i] - f0[i]) / sk);
     }
     der2 = sqrt(der2) / fabs(h);
     der12 = fmax(der2, sqrt(dnf));

@@ -180,6 +180,9 @@ struct dose_ode {
 /* Unit roundoff of the step-underflow test (Hairer's UROUND). */
 #define ODE_UROUND 2.3e-16
 
+/* x^2, for the error norms. */
+static inline double dose_ode_square(double x) { return x * x; }
+
 /* hinit.c: Hairer's first step size for a method of the given order */
 int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout);
 

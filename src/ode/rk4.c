@@ -12,7 +12,7 @@
 
 #include "ode/ode_internal.h"
 
-enum { K2 = 0, K3, K4 };
+enum { RK4_K2 = 0, RK4_K3, RK4_K4 };
 
 static void rk4_reset(struct dose_ode *ode) { ode->method_state.rk4.h = 0.0; }
 
@@ -32,8 +32,8 @@ static int rk4_attempt(struct dose_ode *ode, double h, double *err)
     const size_t n = ode->n;
     const double t = ode->t, hh = 0.5 * h;
     const double *restrict y = ode->y, *restrict k1 = ode->f;
-    double *restrict k2 = ode->stage[K2], *restrict k3 = ode->stage[K3];
-    double *restrict k4 = ode->stage[K4];
+    double *restrict k2 = ode->stage[RK4_K2], *restrict k3 = ode->stage[RK4_K3];
+    double *restrict k4 = ode->stage[RK4_K4];
     double *restrict y1 = ode->ynew;
     size_t i;
     int rc;

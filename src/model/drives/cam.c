@@ -437,23 +437,24 @@ static double cam_forward_duration(const dose_model_t *m, double t_start)
 
 #define AT(field) offsetof(cam_params_t, field)
 #define INF DOSE_PARAM_INF
-enum { REAL = DOSE_PARAM_REAL, GT = DOSE_PARAM_MIN_OPEN, LT = DOSE_PARAM_MAX_OPEN };
 static const char *const law_labels[] = {"poly7", "poly5", "cycloidal", "harmonic", "user"};
 
 static const dose_param_entry_t cam_entries[] = {
     {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook", AT(law), 0.0, 0, 4,
      DOSE_PARAM_ENUM, law_labels, 5},
-    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(rise), DOSE_PI, 0, 2 * DOSE_PI, REAL | GT, NULL,
+    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(rise), DOSE_PI, 0, 2 * DOSE_PI, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL,
      0},
-    {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0, 2 * DOSE_PI, REAL, NULL, 0},
+    {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0, 2 * DOSE_PI, DOSE_PARAM_REAL, NULL, 0},
     {"cam.return", "rad", "cam angle of the return (intake stroke)", AT(return_angle), DOSE_PI, 0, 2 * DOSE_PI,
-     REAL | GT, NULL, 0},
-    {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(dwell_bottom), 0.0, 0, 2 * DOSE_PI, REAL,
+     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(dwell_bottom), 0.0, 0, 2 * DOSE_PI, DOSE_PARAM_REAL,
      NULL, 0},
-    {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(base_radius), 0.04, 0, INF, REAL | GT, NULL, 0},
-    {"cam.eccentricity", "m", "eccentricity e of the follower", AT(eccentricity), 0.0, -INF, INF, REAL, NULL, 0},
-    {"cam.friction", "1", "friction coefficient f at the cam contact", AT(friction), 0.05, 0, 1, REAL | LT, NULL, 0},
+    {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(base_radius), 0.04, 0, INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"cam.eccentricity", "m", "eccentricity e of the follower", AT(eccentricity), 0.0, -INF, INF, DOSE_PARAM_REAL, NULL, 0},
+    {"cam.friction", "1", "friction coefficient f at the cam contact", AT(friction), 0.05, 0, 1, DOSE_PARAM_REAL | DOSE_PARAM_MAX_OPEN, NULL, 0},
 };
+#undef AT
+#undef INF
 
 static const dose_param_section_t cam_sections[] = {
     {"liquid.vapor_pressure", cam_entries, (int)(sizeof cam_entries / sizeof cam_entries[0])},

@@ -323,6 +323,8 @@ static const dose_param_entry_t power_overflow[] = {
     {"line.power_overflow_pressure", "Pa", "constant pressure p7 in the power cylinder's rod chamber",
      AT(power_overflow_pressure), 1e5, 0, INF, DOSE_PARAM_REAL, NULL, 0},
 };
+#undef AT
+#undef INF
 
 static const dose_param_section_t hydraulic_sections[] = {
     {"dispenser.viscous", power_and_pump, (int)(sizeof power_and_pump / sizeof power_and_pump[0])},
