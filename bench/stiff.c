@@ -238,7 +238,7 @@ static int cvode_cycle(void *ctx, row_t *r)
             return -1;
         }
         m->t = t;
-        ops->unpack(m, y);
+        ops->unpack(m, y, &m->plant);
         if (flag == CV_ROOT_RETURN) {
             int found[DOSE_ODE_MAX_ROOTS], which[DOSE_ODE_MAX_ROOTS];
             CVodeGetRootInfo(cv->mem, found);

@@ -23,12 +23,18 @@
 struct dose_model;
 struct dose_rule_report;
 
+/* The physical state in named form; a drive packs it into the integrator's vector and back. */
+typedef struct plant_state {
+    double phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor;
+} plant_state_t;
+
 /* What on_roots tells the run loop; the built-in cycle controller (run.c) acts on the sensors. */
 enum {
-    DOSE_SEGMENT_RESTART = 1,  /* the equations changed (mode, phase, impact): restart */
-    DOSE_SENSOR_TOP = 2,       /* the plunger reached the end of its delivery stroke */
-    DOSE_SENSOR_BOTTOM = 4,    /* the plunger came back to the start of its stroke */
-    DOSE_SENSOR_REVOLUTION = 8 /* the driven shaft completed the revolution of the cycle */
+    DOSE_SEGMENT_RESTART = 1,   /* the equations changed (mode, phase, impact): restart */
+    DOSE_SENSOR_TOP = 2,        /* the plunger reached the end of its delivery stroke */
+    DOSE_SENSOR_BOTTOM = 4,     /* the plunger came back to the start of its stroke */
+    DOSE_SENSOR_REVOLUTION = 8, /* the driven shaft completed the revolution of the cycle */
+    DOSE_SENSOR_CAVITATION = 16 /* the dispenser pressure fell below the vapour pressure */
 };
 
 /* A default a drive gives to a shared parameter (by name: the shared table's order may change). */
@@ -80,9 +86,12 @@ typedef struct dose_drive {
     void (*apply_state)(struct dose_model *m, const dose_state_t *s);
     /* Typical magnitudes of the states: the absolute tolerances are rtol times these. */
     void (*state_scales)(const struct dose_model *m, double *scale);
-    /* The integrator's vector from the model's state and back (m->plant, m->origin). */
+    /* The integrator's vector from the model's state m->plant (angles and integrals from the
+     * segment's origin m->origin), and the plant state *s of a vector y (the model unchanged:
+     * the run unpacks into m->plant, the cycle figures into a state of their own); unpack sets
+ * every member of *s (0 for what the drive does not have). */
     void (*pack)(const struct dose_model *m, double *y);
-    void (*unpack)(struct dose_model *m, const double *y);
+    void (*unpack)(const struct dose_model *m, const double *y, plant_state_t *s);
     dose_rhs_fn rhs;      /* user pointer: the model */
     dose_jac_fn jacobian; /* df/dy of rhs in the same frozen segment */
     dose_root_fn roots;
@@ -93,8 +102,8 @@ typedef struct dose_drive {
     /* Apply the roots that fired (which[] from dose_ode_root_info): DOSE_SEGMENT_* | DOSE_SENSOR_*. */
     int (*on_roots)(struct dose_model *m, const int *which);
     void (*sample)(const struct dose_model *m, const double *y, dose_sample_t *s);
-    /* The cam's pressure angle |alpha| at the present state, for the cycle's extreme; NULL if none. */
-    double (*pressure_angle)(const struct dose_model *m);
+    /* The cam's pressure angle |alpha| at the state s, for the cycle's extreme; NULL if none. */
+    double (*pressure_angle)(const struct dose_model *m, const plant_state_t *s);
     /* The delivery stroke's duration in the cycle that began at t_start; NULL: from the top sensor. */
     double (*forward_duration)(const struct dose_model *m, double t_start);
 } dose_drive_t;

@@ -36,11 +36,6 @@ typedef struct model_error {
     char text[DOSE_MODEL_ERROR_SIZE];
 } model_error_t;
 
-/* The physical state in named form; the drives pack it into the integrator's vector. */
-typedef struct plant_state {
-    double phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor;
-} plant_state_t;
-
 /* What the built-in cycle controller of a run is doing. */
 typedef enum { CONTROL_HELD = 0, CONTROL_CYCLE = 1 } control_kind_t;
 

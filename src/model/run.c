@@ -127,7 +127,7 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
         if (dose_ode_dense(m->ode, *next_grid, y) == DOSE_OK) {
             m->t = *next_grid;
             if (observe(m, y) != DOSE_OK) {
-                m->ops->unpack(m, y);
+                m->ops->unpack(m, y, &m->plant);
                 return DOSE_ECALLBACK;
             }
         }
@@ -174,13 +174,14 @@ static int prepare_run(dose_model_t *m)
     return rc;
 }
 
-/* The built-in cycle controller acts on what the drive's sensors saw (on_roots): the motor runs
- * until the top sensor (the limit switch turns it off there, once), the cycle ends when the
- * plunger is back at the bottom after that or the shaft completed its revolution. Returns the
- * drive's answer, for its restart. */
-static int control_cycle(dose_model_t *m, int sensed)
+/* The run acts on what the drive's sensors saw (on_roots): cavitation is a flag of the run; the
+ * built-in cycle controller runs the motor until the top sensor (the limit switch turns it off
+ * there, once) and ends the cycle when the plunger is back at the bottom after that or the shaft
+ * completed its revolution. Returns the drive's answer, for its restart. */
+static int act_on_sensors(dose_model_t *m, int sensed)
 {
     run_context_t *run = &m->run;
+    if (sensed & DOSE_SENSOR_CAVITATION) run->flags |= DOSE_FLAG_CAVITATION;
     if (run->control != CONTROL_CYCLE) return sensed;
     if ((sensed & DOSE_SENSOR_TOP) && !run->reached_top) {
         run->reached_top = 1;
@@ -206,7 +207,7 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
     m->ops->begin_segment(m);
 }
 
-int dose_run_apply_roots(dose_model_t *m, const int *which) { return control_cycle(m, m->ops->on_roots(m, which)); }
+int dose_run_apply_roots(dose_model_t *m, const int *which) { return act_on_sensors(m, m->ops->on_roots(m, which)); }
 
 /* Integrate from the current state to t_end with the control input u held (or the built-in
  * cycle controller), after prepare_run succeeded. */
@@ -230,13 +231,13 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
         int step_rc = dose_ode_step(m->ode, t_end, &t, y);
         if (step_rc < 0) {
             m->t = t;
-            m->ops->unpack(m, y);
+            m->ops->unpack(m, y, &m->plant);
             rc = integration_failed(m, step_rc, t);
             break;
         }
         if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
         m->t = t;
-        m->ops->unpack(m, y);
+        m->ops->unpack(m, y, &m->plant);
         dose_tracker_step(m, &tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];

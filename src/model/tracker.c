@@ -18,14 +18,14 @@
 
 #define INTERIOR_SAMPLES 8 /* pieces of a step sampled in full */
 
-static void values_of(const dose_model_t *m, double *q)
+/* The tracked quantities of the plant state s. */
+static void values_of(const dose_model_t *m, const plant_state_t *s, double *q)
 {
-    const plant_state_t *s = &m->plant;
     q[TRACK_P_DISP] = s->p_disp;
     q[TRACK_P_POW] = s->p_pow;
     q[TRACK_OMEGA] = s->omega;
     q[TRACK_TORQUE] = (m->ops->reports & DOSE_REPORTS_SHAFT) ? m->u * dose_motor_torque(m, m->params.gear_ratio * s->omega) : 0.0;
-    q[TRACK_ALPHA] = m->ops->pressure_angle != NULL ? m->ops->pressure_angle(m) : -HUGE_VAL;
+    q[TRACK_ALPHA] = m->ops->pressure_angle != NULL ? m->ops->pressure_angle(m, s) : -HUGE_VAL;
 }
 
 /* Comparisons rather than fmax and fmin (minmax.h): this runs several times per step. A NaN
@@ -40,7 +40,7 @@ static void record(cycle_tracker_t *c, const double *q)
 
 void dose_tracker_point(const dose_model_t *m, cycle_tracker_t *c)
 {
-    values_of(m, c->last);
+    values_of(m, &m->plant, c->last);
     record(c, c->last);
 }
 
@@ -74,20 +74,21 @@ static int may_pass(const cycle_tracker_t *c, const double *q0, const double *qm
     return 0;
 }
 
-/* The tracked values at time tk on the step's interpolant (m->plant is overwritten). */
-static int values_at(dose_model_t *m, double tk, double *q)
+/* The tracked values at time tk on the step's interpolant (the model unchanged). */
+static int values_at(const dose_model_t *m, double tk, double *q)
 {
     double y[DOSE_MODEL_MAX_STATES];
+    plant_state_t s;
     if (dose_ode_dense(m->ode, tk, y) != DOSE_OK) return -1;
-    m->ops->unpack(m, y);
-    values_of(m, q);
+    m->ops->unpack(m, y, &s);
+    values_of(m, &s, q);
     return 0;
 }
 
 /* The step sampled at INTERIOR_SAMPLES + 1 points; where a quantity's largest or smallest sample
  * is inside, the vertex of the parabola through it and its neighbours is sampled too, so that a
  * peak between two samples is found to the interpolant's accuracy. */
-static void sample_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t, const double *q0,
+static void sample_step(const dose_model_t *m, cycle_tracker_t *c, double t_prev, double t, const double *q0,
                         const double *qm, const double *q1)
 {
     double q[INTERIOR_SAMPLES + 1][N_TRACKED], dt = (t - t_prev) / INTERIOR_SAMPLES;
@@ -116,19 +117,17 @@ static void sample_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, doub
     }
 }
 
-void dose_tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
+void dose_tracker_step(const dose_model_t *m, cycle_tracker_t *c, double t_prev, double t)
 {
     double q0[N_TRACKED], q1[N_TRACKED], qm[N_TRACKED];
     memcpy(q0, c->last, sizeof q0);
-    values_of(m, q1);
+    values_of(m, &m->plant, q1);
     record(c, q1);
     memcpy(c->last, q1, sizeof q1);
     if (!m->long_steps) return;
 
-    const plant_state_t at_step_end = m->plant;
     if (values_at(m, 0.5 * (t_prev + t), qm) == 0) {
         record(c, qm);
         if (may_pass(c, q0, qm, q1, m->params.solver_rtol)) sample_step(m, c, t_prev, t, q0, qm, q1);
     }
-    m->plant = at_step_end;
 }

@@ -20,8 +20,8 @@ typedef struct cycle_tracker {
 void dose_tracker_start(const dose_model_t *m, cycle_tracker_t *c);
 /* The model's present state (m->plant, m->u) is a point of the cycle. */
 void dose_tracker_point(const dose_model_t *m, cycle_tracker_t *c);
-/* The accepted step (t_prev, t] has ended at the model's present state: its end, and for the
- * stiff methods its inside. */
-void dose_tracker_step(dose_model_t *m, cycle_tracker_t *c, double t_prev, double t);
+/* The accepted step (t_prev, t] has ended at the model's present state: its end, and for a
+ * method with long steps its inside (on the interpolant; the model is not changed). */
+void dose_tracker_step(const dose_model_t *m, cycle_tracker_t *c, double t_prev, double t);
 
 #endif /* DOSE_MODEL_TRACKER_H */

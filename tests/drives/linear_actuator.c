@@ -58,10 +58,10 @@ static void actuator_pack(const dose_model_t *m, double *y)
     y[LA_V_OUT] = s->v_out - o->v_out, y[LA_V_IN] = s->v_in - o->v_in, y[LA_E_ACT] = s->e_motor - o->e_motor;
 }
 
-static void actuator_unpack(dose_model_t *m, const double *y)
+static void actuator_unpack(const dose_model_t *m, const double *y, plant_state_t *s)
 {
-    plant_state_t *s = &m->plant;
     const plant_state_t *o = &m->origin;
+    s->phi = s->omega = s->p_pow = 0.0; /* no shaft, no power chamber */
     s->x = y[LA_X], s->v = y[LA_V], s->p_disp = y[LA_P_DISP];
     s->v_out = o->v_out + y[LA_V_OUT], s->v_in = o->v_in + y[LA_V_IN], s->e_motor = o->e_motor + y[LA_E_ACT];
 }
@@ -157,25 +157,25 @@ static int actuator_on_roots(dose_model_t *m, const int *which)
     static const int quiet_after_firing[] = {LR_VALVE_OUT, LR_VALVE_IN, LR_CAVITATION};
     int answer = 0;
     dose_silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
-    if (which[LR_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
+    if (which[LR_CAVITATION]) answer |= DOSE_SENSOR_CAVITATION;
     if (which[LR_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {
         m->plant.x = m->params.plunger_stroke, m->plant.v = 0.0, m->mode = DOSE_MODE_AT_TOP;
-        answer = DOSE_SEGMENT_RESTART | DOSE_SENSOR_TOP;
+        answer |= DOSE_SEGMENT_RESTART | DOSE_SENSOR_TOP;
     } else if (which[LR_BOTTOM] && m->mode == DOSE_MODE_SLIDE_BWD) {
         m->plant.x = 0.0, m->plant.v = 0.0, m->mode = DOSE_MODE_AT_BOTTOM;
-        answer = DOSE_SEGMENT_RESTART | DOSE_SENSOR_BOTTOM;
+        answer |= DOSE_SEGMENT_RESTART | DOSE_SENSOR_BOTTOM;
     } else if ((which[LR_HALT_FWD] && m->mode == DOSE_MODE_SLIDE_FWD) ||
                (which[LR_HALT_BWD] && m->mode == DOSE_MODE_SLIDE_BWD)) {
         m->plant.v = 0.0, m->mode = DOSE_MODE_STUCK;
-        answer = DOSE_SEGMENT_RESTART;
+        answer |= DOSE_SEGMENT_RESTART;
     } else if (which[LR_BREAK_FWD] && m->mode != DOSE_MODE_AT_TOP) {
         m->mode = DOSE_MODE_SLIDE_FWD;
-        answer = DOSE_SEGMENT_RESTART;
+        answer |= DOSE_SEGMENT_RESTART;
     } else if (which[LR_BREAK_BWD] && m->mode != DOSE_MODE_AT_BOTTOM) {
         m->mode = DOSE_MODE_SLIDE_BWD;
-        answer = DOSE_SEGMENT_RESTART;
+        answer |= DOSE_SEGMENT_RESTART;
     }
-    if (answer) actuator_begin_segment(m);
+    if (answer & DOSE_SEGMENT_RESTART) actuator_begin_segment(m);
     return answer;
 }
 

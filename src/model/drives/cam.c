@@ -114,9 +114,8 @@ static void cam_pack(const dose_model_t *m, double *y)
     y[CY_V_OUT] = s->v_out - o->v_out, y[CY_V_IN] = s->v_in - o->v_in, y[CY_E_MOTOR] = s->e_motor - o->e_motor;
 }
 
-static void cam_unpack(dose_model_t *m, const double *y)
+static void cam_unpack(const dose_model_t *m, const double *y, plant_state_t *s)
 {
-    plant_state_t *s = &m->plant;
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[CY_PHI], s->omega = y[CY_OMEGA], s->p_disp = y[CY_P_DISP];
     s->v_out = o->v_out + y[CY_V_OUT], s->v_in = o->v_in + y[CY_V_IN], s->e_motor = o->e_motor + y[CY_E_MOTOR];
@@ -209,7 +208,7 @@ static int cam_roots(double t, const double *y, double *g, void *user)
     const double phi0 = m->origin.phi;
     g[CR_PHASE_END] = cd->direction > 0 ? y[CY_PHI] - (phase_end - phi0) : -1.0;
     g[CR_PHASE_BEGIN] = cd->direction < 0 ? y[CY_PHI] - (cd->phase_start_abs - phi0) : 1.0;
-    g[CR_CYCLE_END] = m->run.control == CONTROL_CYCLE ? y[CY_PHI] - (cd->phi_cycle_end - phi0) : -1.0;
+    g[CR_CYCLE_END] = cd->cycle ? y[CY_PHI] - (cd->phi_cycle_end - phi0) : -1.0;
     /* The shaft comes to rest where omega passes zero, but only beyond its absolute tolerance
      * counts: after a breakaway omega starts from 0 with a barely positive acceleration, and
      * the integrator's omega is 0 within atol_omega, of either sign (as the plunger's halts,
@@ -279,7 +278,7 @@ static void cam_begin_segment(dose_model_t *m)
     cd->motion_sign = cam_motion_sign(m) * cd->direction;
     double y[CY_N_STATES];
     cam_pack(m, y);
-    cam_unpack(m, y); /* x and v of the phase now frozen */
+    cam_unpack(m, y, &m->plant); /* x and v of the phase now frozen */
     m->mode = cam_mode_of_motion(m, cd->motion_sign);
     cam_track_rise(m);
 }
@@ -293,7 +292,7 @@ static int cam_on_roots(dose_model_t *m, const int *which)
     int restart = 0, sensed = 0;
     static const int quiet_after_firing[] = {CR_VALVE_OUT, CR_VALVE_IN, CR_CAVITATION};
     dose_silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
-    if (which[CR_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
+    if (which[CR_CAVITATION]) sensed |= DOSE_SENSOR_CAVITATION;
     if (which[CR_PHASE_END] && cd->direction > 0) {
         cd->phase_start_abs += cd->phase_length[cd->phase];
         cd->phase = cam_next_phase(m, cd->phase, +1);
@@ -308,8 +307,8 @@ static int cam_on_roots(dose_model_t *m, const int *which)
         restart = 1;
     }
     if (which[CR_BREAKAWAY] && cd->stuck) restart = 1;
-    if (which[CR_CYCLE_END] && m->run.control == CONTROL_CYCLE) {
-        sensed = DOSE_SENSOR_REVOLUTION;
+    if (which[CR_CYCLE_END] && cd->cycle) {
+        sensed |= DOSE_SENSOR_REVOLUTION;
         restart = 1;
     }
     if (restart) cam_begin_segment(m);
@@ -418,13 +417,14 @@ static void cam_begin_run(dose_model_t *m, int cycle)
 {
     cam_data_t *cd = cam_data_mut(m);
     cd->in_rise = 0, cd->t_rise_start = 0.0, cd->rise_time = 0.0, cd->phi_cycle_end = 0.0;
+    cd->cycle = cycle;
     if (cycle) cd->phi_cycle_end = m->plant.phi + DOSE_TWO_PI;
 }
 
-static double cam_tracked_pressure_angle(const dose_model_t *m)
+static double cam_tracked_pressure_angle(const dose_model_t *m, const plant_state_t *s)
 {
     double lift[3];
-    return dose_cam_profile(m, m->plant.phi, lift) == 0 ? fabs(dose_cam_pressure_angle(m, lift)) : -HUGE_VAL;
+    return dose_cam_profile(m, s->phi, lift) == 0 ? fabs(dose_cam_pressure_angle(m, lift)) : -HUGE_VAL;
 }
 
 /* The delivery stroke of a cam cycle: the time spent in the rise. */
@@ -442,16 +442,20 @@ static const char *const law_labels[] = {"poly7", "poly5", "cycloidal", "harmoni
 static const dose_param_entry_t cam_entries[] = {
     {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook", AT(law), 0.0, 0, 4,
      DOSE_PARAM_ENUM, law_labels, 5},
-    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(rise), DOSE_PI, 0, 2 * DOSE_PI, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL,
-     0},
-    {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0, 2 * DOSE_PI, DOSE_PARAM_REAL, NULL, 0},
+    {"cam.rise", "rad", "cam angle of the rise (delivery stroke)", AT(rise), DOSE_PI, 0, 2 * DOSE_PI,
+     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0, 2 * DOSE_PI, DOSE_PARAM_REAL,
+     NULL, 0},
     {"cam.return", "rad", "cam angle of the return (intake stroke)", AT(return_angle), DOSE_PI, 0, 2 * DOSE_PI,
      DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
-    {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(dwell_bottom), 0.0, 0, 2 * DOSE_PI, DOSE_PARAM_REAL,
-     NULL, 0},
-    {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(base_radius), 0.04, 0, INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
-    {"cam.eccentricity", "m", "eccentricity e of the follower", AT(eccentricity), 0.0, -INF, INF, DOSE_PARAM_REAL, NULL, 0},
-    {"cam.friction", "1", "friction coefficient f at the cam contact", AT(friction), 0.05, 0, 1, DOSE_PARAM_REAL | DOSE_PARAM_MAX_OPEN, NULL, 0},
+    {"cam.dwell_bottom", "rad", "cam angle of the dwell at the bottom", AT(dwell_bottom), 0.0, 0, 2 * DOSE_PI,
+     DOSE_PARAM_REAL, NULL, 0},
+    {"cam.base_radius", "m", "base-circle radius R0 of the cam", AT(base_radius), 0.04, 0, INF,
+     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},
+    {"cam.eccentricity", "m", "eccentricity e of the follower", AT(eccentricity), 0.0, -INF, INF, DOSE_PARAM_REAL, NULL,
+     0},
+    {"cam.friction", "1", "friction coefficient f at the cam contact", AT(friction), 0.05, 0, 1,
+     DOSE_PARAM_REAL | DOSE_PARAM_MAX_OPEN, NULL, 0},
 };
 #undef AT
 #undef INF

@@ -22,6 +22,7 @@ typedef struct cam_data {
     int motion_sign;        /* sign of v (friction) */
     int stuck;              /* the shaft held at rest by static friction */
     /* the run */
+    int cycle;            /* the run is a cycle: the end of its revolution is watched */
     double phi_cycle_end; /* the angle that ends the revolution of a cycle */
     int in_rise;          /* the current segment is the rise */
     double t_rise_start;  /* when the current rise began */

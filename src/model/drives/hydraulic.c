@@ -50,9 +50,8 @@ static void hydraulic_pack(const dose_model_t *m, double *y)
     y[HY_V_OUT] = s->v_out - o->v_out, y[HY_V_IN] = s->v_in - o->v_in, y[HY_E_MOTOR] = s->e_motor - o->e_motor;
 }
 
-static void hydraulic_unpack(dose_model_t *m, const double *y)
+static void hydraulic_unpack(const dose_model_t *m, const double *y, plant_state_t *s)
 {
-    plant_state_t *s = &m->plant;
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[HY_PHI], s->omega = y[HY_OMEGA], s->x = y[HY_X], s->v = y[HY_V];
     s->p_pow = y[HY_P_POW], s->p_disp = y[HY_P_DISP];
@@ -167,18 +166,18 @@ static int hydraulic_on_roots(dose_model_t *m, const int *which)
     int restart = 0, sensed = 0;
     static const int quiet_after_firing[] = {HR_VALVE_OUT, HR_VALVE_IN, HR_UNLOAD, HR_CAVITATION};
     dose_silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
-    if (which[HR_CAVITATION]) m->run.flags |= DOSE_FLAG_CAVITATION;
+    if (which[HR_CAVITATION]) sensed |= DOSE_SENSOR_CAVITATION;
 
     if (which[HR_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {
         /* plastic impact on the top stop */
         s->x = m->params.plunger_stroke, s->v = 0.0;
         m->mode = DOSE_MODE_AT_TOP;
-        sensed = DOSE_SENSOR_TOP; /* the limit switch (the cycle controller turns the motor off) */
+        sensed |= DOSE_SENSOR_TOP; /* the limit switch (the cycle controller turns the motor off) */
         restart = 1;
     } else if (which[HR_BOTTOM] && m->mode == DOSE_MODE_SLIDE_BWD) {
         s->x = 0.0, s->v = 0.0;
         m->mode = DOSE_MODE_AT_BOTTOM;
-        sensed = DOSE_SENSOR_BOTTOM;
+        sensed |= DOSE_SENSOR_BOTTOM;
         restart = 1;
     } else if ((which[HR_HALT_FWD] && m->mode == DOSE_MODE_SLIDE_FWD) ||
                (which[HR_HALT_BWD] && m->mode == DOSE_MODE_SLIDE_BWD)) {
