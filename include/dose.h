@@ -47,7 +47,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define DOSE_VERSION_MAJOR 1
-#define DOSE_VERSION_MINOR 1
+#define DOSE_VERSION_MINOR 2
 #define DOSE_VERSION_PATCH 0
 #define DOSE_VERSION_NUMBER (DOSE_VERSION_MAJOR * 10000 + DOSE_VERSION_MINOR * 100 + DOSE_VERSION_PATCH)
 

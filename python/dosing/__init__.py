@@ -29,7 +29,7 @@ from .model import (COLUMNS, DRIVES, Cycle, Mode, Model, Parameter, ParamInfo, S
 from .plotting import plot  # matplotlib itself is imported when a figure is drawn
 
 
-__version__ = "1.1.0"
+__version__ = "1.2.0"
 
 __all__ = [
     "Model", "Mode", "Cycle", "State", "Sample", "Trajectory", "Parameter", "ParamInfo",

@@ -27,7 +27,7 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_int, c_
 from .errors import LibraryError
 
 #: The version of include/dose.h this binding was written for (DOSE_VERSION_NUMBER).
-EXPECTED_VERSION = 10100
+EXPECTED_VERSION = 10200
 SONAME = "libdose.so.1"
 
 # ---- enumerations of dose.h ------------------------------------------------------------------
