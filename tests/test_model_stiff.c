@@ -69,7 +69,7 @@ static void test_hydraulic_cycle_agrees_with_dopri5(void **state)
 
 /* Cam drive, valve.transition_pressure = 0: the valves close while the plunger comes to rest at
  * the ends of the rise and the return, where sqrt(dp) has its infinite slope. The Jacobian's
- * valve entries there (src/model/jacobian.c, docs/stiff.md "Valves") keep RODAS4 converging:
+ * valve entries there (src/model/jacobian_elements.c, docs/stiff.md "Valves") keep RODAS4 converging:
  * about 170 / 290 / 610 steps at rtol 1e-6 / 1e-7 / 1e-8 (with the exact tangent there instead:
  * 3.6e3 steps and 2.3e3 rejected at 1e-8; with finite differences 1.5e5, 1e-6 off). */
 static void test_cam_cycle_agrees_with_dopri5(void **state)
