@@ -209,7 +209,7 @@ abi-check: $(SHARED)
 
 abi-baseline: $(SHARED)
 	@mkdir -p abi
-	abidw --headers-dir include --no-corpus-path --out-file $(ABI_BASELINE) $(SHARED)
+	abidw --headers-dir include --no-corpus-path --no-comp-dir-path --out-file $(ABI_BASELINE) $(SHARED)
 
 # ---- benchmarks ------------------------------------------------------------------------------
 
