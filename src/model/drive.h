@@ -7,10 +7,11 @@
  * in one place (src/model/drives/NAME.c and its helpers) and the rest of the library reaches it
  * only through this table of operations; the registry (drives.c) lists the drives.
  *
- * A drive keeps what is its own in the model's drive block (dose_drive_data): its parameters
- * (described by its parameter entries, offsets into its parameter struct) and a data struct for
- * its derived constants and segment state. Both are plain structs of the drive, at most
- * DOSE_DRIVE_PARAMS_BYTES and DOSE_DRIVE_DATA_BYTES large.
+ * A drive keeps what is its own in two plain structs of its own, inside the model: its
+ * parameters (described by its parameter entries, offsets into that struct; m->drive_params,
+ * dose_own_params) and its data, derived constants and segment state (m->drive_data,
+ * dose_own_data), at most DOSE_DRIVE_PARAMS_DOUBLES (for all drives together) and
+ * DOSE_DRIVE_DATA_DOUBLES doubles large (model_internal.h).
  */
 #ifndef DOSE_MODEL_DRIVE_H
 #define DOSE_MODEL_DRIVE_H
