@@ -41,9 +41,19 @@ SHARED := $(BUILD)/libdose.so.$(VERSION)
 STATIC := $(BUILD)/libdose.a
 MAP := src/libdose.map
 
-LIB_SRCS := $(sort $(wildcard src/*.c src/*/*.c))
+LIB_SRCS := $(sort $(wildcard src/*.c src/*/*.c src/*/*/*.c))
 LIB_OBJS := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
-LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h)
+LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h src/*/*/*.h)
+
+# A test build with one more drive, defined outside src/ (docs/drives.md):
+#   make BUILD=build/drive-test DRIVE_EXTRA=tests/drives/linear_actuator.c
+# links it into the library (and so into dosesim and the Python binding) after the built-in ones;
+# its table must be named dose_drive_ + the file's base name.
+DRIVE_EXTRA ?=
+ifneq ($(DRIVE_EXTRA),)
+LIB_OBJS += $(BUILD)/obj/extra_drive.o
+LIB_CFLAGS += -DDOSE_EXTRA_DRIVE=dose_drive_$(basename $(notdir $(DRIVE_EXTRA)))
+endif
 
 CLI_SRCS := $(sort $(wildcard cli/*.c))
 # dosesim optimize searches with NLopt when pkg-config finds it; without it dosesim is built
@@ -73,7 +83,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file print-python-sitedir docs-check docs-update
+        check-valgrind abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
 
 all: lib cli
 
@@ -97,6 +107,10 @@ help:
 # ---- library ---------------------------------------------------------------------------------
 
 $(BUILD)/obj/%.o: src/%.c $(LIB_HDRS) Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(LIB_CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/extra_drive.o: $(DRIVE_EXTRA) $(LIB_HDRS) Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(LIB_CFLAGS) -c $< -o $@
 
@@ -208,6 +222,28 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-scripts
 	@$(MAKE) --no-print-directory check-sil
 	@$(MAKE) --no-print-directory check-firmware
+	@$(MAKE) --no-print-directory check-drive
+	@$(MAKE) --no-print-directory check-one-unit
+
+# Every internal name is unique across the library's sources: all of them compile as one
+# translation unit (what a single-file form for firmware needs), the test drive included.
+check-one-unit:
+	@mkdir -p $(BUILD)
+	@for f in $(LIB_SRCS) tests/drives/linear_actuator.c; do echo "#include \"$$f\""; done > $(BUILD)/one_unit.c
+	$(CC) $(STD) $(WARNINGS) -Werror -Iinclude -Isrc -I. -DDOSE_EXTRA_DRIVE=dose_drive_linear_actuator \
+	    -c $(BUILD)/one_unit.c -o $(BUILD)/one_unit.o
+	@echo "check-one-unit: the library builds as one translation unit"
+
+# The drive interface proved by a third drive kept in tests/drives/ (docs/drives.md): a test
+# build of the library, dosesim and the Python binding with it, run through dose_run_cycle,
+# dosesim params/run/compare and Python.
+DRIVE_BUILD := $(BUILD)/drive-test
+check-drive:
+	@$(MAKE) --no-print-directory BUILD=$(DRIVE_BUILD) DRIVE_EXTRA=tests/drives/linear_actuator.c \
+	    all $(DRIVE_BUILD)/tests/drives/test_linear_actuator
+	@echo "== $(DRIVE_BUILD)/tests/drives/test_linear_actuator"; $(TEST_WRAPPER) ./$(DRIVE_BUILD)/tests/drives/test_linear_actuator
+	@echo "== tests/drives"; DOSE_LIBRARY=$(CURDIR)/$(DRIVE_BUILD)/$(SONAME) DOSESIM=$(CURDIR)/$(DRIVE_BUILD)/dosesim \
+	    PYTHONPATH=$(CURDIR)/python $(PYTHON) -m unittest discover -s tests/drives -t tests/drives
 
 SAN_FLAGS := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 check-sanitize: check-deps
@@ -230,7 +266,7 @@ abi-check: $(SHARED)
 
 abi-baseline: $(SHARED)
 	@mkdir -p abi
-	abidw --headers-dir include --no-corpus-path --out-file $(ABI_BASELINE) $(SHARED)
+	abidw --headers-dir include --no-corpus-path --no-comp-dir-path --out-file $(ABI_BASELINE) $(SHARED)
 
 # ---- benchmarks ------------------------------------------------------------------------------
 

@@ -2,6 +2,10 @@
  * step when options change. */
 #include "help.h"
 
+#include <string.h>
+
+#include "drive.h"
+
 static const char overview[] =
     "usage: dosesim COMMAND [OPTIONS]\n"
     "\n"
@@ -9,7 +13,7 @@ static const char overview[] =
     "\n"
     "commands:\n"
     "  run       simulate cycles of one design: table of cycle figures, CSV, SVG, HTML report\n"
-    "  compare   run several designs (both drives by default) and show them side by side\n"
+    "  compare   run several designs (every drive by default) and show them side by side\n"
     "  params    list every parameter: name, unit, default, bounds, description\n"
     "  sweep     a parameter study: many designs on every core, one row each, resumable\n"
     "  merge     join the shards of a study (sweep --shard K/M) into one file\n"
@@ -24,7 +28,7 @@ static const char overview[] =
     "4 requirements not met (run, compare) or no feasible design (optimize).\n";
 
 static const char run_usage[] =
-    "usage: dosesim run [--drive hydraulic|cam] [--config FILE] [--set NAME=VALUE]...\n"
+    "usage: dosesim run [--drive @DRIVES@] [--config FILE] [--set NAME=VALUE]...\n"
     "                   [--cycles N] [--rtol R] [--method rodas5p|rodas4|dopri5|rk4]\n"
     "                   [--csv FILE] [--sample DT] [--svg FILE] [--report FILE] [--json]\n"
     "                   [--strict]\n"
@@ -32,7 +36,7 @@ static const char run_usage[] =
     "\n"
     "Simulate N cycles of one design and print a table of the figures of each cycle.\n"
     "\n"
-    "  --drive D        hydraulic (default) or cam; overrides the config file's 'drive'\n"
+    "  --drive D        @DRIVE_CHOICE@; overrides the config file's 'drive'\n"
     "  --config FILE    INI file of parameters ([section] key = value, SI units)\n"
     "  --set NAME=VALUE set one parameter (e.g. --set dispenser.bore=0.025 or =25mm; a unit\n"
     "                   is checked against the parameter's); repeatable, applied after the\n"
@@ -60,7 +64,7 @@ static const char compare_usage[] =
     "\n"
     "Run several designs and show them side by side: one table (the figures of each design's\n"
     "last cycle) and one figure (each design's last cycle, time from its start). Without\n"
-    "--config, the two drives with their default parameters are compared.\n"
+    "--config, the drives (@DRIVES_OR@) with their default parameters are compared.\n"
     "\n"
     "  --config FILE    one design per file (repeatable; the file's 'drive' picks its drive)\n"
     "  --set NAME=VALUE applied to every design, after its file\n"
@@ -113,7 +117,7 @@ static const char report_usage[] =
     "HTML file, figures as SVG.\n";
 
 static const char params_usage[] =
-    "usage: dosesim params [--drive hydraulic|cam] [--json]\n"
+    "usage: dosesim params [--drive @DRIVES@] [--json]\n"
     "\n"
     "List every parameter: name, unit, default (for both drives, or for the one given),\n"
     "bounds and description. These names serve config files, --set and the library.\n"
@@ -152,16 +156,48 @@ static const char merge_usage[] =
     "Join the parts of one study (dosesim sweep --shard K/M) into the file one run of the whole\n"
     "study writes. The parts must belong to one study and hold every design.\n";
 
+/* The drives the library has, in the texts' places: @DRIVES@ "hydraulic|cam", @DRIVES_OR@
+ * "hydraulic or cam", @DRIVE_CHOICE@ "hydraulic (default) or cam". */
+static void put_drives(FILE *f, const char *key)
+{
+    int n = drive_count();
+    for (int k = 0; k < n; k++) {
+        const char *sep = strcmp(key, "@DRIVES@") == 0 ? "|" : k == n - 1 ? " or " : ", ";
+        if (k > 0) fputs(sep, f);
+        fputs(drive_name(drive_listed(k)), f);
+        if (k == 0 && strcmp(key, "@DRIVE_CHOICE@") == 0) fputs(" (default)", f);
+    }
+}
+
+static void put_text(FILE *f, const char *text)
+{
+    static const char *const keys[] = {"@DRIVES@", "@DRIVES_OR@", "@DRIVE_CHOICE@"};
+    while (*text != '\0') {
+        const char *at = strchr(text, '@');
+        size_t k = 0;
+        while (at != NULL && k < 3 && strncmp(at, keys[k], strlen(keys[k])) != 0) k++;
+        if (at == NULL || k == 3) {
+            size_t n = at == NULL ? strlen(text) : (size_t)(at - text) + 1;
+            fwrite(text, 1, n, f);
+            text += n;
+            continue;
+        }
+        fwrite(text, 1, (size_t)(at - text), f);
+        put_drives(f, keys[k]);
+        text = at + strlen(keys[k]);
+    }
+}
+
 void help_print(FILE *f, command_t command)
 {
     switch (command) {
-    case COMMAND_RUN: fputs(run_usage, f); break;
-    case COMMAND_COMPARE: fputs(compare_usage, f); break;
-    case COMMAND_PARAMS: fputs(params_usage, f); break;
-    case COMMAND_SWEEP: fputs(sweep_usage, f); break;
-    case COMMAND_MERGE: fputs(merge_usage, f); break;
-    case COMMAND_OPTIMIZE: fputs(optimize_usage, f); break;
-    case COMMAND_REPORT: fputs(report_usage, f); break;
-    default: fputs(overview, f); break;
+    case COMMAND_RUN: put_text(f, run_usage); break;
+    case COMMAND_COMPARE: put_text(f, compare_usage); break;
+    case COMMAND_PARAMS: put_text(f, params_usage); break;
+    case COMMAND_SWEEP: put_text(f, sweep_usage); break;
+    case COMMAND_MERGE: put_text(f, merge_usage); break;
+    case COMMAND_OPTIMIZE: put_text(f, optimize_usage); break;
+    case COMMAND_REPORT: put_text(f, report_usage); break;
+    default: put_text(f, overview); break;
     }
 }

@@ -4,7 +4,7 @@
  * ("Lund-stabilized") controller, HINIT, the stiffness test and Shampine's dense output.
  *
  * Expressions keep the reference code's order of operations so that the step sequence (and the
- * counts on its test problems) come out the same. ../shared DESIGN.md section 3 lists the numbers.
+ * counts on its test problems) come out the same. docs/ode.md ("DOPRI5") lists the numbers.
  */
 #include <math.h>
 
@@ -69,18 +69,17 @@ enum { K2 = 0, K3, K4, K5, K6, YSTI };
 
 static void dopri5_reset(struct dose_ode *ode)
 {
-    ode->ms.dopri5.facold = FACOLD0;
-    ode->ms.dopri5.hlamb = 0.0;
-    ode->ms.dopri5.iasti = 0;
-    ode->ms.dopri5.nonsti = 0;
+    ode->method_state.dopri5.facold = FACOLD0;
+    ode->method_state.dopri5.hlamb = 0.0;
+    ode->method_state.dopri5.iasti = 0;
+    ode->method_state.dopri5.nonsti = 0;
 }
 
-static double sq(double x) { return x * x; }
 
 /* HINIT for order 5 (hinit.c). */
 static int dopri5_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    return ode_initial_step(ode, tout, hmax, 5.0, hout);
+    return dose_ode_initial_step(ode, tout, hmax, 5.0, hout);
 }
 
 static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
@@ -101,28 +100,28 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
 
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * A21 * k1[i];
-    if ((rc = ode_call_rhs(ode, t + C2 * h, y1, k2)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C2 * h, y1, k2)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    if ((rc = ode_call_rhs(ode, t + C3 * h, y1, k3)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C3 * h, y1, k3)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    if ((rc = ode_call_rhs(ode, t + C4 * h, y1, k4)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C4 * h, y1, k4)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    if ((rc = ode_call_rhs(ode, t + C5 * h, y1, k5)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + C5 * h, y1, k5)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         ysti[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    if ((rc = ode_call_rhs(ode, t + h, ysti, k6)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, ysti, k6)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
     /* FSAL: the 7th stage is f at the new point, the next step's first stage. */
-    if ((rc = ode_call_rhs(ode, t + h, y1, k7)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, y1, k7)) != 0)
         return rc;
 
     /* err = sqrt(1/n sum (e_i / sk_i)^2), sk_i = atol_i + rtol max(|y0_i|, |y1_i|) */
@@ -132,7 +131,7 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
         /* atol_i = 0 with y_i = 0: only an exactly zero error passes */
         if (sk < 1e-300)
             sk = 1e-300;
-        err = err + sq(e / sk);
+        err = err + dose_ode_square(e / sk);
     }
     *errout = sqrt(err / (double)n);
     return 0;
@@ -141,7 +140,7 @@ static int dopri5_attempt(struct dose_ode *ode, double h, double *errout)
 /* PI controller: fac = err^expo1 / facold^beta (limited to [1/fac2, 1/fac1] after /safe). */
 static double dopri5_control(struct dose_ode *ode, double h, double err)
 {
-    struct ode_dopri5_state *s = &ode->ms.dopri5;
+    struct ode_dopri5_state *s = &ode->method_state.dopri5;
     const double expo1 = 0.2 - BETA * 0.75;
     const double facc1 = 1.0 / FAC1, facc2 = 1.0 / FAC2;
     double fac11 = pow(err, expo1);
@@ -158,7 +157,7 @@ static double dopri5_control(struct dose_ode *ode, double h, double err)
 /* Stiffness test: h*|lambda| estimated from the last two stages, which share the time t + h. */
 static void dopri5_stiffness(struct dose_ode *ode, double h)
 {
-    struct ode_dopri5_state *s = &ode->ms.dopri5;
+    struct ode_dopri5_state *s = &ode->method_state.dopri5;
     const double *k7 = ode->fnew, *k6 = ode->stage[K6];
     const double *y1 = ode->ynew, *ysti = ode->stage[YSTI];
     double stnum = 0.0, stden = 0.0;
@@ -167,8 +166,8 @@ static void dopri5_stiffness(struct dose_ode *ode, double h)
     if (ode->stats.naccept % ode->stiff_interval != 0 && s->iasti <= 0)
         return;
     for (i = 0; i < ode->n; i++) {
-        stnum = stnum + sq(k7[i] - k6[i]);
-        stden = stden + sq(y1[i] - ysti[i]);
+        stnum = stnum + dose_ode_square(k7[i] - k6[i]);
+        stden = stden + dose_ode_square(y1[i] - ysti[i]);
     }
     if (stden > 0.0)
         s->hlamb = fabs(h) * sqrt(stnum / stden);
@@ -218,7 +217,7 @@ static void dopri5_dense(const struct dose_ode *ode, double t, double *y)
         y[i] = c0[i] + theta * (c1[i] + theta1 * (c2[i] + theta * (c3[i] + theta1 * c4[i])));
 }
 
-const ode_method_t ode_method_dopri5 = {
+const ode_method_t dose_ode_method_dopri5 = {
     "dopri5", dopri5_reset, dopri5_initial_step, dopri5_attempt,
-    dopri5_control, dopri5_accepted, dopri5_dense, NULL
+    dopri5_control, dopri5_accepted, dopri5_dense, NULL, {5, 4, 4, 0, 0, 0}
 };

@@ -10,9 +10,8 @@
 
 #include "ode/ode_internal.h"
 
-static double sq(double x) { return x * x; }
 
-int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout)
+int dose_ode_initial_step(struct dose_ode *ode, double tout, double hmax, double order, double *hout)
 {
     const size_t n = ode->n;
     const double *y = ode->y, *f0 = ode->f, *atol = ode->atol;
@@ -28,8 +27,8 @@ int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double orde
     }
     for (i = 0; i < n; i++) {
         double sk = fmax(atol[i] + rtol * fabs(y[i]), 1e-300); /* atol = 0 at y = 0 */
-        dnf += sq(f0[i] / sk);
-        dny += sq(y[i] / sk);
+        dnf += dose_ode_square(f0[i] / sk);
+        dny += dose_ode_square(y[i] / sk);
     }
     if (dnf <= 1.0e-10 || dny <= 1.0e-10)
         h = 1.0e-6;
@@ -40,7 +39,7 @@ int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double orde
     for (;;) {
         for (i = 0; i < n; i++)
             y1[i] = y[i] + h * f0[i];
-        rc = ode_call_rhs(ode, ode->t + h, y1, f1);
+        rc = dose_ode_call_rhs(ode, ode->t + h, y1, f1);
         if (rc <= 0)
             break;
         ode->nfail++;
@@ -52,7 +51,7 @@ int ode_initial_step(struct dose_ode *ode, double tout, double hmax, double orde
         return rc;
     for (i = 0; i < n; i++) {
         double sk = fmax(atol[i] + rtol * fabs(y[i]), 1e-300);
-        der2 += sq((f1[i] - f0[i]) / sk);
+        der2 += dose_ode_square((f1[i] - f0[i]) / sk);
     }
     der2 = sqrt(der2) / fabs(h);
     der12 = fmax(der2, sqrt(dnf));

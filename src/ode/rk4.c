@@ -12,9 +12,9 @@
 
 #include "ode/ode_internal.h"
 
-enum { K2 = 0, K3, K4 };
+enum { RK4_K2 = 0, RK4_K3, RK4_K4 };
 
-static void rk4_reset(struct dose_ode *ode) { ode->ms.rk4.h = 0.0; }
+static void rk4_reset(struct dose_ode *ode) { ode->method_state.rk4.h = 0.0; }
 
 static int rk4_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
@@ -22,7 +22,7 @@ static int rk4_initial_step(struct dose_ode *ode, double tout, double hmax, doub
     h = fmin(h, hmax);
     if (!(h > 0.0))
         return DOSE_ESTEP;
-    ode->ms.rk4.h = h;
+    ode->method_state.rk4.h = h;
     *hout = tout >= ode->t ? h : -h;
     return 0;
 }
@@ -32,27 +32,27 @@ static int rk4_attempt(struct dose_ode *ode, double h, double *err)
     const size_t n = ode->n;
     const double t = ode->t, hh = 0.5 * h;
     const double *restrict y = ode->y, *restrict k1 = ode->f;
-    double *restrict k2 = ode->stage[K2], *restrict k3 = ode->stage[K3];
-    double *restrict k4 = ode->stage[K4];
+    double *restrict k2 = ode->stage[RK4_K2], *restrict k3 = ode->stage[RK4_K3];
+    double *restrict k4 = ode->stage[RK4_K4];
     double *restrict y1 = ode->ynew;
     size_t i;
     int rc;
 
     for (i = 0; i < n; i++)
         y1[i] = y[i] + hh * k1[i];
-    if ((rc = ode_call_rhs(ode, t + hh, y1, k2)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + hh, y1, k2)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + hh * k2[i];
-    if ((rc = ode_call_rhs(ode, t + hh, y1, k3)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + hh, y1, k3)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + h * k3[i];
-    if ((rc = ode_call_rhs(ode, t + h, y1, k4)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, y1, k4)) != 0)
         return rc;
     for (i = 0; i < n; i++)
         y1[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-    if ((rc = ode_call_rhs(ode, t + h, y1, ode->fnew)) != 0)
+    if ((rc = dose_ode_call_rhs(ode, t + h, y1, ode->fnew)) != 0)
         return rc;
     *err = 0.0;
     return 0;
@@ -62,7 +62,7 @@ static int rk4_attempt(struct dose_ode *ode, double h, double *err)
 static double rk4_control(struct dose_ode *ode, double h, double err)
 {
     (void)err;
-    return h >= 0.0 ? ode->ms.rk4.h : -ode->ms.rk4.h;
+    return h >= 0.0 ? ode->method_state.rk4.h : -ode->method_state.rk4.h;
 }
 
 static void rk4_accepted(struct dose_ode *ode, double h)
@@ -87,6 +87,6 @@ static void rk4_dense(const struct dose_ode *ode, double t, double *y)
         y[i] = ode->cont[0][i] + b1 * ode->cont[1][i] + b2 * ode->cont[2][i] + b3 * ode->cont[3][i];
 }
 
-const ode_method_t ode_method_rk4 = {
-    "rk4", rk4_reset, rk4_initial_step, rk4_attempt, rk4_control, rk4_accepted, rk4_dense, NULL
+const ode_method_t dose_ode_method_rk4 = {
+    "rk4", rk4_reset, rk4_initial_step, rk4_attempt, rk4_control, rk4_accepted, rk4_dense, NULL, {4, 0, 3, 0, 1, 0}
 };

@@ -67,7 +67,7 @@ static const rosenbrock_tableau_t *tableau(const struct dose_ode *ode)
 
 static void rosenbrock_reset(struct dose_ode *ode)
 {
-    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    struct ode_rosenbrock_state *s = &ode->method_state.rosenbrock;
     s->jac_valid = 0;
     s->nsing = 0;
     s->naccpt = 0;
@@ -81,7 +81,7 @@ static double sq(double x) { return x * x; }
 /* HINIT of Hairer's codes for the method's order (hinit.c); rodas itself starts at 1e-6. */
 static int rosenbrock_initial_step(struct dose_ode *ode, double tout, double hmax, double *hout)
 {
-    return ode_initial_step(ode, tout, hmax, (double)tableau(ode)->order, hout);
+    return dose_ode_initial_step(ode, tout, hmax, (double)tableau(ode)->order, hout);
 }
 
 /* J and fx at the step's start (t, y), f0 = f(t, y). */
@@ -105,7 +105,7 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
             delt = scale > 0.0 ? SQRT_UROUND * scale : sqrt(FD_UROUND * 1.0e-5);
             yp[j] = ysafe + delt;
             delt = yp[j] - ysafe; /* the increment actually representable */
-            if ((rc = ode_call_rhs(ode, t, yp, fp)) != 0)
+            if ((rc = dose_ode_call_rhs(ode, t, yp, fp)) != 0)
                 return rc;
             for (i = 0; i < n; i++)
                 jac[i * n + j] = (fp[i] - f0[i]) / delt;
@@ -117,7 +117,7 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
     } else {
         double tp = t + sqrt(FD_UROUND * fmax(1.0e-5, fabs(t)));
         delt = tp - t;
-        if ((rc = ode_call_rhs(ode, tp, y, fp)) != 0)
+        if ((rc = dose_ode_call_rhs(ode, tp, y, fp)) != 0)
             return rc;
         for (i = 0; i < n; i++)
             fx[i] = (fp[i] - f0[i]) / delt;
@@ -143,7 +143,7 @@ static void rosenbrock_partition(struct dose_ode *ode)
         else
             order[--q] = (int)j;
     }
-    ode->ms.rosenbrock.nactive = m;
+    ode->method_state.rosenbrock.nactive = m;
 }
 
 /* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
@@ -153,7 +153,7 @@ static void rosenbrock_partition(struct dose_ode *ode)
  * and NaN otherwise), or ODE_RECOVER when E_AA is singular. */
 static int iteration_matrix(struct dose_ode *ode, double fac)
 {
-    const size_t n = ode->n, m = ode->ms.rosenbrock.nactive;
+    const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
     const double *jac = ode->jacobian;
     const int *order = ode->active;
     int *rows = ode->pivots;
@@ -179,7 +179,7 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
     }
     if (finite_probe != 0.0)
         return ODE_NONFINITE;
-    if (ode_lu_factor(m, lu, rows) != 0)
+    if (dose_lu_factor(m, lu, rows) != 0)
         return ODE_RECOVER;
     for (a = 0; a < m; a++)
         rows[a] = order[rows[a]];
@@ -198,7 +198,7 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
     ODE_UNROLL
     for (a = 0; a < m; a++)
         v[a] = k[rows[a]];
-    ode_lu_substitute(m, lu, v);
+    dose_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
         const double *restrict row = jqa + (q - m) * m;
         double s = k[order[q]];
@@ -221,7 +221,7 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
 
 static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
 {
-    switch (ode->ms.rosenbrock.nactive) {
+    switch (ode->method_state.rosenbrock.nactive) {
     SOLVE_FIXED(1)
     SOLVE_FIXED(2)
     SOLVE_FIXED(3)
@@ -231,7 +231,7 @@ static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
     SOLVE_FIXED(7)
     SOLVE_FIXED(8)
     default:
-        solve_partitioned(ode, ode->ms.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
+        solve_partitioned(ode, ode->method_state.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
     }
 }
 
@@ -269,7 +269,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
             }
         }
         if (i > 0) {
-            if ((rc = ode_call_rhs(ode, t + tab->alpha[i] * h, yn, dy)) != 0)
+            if ((rc = dose_ode_call_rhs(ode, t + tab->alpha[i] * h, yn, dy)) != 0)
                 return rc;
             fi = dy;
         }
@@ -292,7 +292,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
 static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
 {
     const rosenbrock_tableau_t *tab = tableau(ode);
-    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    struct ode_rosenbrock_state *s = &ode->method_state.rosenbrock;
     const size_t n = ode->n;
     const double rtol = ode->rtol;
     const double *restrict y = ode->y, *restrict atol = ode->atol;
@@ -341,7 +341,7 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
         return ODE_NONFINITE;
     *errout = err;
     /* f at the new point, the next step's f0: only needed when the step is accepted */
-    if (err <= 1.0 && (rc = ode_call_rhs(ode, ode->t + h, yn, ode->fnew)) != 0)
+    if (err <= 1.0 && (rc = dose_ode_call_rhs(ode, ode->t + h, yn, ode->fnew)) != 0)
         return rc;
     return 0;
 }
@@ -349,7 +349,7 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
 /* One power per step: Gustafsson's (err^2 / erracc)^(1/q) is err_root^2 / erracc_root. */
 static double rosenbrock_control(struct dose_ode *ode, double h, double err)
 {
-    struct ode_rosenbrock_state *s = &ode->ms.rosenbrock;
+    struct ode_rosenbrock_state *s = &ode->method_state.rosenbrock;
     const double err_root = pow(err, 1.0 / (double)tableau(ode)->order);
     double fac = dose_larger(dose_smaller(err_root / SAFE, FACL), FACR);
     double hnew = h / fac;
@@ -405,7 +405,7 @@ static void rosenbrock_accepted(struct dose_ode *ode, double h)
         dense_coefficients(ode, tab, 6, 2);
     else
         dense_coefficients(ode, tab, ROS_MAX_STAGES, ROS_MAX_DENSE);
-    ode->ms.rosenbrock.jac_valid = 0;
+    ode->method_state.rosenbrock.jac_valid = 0;
 }
 
 static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
@@ -432,12 +432,14 @@ static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
     }
 }
 
-const ode_method_t ode_method_rodas4 = {
+const ode_method_t dose_ode_method_rodas4 = {
     "rodas4", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
-    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &rosenbrock_rodas4
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas4,
+    {4, 3, 3, 1, 0, 1}
 };
 
-const ode_method_t ode_method_rodas5p = {
+const ode_method_t dose_ode_method_rodas5p = {
     "rodas5p", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
-    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &rosenbrock_rodas5p
+    rosenbrock_control, rosenbrock_accepted, rosenbrock_dense, &dose_rosenbrock_rodas5p,
+    {5, 4, 3, 1, 0, 1}
 };
