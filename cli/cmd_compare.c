@@ -87,6 +87,7 @@ int command_compare(const options_t *o)
 
     int sim_rc = EXIT_DONE;
     for (size_t k = 0; k < n; k++) {
+        series[k].limit = SERIES_FIGURE_LIMIT;
         compare_sink_t sink = {&series[k]};
         int keep = outputs_need_series(&out);
         sim_hooks_t hooks = {keep ? on_sample : NULL, keep ? on_cycle_start : NULL, NULL, &sink};
@@ -113,7 +114,7 @@ int command_compare(const options_t *o)
         if (nwarn) putchar('\n');
         for (size_t k = 0; k < n; k++) table_warnings(stdout, &warnings[k], designs[k].label);
     }
-    fflush(stdout);
+    diag_flush_stdout();
 
     plot_t plot = {"Comparison: the last cycle of each design", "time from the start of the cycle, s", traces, n,
                    NULL, 0};
@@ -128,6 +129,5 @@ int command_compare(const options_t *o)
     }
     free(designs), free(results), free(warnings), free(series), free(traces);
     if (sim_rc != EXIT_DONE) return sim_rc;
-    if (ferror(stdout)) return EXIT_IO;
     return io_rc;
 }

@@ -12,5 +12,5 @@ int command_params(const options_t *o)
         json_params(stdout, o->drive);
     else
         table_params(stdout, o->drive);
-    return fflush(stdout) == 0 && !ferror(stdout) ? EXIT_DONE : EXIT_IO;
+    return EXIT_DONE; /* main says whether stdout could be written */
 }

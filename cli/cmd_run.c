@@ -17,8 +17,8 @@
 #include "warnings.h"
 
 typedef struct run_sink {
-    FILE *csv;          /* NULL: no CSV */
-    const char *csv_path;
+    outfile_t *csv;     /* NULL: no CSV */
+    int csv_failed;     /* a write to the CSV failed: the run stopped, outfile_commit says why */
     series_t *series;   /* NULL: no figure */
     FILE *table;        /* NULL: --json, no rows as we go */
     int drive;
@@ -28,9 +28,10 @@ static int on_sample(const series_point_t *p, void *user, char *why, size_t why_
 {
     run_sink_t *s = user;
     if (s->csv != NULL) {
-        csv_write_point(s->csv, p);
-        if (ferror(s->csv)) {
-            snprintf(why, why_size, "cannot write '%s' (disk full?)", s->csv_path);
+        csv_write_point(s->csv->f, p);
+        if (outfile_failed(s->csv)) {
+            s->csv_failed = 1;
+            snprintf(why, why_size, "cannot write '%s': %s", s->csv->path, strerror(s->csv->error));
             return 1;
         }
     }
@@ -47,6 +48,7 @@ static void on_cycle_end(size_t index, const dose_cycle_t *c, int failed, void *
 {
     run_sink_t *s = user;
     if (s->table != NULL) table_cycles_row(s->table, s->drive, index, c, failed);
+    diag_check_stdout();
 }
 
 /* "dosesim 1.0.0 · hydraulic drive · 3 cycles · examples/hydraulic.ini" above the table. */
@@ -69,10 +71,10 @@ int command_run(const options_t *o)
         design_free(&design);
         return rc;
     }
-    series_t series = {NULL, 0, 0};
-    run_sink_t sink = {out.want_csv ? out.csv.f : NULL, o->csv_path, outputs_need_series(&out) ? &series : NULL,
+    series_t series = {NULL, 0, 0, SERIES_FIGURE_LIMIT};
+    run_sink_t sink = {out.want_csv ? &out.csv : NULL, 0, outputs_need_series(&out) ? &series : NULL,
                        o->json ? NULL : stdout, design.drive};
-    if (sink.csv != NULL) csv_write_header(sink.csv);
+    if (sink.csv != NULL) csv_write_header(sink.csv->f);
     if (!o->json) {
         print_title(&design, o->cycles);
         table_cycles_header(stdout, design.drive);
@@ -89,7 +91,7 @@ int command_run(const options_t *o)
         putchar('\n');
         table_warnings(stdout, &warnings, NULL);
     }
-    fflush(stdout);
+    diag_flush_stdout();
 
     double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);
     for (size_t i = 0; starts != NULL && i < result.ncycles; i++) starts[i] = result.cycles[i].t_start;
@@ -102,13 +104,14 @@ int command_run(const options_t *o)
     report_t report = {&design, &result, &warnings, 1, 0, o->cycles, &plot};
     int io_rc = outputs_finish(&out, &plot, &report);
 
-    if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
+    /* A CSV that could not be written stopped the run: outputs_finish said why, exit status 1. */
+    if (sink.csv_failed) sim_rc = EXIT_IO;
+    else if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
     free(starts);
     warnings_free(&warnings);
     run_result_free(&result);
     series_free(&series);
     design_free(&design);
     if (sim_rc != EXIT_DONE) return sim_rc;
-    if (ferror(stdout)) return EXIT_IO;
     return io_rc;
 }

@@ -138,19 +138,28 @@ int config_read(const char *path, settings_t *out, int *drive)
         return EXIT_USAGE;
     }
     reader_t r = {path, 0, "", out->count, drive, 0};
+    errno = 0;
     char *buf = NULL;
     size_t cap = 0;
     int rc = 0;
-    while (rc == 0 && getline(&buf, &cap, f) >= 0) {
+    ssize_t len;
+    while (rc == 0 && (len = getline(&buf, &cap, f)) >= 0) {
         r.line++;
         char *text = buf;
+        if (strlen(buf) != (size_t)len) { /* the line would end at the NUL, unseen */
+            diag_located("%s:%ld: a NUL byte in the line (not a text file?)", path, r.line);
+            rc = -1;
+            break;
+        }
         if (r.line == 1 && strncmp(text, "\xef\xbb\xbf", 3) == 0) text += 3; /* UTF-8 byte-order mark */
         text = trim(text);
         if (*text == '\0' || *text == '#' || *text == ';') continue;
         rc = *text == '[' ? parse_section(&r, text) : parse_assignment(&r, text, out);
     }
-    if (rc == 0 && ferror(f)) {
-        diag_error("cannot read '%s': %s", path, strerror(errno));
+    /* getline returns -1 at the end of the file and on a failure alike (a read error, no memory
+     * for a long line): only the end of the file is the end of the configuration. */
+    if (rc == 0 && !feof(f)) {
+        diag_error("cannot read '%s': %s", path, strerror(errno != 0 ? errno : EIO));
         rc = -1;
     }
     free(buf);

@@ -6,6 +6,14 @@
 #define DIAG_PRINTF(fmt, args) __attribute__((format(printf, fmt, args)))
 #else
 #define DIAG_PRINTF(fmt, args)
+/* stdout: whether a write to it failed, with the system's reason kept from the first failure
+ * (a full disk, a closed descriptor). diag_check_stdout after writing, diag_flush_stdout to push
+ * out what is buffered; diag_finish_stdout at the end says what failed and turns a success
+ * into EXIT_IO. */
+void diag_check_stdout(void);
+void diag_flush_stdout(void);
+int diag_finish_stdout(int rc);
+
 #endif
 
 /* Exit codes (docs/dosesim.md, "Exit codes"). */
@@ -20,5 +28,13 @@ enum {
 void diag_error(const char *fmt, ...) DIAG_PRINTF(1, 2);
 /* MESSAGE on stderr as it is: for messages that begin with their own location ("pump.ini:12: "). */
 void diag_located(const char *fmt, ...) DIAG_PRINTF(1, 2);
+
+/* stdout: whether a write to it failed, with the system's reason kept from the first failure
+ * (a full disk, a closed descriptor). diag_check_stdout after writing, diag_flush_stdout to push
+ * out what is buffered; diag_finish_stdout at the end says what failed and turns a success
+ * into EXIT_IO. */
+void diag_check_stdout(void);
+void diag_flush_stdout(void);
+int diag_finish_stdout(int rc);
 
 #endif

@@ -27,5 +27,5 @@ int main(int argc, char **argv)
         }
     }
     args_free(&o);
-    return rc;
+    return diag_finish_stdout(rc);
 }

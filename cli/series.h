@@ -1,5 +1,6 @@
 /* The time series of a run: the quantities of the CSV columns and the figure, in a growable
- * buffer (the library never allocates while running; the program may). */
+ * buffer (the library never allocates while running; the program may), thinned as it grows
+ * when it feeds only a figure. */
 #ifndef DOSESIM_SERIES_H
 #define DOSESIM_SERIES_H
 
@@ -19,10 +20,17 @@ typedef struct series_point {
 typedef struct series {
     series_point_t *points;
     size_t count, capacity;
+    size_t limit;   /* 0: every point is kept; else thinned for the figure when it reaches limit
+                       points (series.c), so it never holds more than limit */
 } series_t;
 
+/* The limit of a figure's series: 131072 points, 13 MB, about 2 400 slices of the run's time;
+ * the figure's plot is 866 pixels wide. */
+enum { SERIES_FIGURE_LIMIT = 1 << 17 };
+
 void series_point_from_sample(const dose_sample_t *s, series_point_t *p);
-/* Append a copy. Returns 0, or -1 when the buffer cannot grow (out of memory). */
+/* Append a copy (thinning first when the limit is reached). Returns 0, or -1 when the buffer
+ * cannot grow (out of memory). */
 int series_append(series_t *s, const series_point_t *p);
 void series_free(series_t *s);
 /* Bytes one point takes, for messages about memory. */

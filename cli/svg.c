@@ -271,15 +271,20 @@ static void grid_and_axes(FILE *f, const frame_t *fr, int last_panel, const char
 }
 
 /* Dashed lines where cycles start. Their "cycle N" labels sit in the first panel's title row,
- * where no curve runs, each one only if it clears the title and the label before it. */
+ * where no curve runs, each one only if it clears the title and the label before it. Lines
+ * closer than MARKER_GAP pixels to the one before are left out: a run of thousands of cycles
+ * would otherwise fill the panel with them (and the file with their elements). */
+#define MARKER_GAP 3.0
 static void cycle_markers(FILE *f, const frame_t *fr, const plot_t *p, double label_y, double title_end)
 {
     char label[32];
-    double free_from = title_end;
+    double free_from = title_end, last_x = -HUGE_VAL;
     for (size_t k = 0; k < p->ncycle_starts; k++) {
         double t = p->cycle_starts[k];
         if (t <= fr->x.lo || t >= fr->x.hi) continue;
         double x = px_x(fr, t);
+        if (x < last_x + MARKER_GAP) continue;
+        last_x = x;
         fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#777\" stroke-width=\"1\" "
                    "stroke-dasharray=\"4 3\"/>\n", x, fr->top, x, fr->top + fr->height);
         snprintf(label, sizeof label, "cycle %zu", k + 1);
