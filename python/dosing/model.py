@@ -183,6 +183,16 @@ def _drive_number(drive):
     raise ValueError("drive = %r: must be one of %s" % (drive, ", ".join(map(repr, DRIVES))))
 
 
+def _c_string(text, what):
+    """text as the C string the library reads. C strings end at a NUL, so a name or a label
+    with one inside would be cut there silently ("dispenser.bore\\0x" setting dispenser.bore)."""
+    if not isinstance(text, str):
+        raise TypeError("%s must be a str, not %s" % (what, type(text).__name__))
+    if "\0" in text:
+        raise ValueError("%s %r contains a NUL character" % (what, text))
+    return text.encode()
+
+
 # ---- records -----------------------------------------------------------------------------------
 
 def _struct_fields(struct_type):
@@ -514,12 +524,18 @@ class Model:
 
     # -- errors --
 
-    def _raise_pending(self, rc):
+    def _raise_pending(self, rc, function):
         exc, self._cb.pending = self._cb.pending, None
         if hasattr(exc, "add_note"):
-            message = self._cdll.dose_last_error(self._h).decode() if self._h else ""
-            exc.add_note("(raised inside a libdose callback; the library said: %s)"
-                         % (message or _lib.strerror(rc)))
+            # A call that evaluates a hook without running (dose_set on a model at its initial
+            # state places the plunger on the cam) may go on after the hook failed and succeed:
+            # then the library has nothing to say, and "success" would be the wrong word.
+            message = self._cdll.dose_last_error(self._h).decode() if self._h and rc < 0 else ""
+            if rc < 0:
+                exc.add_note("(raised inside a libdose callback during %s; the library said: %s)"
+                             % (function, message or _lib.strerror(rc)))
+            else:
+                exc.add_note("(raised inside a libdose callback during %s)" % function)
         raise exc
 
     def _error(self, rc, function, cls=None):
@@ -532,7 +548,7 @@ class Model:
         """Raise what a C call's result means: a Python exception from a hook first, then a
         negative code as a DoseError."""
         if self._cb.pending is not None:
-            self._raise_pending(rc)
+            self._raise_pending(rc, function)
         if rc < 0:
             raise self._error(rc, function)
         return rc
@@ -540,10 +556,10 @@ class Model:
     # -- parameters --
 
     def __setitem__(self, name, value):
-        cname = name.encode()
+        cname = _c_string(name, "a parameter name")
         if isinstance(value, str):
             function = "dose_set_string"
-            rc = self._cdll.dose_set_string(self._handle, cname, value.encode())
+            rc = self._cdll.dose_set_string(self._handle, cname, _c_string(value, "%s: the value" % name))
         else:
             function = "dose_set"
             try:
@@ -552,7 +568,7 @@ class Model:
                 raise TypeError("%s: value %r is neither a number nor a label" % (name, value)) from None
             rc = self._cdll.dose_set(self._handle, cname, number)
         if self._cb.pending is not None:
-            self._raise_pending(rc)
+            self._raise_pending(rc, "%s(%s)" % (function, name))
         if rc < 0:
             cls = InvalidParameterError if rc in (EINVAL, ERANGE) else None
             err = self._error(rc, function, cls)
@@ -561,7 +577,7 @@ class Model:
 
     def __getitem__(self, name):
         value = ctypes.c_double()
-        rc = self._cdll.dose_get(self._handle, name.encode(), ctypes.byref(value))
+        rc = self._cdll.dose_get(self._handle, _c_string(name, "a parameter name"), ctypes.byref(value))
         if rc < 0:
             err = self._error(rc, "dose_get")
             err.parameter = name
@@ -649,7 +665,7 @@ class Model:
         c = _lib.new(_lib.Cycle)
         rc = self._cdll.dose_run_cycle(self._handle, ctypes.byref(c))
         if self._cb.pending is not None:
-            self._raise_pending(rc)
+            self._raise_pending(rc, "dose_run_cycle")
         if rc < 0:
             err = self._error(rc, "dose_run_cycle")
             if rc == ESTALL:
@@ -762,11 +778,17 @@ class Model:
 
         fn = _lib.CAM_FN(cam)
         self._check(self._cdll.dose_set_cam(self._handle, fn, None), "dose_set_cam")
-        self._cam, self._cam_fn = f, fn
         law = self["cam.law"]
         if law != "user":
+            try:
+                self["cam.law"] = "user"  # evaluates the new hook when the model is at its start
+            except BaseException:
+                # the hook failed: the model goes back to its law and hook as before the call
+                self._cdll.dose_set_cam(self._handle, self._cam_fn or _lib.CAM_FN(), None)
+                self._cdll.dose_set_string(self._handle, b"cam.law", law.encode())
+                raise
             self._law_before_cam_hook = law
-            self["cam.law"] = "user"
+        self._cam, self._cam_fn = f, fn
 
     def set_observer(self, f, interval=0.0):
         """Call ``f(sample)`` (a :class:`Sample`) every ``interval`` seconds of model time (0:
@@ -821,7 +843,7 @@ class ParamsView(Mapping):
             raise KeyError(name)
         raw = ctypes.c_double()
         m = self._model
-        rc = m._cdll.dose_get(m._handle, name.encode(), ctypes.byref(raw))
+        rc = m._cdll.dose_get(m._handle, _c_string(name, "a parameter name"), ctypes.byref(raw))
         if rc < 0:
             raise m._error(rc, "dose_get")
         return Parameter(name=name, value=_typed(info, raw.value), raw=raw.value,

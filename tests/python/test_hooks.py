@@ -164,6 +164,20 @@ class CamHookTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             m.run_cycle()
 
+    def test_a_cam_hook_that_fails_when_set_is_reported_truly_and_changes_nothing(self):
+        # Setting cam.law = user on a model at its start places the plunger on the new law: a
+        # broken hook fails there, inside a dose_set_string that itself succeeds.
+        m = dosing.Model("cam", cam__law="harmonic")
+        before = m.state
+        with self.assertRaises(ValueError) as cm:
+            m.set_cam(lambda phi: (0.0, 0.0))  # two values instead of three
+        notes = " ".join(getattr(cm.exception, "__notes__", []))
+        self.assertNotIn("success", notes)
+        self.assertIn("dose_set_string(cam.law)", notes)
+        self.assertEqual(m["cam.law"], "harmonic")
+        self.assertEqual(m.state, before)
+        self.assertGreater(m.run_cycle().v_delivered, 0.0)  # the harmonic law, no hook
+
     def test_cam_hook_needs_the_cam_drive(self):
         with self.assertRaises(ValueError):
             dosing.Model("hydraulic").set_cam(lambda phi: (0.0, 0.0, 0.0))

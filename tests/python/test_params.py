@@ -234,5 +234,37 @@ class RefusalTest(unittest.TestCase):
             self.assertIn(name, str(cm.exception))
 
 
+class StringsAndTypes(unittest.TestCase):
+    """What cannot reach C as the caller meant it is refused before it gets there."""
+
+    def test_a_nul_in_a_name_is_a_value_error_and_sets_nothing(self):
+        m = dosing.Model("hydraulic")
+        before = m["dispenser.bore"]
+        with self.assertRaises(ValueError) as cm:
+            m["dispenser.bore\0x"] = 0.03
+        self.assertIn("NUL", str(cm.exception))
+        self.assertEqual(m["dispenser.bore"], before)
+        with self.assertRaises(ValueError):
+            m["dispenser.bore\0"]
+
+    def test_a_nul_in_a_label_is_a_value_error_and_sets_nothing(self):
+        m = dosing.Model("cam")
+        with self.assertRaises(ValueError) as cm:
+            m["cam.law"] = "poly5\0junk"
+        self.assertIn("NUL", str(cm.exception))
+        self.assertEqual(m["cam.law"], "poly7")
+        with self.assertRaises(ValueError):
+            m["dispenser.bore"] = "0.03\0"
+        self.assertEqual(m["dispenser.bore"], 0.02)
+
+    def test_a_name_that_is_not_a_string_is_a_type_error(self):
+        m = dosing.Model("hydraulic")
+        for name in (5, None, b"dispenser.bore", 2.5):
+            with self.assertRaises(TypeError, msg=repr(name)):
+                m[name] = 1
+            with self.assertRaises(TypeError, msg=repr(name)):
+                m[name]
+
+
 if __name__ == "__main__":
     unittest.main()
