@@ -57,7 +57,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind abi-check abi-baseline bench install uninstall clean help single-file
+        check-valgrind check-tsan fuzz fuzz-build abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
 
@@ -71,6 +71,8 @@ help:
 	@echo "make check         install missing test packages (as root) and run every test"
 	@echo "make check-sanitize  all C tests built with ASan and UBSan"
 	@echo "make check-valgrind  all C tests under valgrind"
+	@echo "make check-tsan    the threaded tests built with ThreadSanitizer"
+	@echo "make fuzz          each libFuzzer target of tests/fuzz for FUZZ_SECONDS=$(FUZZ_SECONDS) (clang)"
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
@@ -161,6 +163,57 @@ check-valgrind: check-deps
 	@command -v valgrind >/dev/null || { echo "check-valgrind needs valgrind (apt-get install valgrind)"; exit 1; }
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind CFLAGS="-O1 -g" \
 	    TEST_WRAPPER="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect" check-c
+
+# ---- fuzzing ---------------------------------------------------------------------------------
+
+# libFuzzer targets in tests/fuzz/ (docs/testing.md): the library and the command line's sources
+# built again with clang's sanitizers and coverage. `make fuzz` runs each target for FUZZ_SECONDS
+# on a copy of its committed seeds (tests/fuzz/corpus/TARGET, read only) in build/fuzz/corpus;
+# a crash or a finding stops it and leaves the input as build/fuzz/crash-*.
+FUZZ_CC ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_FLAGS := -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FUZZ_SRCS := $(sort $(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_BINS := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz/%,$(FUZZ_SRCS))
+FUZZ_LIB_OBJS := $(patsubst src/%.c,$(BUILD)/fuzz/obj/%.o,$(LIB_SRCS))
+FUZZ_CLI_OBJS := $(patsubst cli/%.c,$(BUILD)/fuzz/cli/%.o,$(filter-out cli/main.c,$(CLI_SRCS)))
+
+$(BUILD)/fuzz/obj/%.o: src/%.c $(LIB_HDRS) Makefile
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(STD) $(WARNINGS) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -Iinclude -Isrc -c $< -o $@
+
+$(BUILD)/fuzz/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(STD) $(WARNINGS) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -Iinclude -c $< -o $@
+
+$(BUILD)/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_OBJS) $(FUZZ_CLI_OBJS) include/dose.h $(wildcard cli/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(STD) $(WARNINGS) $(FUZZ_FLAGS) -fsanitize=fuzzer -Iinclude -Icli -o $@ $< $(FUZZ_CLI_OBJS) \
+	    $(FUZZ_LIB_OBJS) -lm
+
+fuzz-build: $(FUZZ_BINS)
+
+fuzz: $(FUZZ_BINS)
+	@for b in $(FUZZ_BINS); do t=$$(basename $$b); mkdir -p $(BUILD)/fuzz/corpus/$$t; \
+	    echo "== $$t, $(FUZZ_SECONDS) s"; \
+	    ./$$b -max_total_time=$(FUZZ_SECONDS) -timeout=30 -rss_limit_mb=2048 -close_fd_mask=3 \
+	        -print_final_stats=1 -artifact_prefix=$(BUILD)/fuzz/ $(BUILD)/fuzz/corpus/$$t tests/fuzz/corpus/$$t \
+	        >$(BUILD)/fuzz/$$t.log 2>&1; rc=$$?; \
+	    grep -E "^#[0-9]+ *DONE|^stat::(number_of_executed_units|peak_rss_mb)" $(BUILD)/fuzz/$$t.log; \
+	    if [ $$rc -ne 0 ]; then tail -n 60 $(BUILD)/fuzz/$$t.log; \
+	        echo "fuzz: $$t failed (the input is in $(BUILD)/fuzz/, the log $(BUILD)/fuzz/$$t.log)"; exit 1; fi; \
+	done
+
+# ---- threads ---------------------------------------------------------------------------------
+
+# The tests that run models in threads (with hooks and observers), built with ThreadSanitizer:
+# any data race fails them.
+TSAN_TESTS := test_model_threads
+check-tsan: check-deps
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/tsan CFLAGS="-O1 -g -fsanitize=thread -fno-omit-frame-pointer" \
+	    LDFLAGS="-fsanitize=thread" $(patsubst %,$(BUILD)/tsan/tests/%,$(TSAN_TESTS))
+	@for t in $(TSAN_TESTS); do echo "== $$t (ThreadSanitizer)"; \
+	    TSAN_OPTIONS="halt_on_error=1 exitcode=66" ./$(BUILD)/tsan/tests/$$t || exit 1; done
 
 # ---- ABI -------------------------------------------------------------------------------------
 
