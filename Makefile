@@ -122,6 +122,12 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tes
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
 
+# The allocation-failure test reaches the library's allocations through link-time wrappers.
+ALLOC_WRAP := -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
+$(BUILD)/tests/test_alloc_failure: tests/test_alloc_failure.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tests/support/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support $(LDFLAGS) $(ALLOC_WRAP) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
+
 check-deps:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh
 
