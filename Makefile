@@ -57,7 +57,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind check-tsan fuzz fuzz-build abi-check abi-baseline bench install uninstall clean help single-file
+        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help single-file
 
 all: lib cli
 
@@ -165,8 +165,8 @@ check-sanitize: check-deps
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/sanitize CFLAGS="$(SAN_FLAGS)" \
 	    LDFLAGS="-fsanitize=address,undefined" check-c
 
-check-valgrind: check-deps
-	@command -v valgrind >/dev/null || { echo "check-valgrind needs valgrind (apt-get install valgrind)"; exit 1; }
+check-valgrind:
+	@PYTHON=$(PYTHON) sh tools/check-deps.sh valgrind
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind CFLAGS="-O1 -g" \
 	    TEST_WRAPPER="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect" check-c
 
@@ -197,9 +197,13 @@ $(BUILD)/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_OBJS) $(FUZZ_CLI_OBJS) include/dose.h
 	$(FUZZ_CC) $(STD) $(WARNINGS) $(FUZZ_FLAGS) -fsanitize=fuzzer -Iinclude -Icli -o $@ $< $(FUZZ_CLI_OBJS) \
 	    $(FUZZ_LIB_OBJS) -lm
 
-fuzz-build: $(FUZZ_BINS)
+fuzz-deps:
+	@PYTHON=$(PYTHON) FUZZ_CC=$(FUZZ_CC) sh tools/check-deps.sh fuzz
 
-fuzz: $(FUZZ_BINS)
+fuzz-build: fuzz-deps
+	@$(MAKE) --no-print-directory $(FUZZ_BINS)
+
+fuzz: fuzz-build
 	@for b in $(FUZZ_BINS); do t=$$(basename $$b); mkdir -p $(BUILD)/fuzz/corpus/$$t; \
 	    echo "== $$t, $(FUZZ_SECONDS) s"; \
 	    ./$$b -max_total_time=$(FUZZ_SECONDS) -timeout=30 -rss_limit_mb=2048 -close_fd_mask=3 \
@@ -215,7 +219,8 @@ fuzz: $(FUZZ_BINS)
 # The tests that run models in threads (with hooks and observers), built with ThreadSanitizer:
 # any data race fails them.
 TSAN_TESTS := test_model_threads
-check-tsan: check-deps
+check-tsan:
+	@PYTHON=$(PYTHON) sh tools/check-deps.sh tsan
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/tsan CFLAGS="-O1 -g -fsanitize=thread -fno-omit-frame-pointer" \
 	    LDFLAGS="-fsanitize=thread" $(patsubst %,$(BUILD)/tsan/tests/%,$(TSAN_TESTS))
 	@for t in $(TSAN_TESTS); do echo "== $$t (ThreadSanitizer)"; \

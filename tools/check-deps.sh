@@ -1,9 +1,31 @@
 #!/bin/sh
 # Make sure the packages the tests need are there: install them through apt-get when running
-# as root, otherwise stop with a one-line message naming what is missing.
+# as root, otherwise stop with a one-line message naming what is missing. With arguments, the
+# packages of those extra jobs too: fuzz (make fuzz: clang and its libFuzzer runtime), tsan
+# (make check-tsan), valgrind (make check-valgrind).
 set -u
 PYTHON=${PYTHON:-python3}
 missing=""
+can_link() { # can_link COMPILER FLAGS...: a C program with a fuzzer entry point builds and links
+    tmp=$(mktemp -d) || return 1
+    printf '#include <stddef.h>\n#include <stdint.h>\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }\n' >"$tmp/t.c"
+    cc_=$1; shift
+    "$cc_" "$@" -o "$tmp/t" "$tmp/t.c" >/dev/null 2>&1; ok=$?
+    rm -rf "$tmp"
+    return $ok
+}
+for job in "$@"; do
+    case $job in
+    fuzz)
+        if ! command -v "${FUZZ_CC:-clang}" >/dev/null 2>&1; then missing="$missing clang libclang-rt-dev"
+        elif ! can_link "${FUZZ_CC:-clang}" -fsanitize=fuzzer,address,undefined; then missing="$missing libclang-rt-dev"; fi ;;
+    tsan)
+        printf 'int main(void) { return 0; }\n' | ${CC:-cc} -fsanitize=thread -x c -o /dev/null - >/dev/null 2>&1 ||
+            missing="$missing libtsan2" ;;
+    valgrind) command -v valgrind >/dev/null 2>&1 || missing="$missing valgrind" ;;
+    *) echo "check-deps: unknown job '$job' (fuzz, tsan, valgrind)"; exit 1 ;;
+    esac
+done
 have_header() { printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <%s>\n' "$1" |
     ${CC:-cc} -E -x c - >/dev/null 2>&1; }
 have_header cmocka.h || missing="$missing libcmocka-dev"

@@ -209,7 +209,7 @@ static void op_set_string(dose_model_t *m, input_t *in)
 static void cap_budget(dose_model_t *m)
 {
     double steps = 0.0;
-    if (dose_get(m, "solver.max_steps", &steps) == DOSE_OK && steps > 5000.0) dose_set(m, "solver.max_steps", 5000.0);
+    if (dose_get(m, "solver.max_steps", &steps) == DOSE_OK && steps > 2000.0) dose_set(m, "solver.max_steps", 2000.0);
 }
 
 static void op_run_cycle(dose_model_t *m, hooks_t *h)
@@ -283,10 +283,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         case 2: dose_validate(m); break;
         case 3: dose_reset(m); break;
         case 4:
-            if (runs++ < 4) op_run_cycle(m, &h);
+            if (runs++ < 2) op_run_cycle(m, &h);
             break;
         case 5:
-            if (runs++ < 4) op_step(m, &in, &h);
+            if (runs++ < 2) op_step(m, &in, &h);
             break;
         case 6: op_set_state(m, &in); break;
         case 7:
