@@ -137,6 +137,13 @@ int config_read(const char *path, settings_t *out, int *drive)
         diag_error("cannot read '%s': %s", path, strerror(errno));
         return EXIT_USAGE;
     }
+    int rc = config_parse(f, path, out, drive);
+    fclose(f);
+    return rc;
+}
+
+int config_parse(FILE *f, const char *path, settings_t *out, int *drive)
+{
     reader_t r = {path, 0, "", out->count, drive, 0};
     errno = 0;
     char *buf = NULL;
@@ -163,6 +170,5 @@ int config_read(const char *path, settings_t *out, int *drive)
         rc = -1;
     }
     free(buf);
-    fclose(f);
     return rc == 0 ? EXIT_DONE : EXIT_USAGE;
 }

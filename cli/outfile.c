@@ -4,6 +4,7 @@
  *     permissions are kept;
  *   - a FIFO, a character or block device, a socket: opened and written directly, never
  *     created, truncated or replaced (dosesim run --csv /dev/stdout, a FIFO to a plotter);
+ *     so is the file that is the standard output or error (/dev/stdout redirected to a file);
  *   - a symbolic link: resolved, and its target handled as above, so the link stays a link;
  *     a link whose target does not exist is refused rather than guessed at;
  *   - a directory: refused.
@@ -64,7 +65,16 @@ static void track(char *tmp, int on)
     }
 }
 
-typedef enum { TARGET_NEW, TARGET_REGULAR, TARGET_SPECIAL } target_kind_t;
+typedef enum { TARGET_NEW, TARGET_REGULAR, TARGET_SPECIAL, TARGET_STDOUT, TARGET_STDERR } target_kind_t;
+
+/* Whether st is the file open as descriptor fd: --csv /dev/stdout with stdout redirected to a
+ * file resolves to that file, which is written through the descriptor (at its offset, after
+ * what was printed) rather than replaced. */
+static int is_open_as(const struct stat *st, int fd)
+{
+    struct stat open_st;
+    return fstat(fd, &open_st) == 0 && open_st.st_dev == st->st_dev && open_st.st_ino == st->st_ino;
+}
 
 /* What o->path names, with o->target set to the file to write (a link's target). Says why and
  * returns -1 when it cannot be an output. */
@@ -111,15 +121,21 @@ static int resolve_target(outfile_t *o, target_kind_t *kind, struct stat *st)
         diag_error("cannot write '%s': is a directory", path);
         return -1;
     }
-    *kind = S_ISREG(st->st_mode) ? TARGET_REGULAR : TARGET_SPECIAL;
+    if (!S_ISREG(st->st_mode))
+        *kind = TARGET_SPECIAL;
+    else
+        *kind = is_open_as(st, STDOUT_FILENO) ? TARGET_STDOUT : is_open_as(st, STDERR_FILENO) ? TARGET_STDERR
+                                                                                           : TARGET_REGULAR;
     return 0;
 }
 
 /* A FIFO, device or socket: written in place. Opening a FIFO waits for its reader, as the
  * shell's "> fifo" does. */
-static int open_special(outfile_t *o)
+static int open_special(outfile_t *o, target_kind_t kind)
 {
-    int fd = open(o->target, O_WRONLY | O_NOCTTY);
+    int fd = kind == TARGET_STDOUT   ? dup(STDOUT_FILENO)
+             : kind == TARGET_STDERR ? dup(STDERR_FILENO)
+                                     : open(o->target, O_WRONLY | O_NOCTTY);
     if (fd < 0 || (o->f = fdopen(fd, "w")) == NULL) {
         diag_error("cannot write '%s': %s", o->path, strerror(errno));
         if (fd >= 0) close(fd);
@@ -179,7 +195,7 @@ int outfile_open(outfile_t *o, const char *path)
     target_kind_t kind;
     struct stat st;
     int rc = resolve_target(o, &kind, &st);
-    if (rc == 0) rc = kind == TARGET_SPECIAL ? open_special(o) : open_temporary(o, kind, &st);
+    if (rc == 0) rc = kind == TARGET_NEW || kind == TARGET_REGULAR ? open_temporary(o, kind, &st) : open_special(o, kind);
     if (rc != 0) {
         free(o->target);
         o->target = NULL;

@@ -101,6 +101,21 @@ class SpecialTargets(TempDirTestCase):
         self.assert_no_temporaries()
         self.assert_no_temporaries(self.path("data"))
 
+    def test_a_link_to_the_standard_output_writes_to_it(self):
+        # --csv /dev/stdout with stdout redirected to a file, through a link of the test's own
+        os.symlink("/proc/self/fd/1", self.path("to-stdout"))
+        with open(self.path("captured.txt"), "w") as out:
+            r = subprocess.run([DOSESIM, "run", "--cycles", "1", "--csv", "to-stdout"], cwd=self.dir, stdout=out,
+                               stderr=subprocess.PIPE, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(os.readlink(self.path("to-stdout")), "/proc/self/fd/1")
+        with open(self.path("captured.txt")) as f:
+            text = f.read()
+        self.assertIn(CSV_HEADER + "\n", text)  # the CSV and the table, both in the file
+        self.assertIn("hydraulic drive", text)
+        self.assertGreater(text.count("\n"), 1000)
+        self.assert_no_temporaries()
+
     def test_a_link_to_nothing_is_refused(self):
         os.symlink("missing.csv", self.path("link.csv"))
         r = self.dosesim("run", "--csv", "link.csv")
