@@ -175,7 +175,8 @@ check-valgrind:
 # libFuzzer targets in tests/fuzz/ (docs/testing.md): the library and the command line's sources
 # built again with clang's sanitizers and coverage. `make fuzz` runs each target for FUZZ_SECONDS
 # on a copy of its committed seeds (tests/fuzz/corpus/TARGET, read only) in build/fuzz/corpus;
-# a crash or a finding stops it and leaves the input as build/fuzz/crash-*.
+# a crash or a finding stops it and leaves the input as build/fuzz/crash-*. (stdout is closed;
+# stderr, where the targets and the sanitizers report, goes to build/fuzz/TARGET.log.)
 FUZZ_CC ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_FLAGS := -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -206,10 +207,10 @@ fuzz-build: fuzz-deps
 fuzz: fuzz-build
 	@for b in $(FUZZ_BINS); do t=$$(basename $$b); mkdir -p $(BUILD)/fuzz/corpus/$$t; \
 	    echo "== $$t, $(FUZZ_SECONDS) s"; \
-	    ./$$b -max_total_time=$(FUZZ_SECONDS) -timeout=30 -rss_limit_mb=2048 -close_fd_mask=3 \
+	    ./$$b -max_total_time=$(FUZZ_SECONDS) -timeout=30 -rss_limit_mb=2048 -close_fd_mask=1 \
 	        -print_final_stats=1 -artifact_prefix=$(BUILD)/fuzz/ $(BUILD)/fuzz/corpus/$$t tests/fuzz/corpus/$$t \
 	        >$(BUILD)/fuzz/$$t.log 2>&1; rc=$$?; \
-	    grep -E "^#[0-9]+ *DONE|^stat::(number_of_executed_units|peak_rss_mb)" $(BUILD)/fuzz/$$t.log; \
+	    grep -E "^#[0-9]+[[:space:]]*DONE|^stat::(number_of_executed_units|peak_rss_mb)" $(BUILD)/fuzz/$$t.log; \
 	    if [ $$rc -ne 0 ]; then tail -n 60 $(BUILD)/fuzz/$$t.log; \
 	        echo "fuzz: $$t failed (the input is in $(BUILD)/fuzz/, the log $(BUILD)/fuzz/$$t.log)"; exit 1; fi; \
 	done
