@@ -1,6 +1,9 @@
 """Configuration files that cannot be read whole, bytes a terminal would act on, and a long run's
-figure in bounded memory."""
+figure in bounded memory, with every extreme kept."""
+import csv
+import math
 import os
+import re
 import resource
 import subprocess
 import unittest
@@ -75,6 +78,47 @@ class FigureMemory(TempDirTestCase):
             svg = f.read()
         self.assertIn("600 cycles", svg)
         self.assertIn("start of a cycle", svg)
+
+    def test_the_thinned_figure_keeps_every_extreme(self):
+        # 300 cycles at DT = 2 ms: about 230 000 samples, thinned as the run goes. Each curve's
+        # highest and lowest point in the figure is where the CSV's extremes fall on the panel's
+        # value axis (read off the axis' own tick labels), to the 0.1 px the path is written in.
+        r = self.dosesim("run", "--cycles", "300", "--sample", "0.002", "--svg", "run.svg", "--csv", "run.csv")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        columns = {"omega": ("omega (rad/s)", 1.0), "x": ("x (m)", 1e3), "v": ("v (m/s)", 1e3),
+                   "p_pow": ("p_pow (Pa)", 1e-6), "p_disp": ("p_disp (Pa)", 1e-6),
+                   "flows": ("Q1 (m^3/s)", 1e6), "flows2": ("Q2 (m^3/s)", 1e6),
+                   "motor_torque": ("motor_torque (N*m)", 1.0)}
+        with open(self.path("run.csv")) as f:
+            reader = csv.reader(f)
+            header = next(reader)
+            index = {name: header.index(col) for name, (col, _) in columns.items()}
+            lo = {name: math.inf for name in columns}
+            hi = {name: -math.inf for name in columns}
+            rows = 0
+            for row in reader:
+                rows += 1
+                for name, k in index.items():
+                    v = float(row[k])
+                    lo[name], hi[name] = min(lo[name], v), max(hi[name], v)
+        self.assertGreater(rows, 131072)  # more than the series holds (SERIES_FIGURE_LIMIT): thinned
+        with open(self.path("run.svg")) as f:
+            svg = f.read()
+        for panel_id, body in re.findall(r'<g class="panel" id="panel-([a-z_]+)">(.*?)</g>', svg, re.S):
+            ticks = [(float(y) - 4.0, float(v)) for y, v in
+                     re.findall(r'<text x="63.0" y="([-\d.]+)" text-anchor="end"[^>]*>([-\d.]+)</text>', body)]
+            (y0, v0), (y1, v1) = ticks[0], ticks[-1]
+            paths = re.findall(r'<path fill="none"[^>]* d="([^"]+)"', body)
+            names = [panel_id] if panel_id != "flows" else ["flows", "flows2"]
+            self.assertEqual(len(paths), len(names), panel_id)
+            for name, d in zip(names, paths):
+                ys = [float(y) for y in re.findall(r'[ML]([-\d.]+) ([-\d.]+)', d) for y in y[1:]]
+                self.assertLess(len(ys), 4 * 870, name)  # at most four points per pixel column
+                scale = columns[name][1]
+                def y_of(v):
+                    return y0 + (v * scale - v0) / (v1 - v0) * (y1 - y0)
+                self.assertAlmostEqual(min(ys), y_of(hi[name]), delta=0.11, msg=name)
+                self.assertAlmostEqual(max(ys), y_of(lo[name]), delta=0.11, msg=name)
 
 
 if __name__ == "__main__":
