@@ -116,6 +116,23 @@ class SpecialTargets(TempDirTestCase):
         self.assertGreater(text.count("\n"), 1000)
         self.assert_no_temporaries()
 
+    def test_two_outputs_that_are_one_file_are_refused(self):
+        self.write("out.svg", "old\n")
+        os.symlink("out.svg", self.path("link.html"))
+        r = self.dosesim("run", "--svg", "out.svg", "--report", "link.html")
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr, "dosesim: --svg 'out.svg' and --report 'link.html' are the same file\n")
+        self.assertEqual(sorted(os.listdir(self.dir)), ["link.html", "out.svg"])
+        with open(self.path("out.svg")) as f:
+            self.assertEqual(f.read(), "old\n")
+        r = self.dosesim("run", "--csv", "out.csv", "--svg", "./out.csv")  # new, by two paths
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr, "dosesim: --csv 'out.csv' and --svg './out.csv' are the same file\n")
+        null = self.device("null", MEM_NULL)  # one device for two outputs is fine
+        r = self.dosesim("run", "--cycles", "1", "--csv", "null", "--svg", "./null")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assert_device(null, MEM_NULL)
+
     def test_a_link_to_nothing_is_refused(self):
         os.symlink("missing.csv", self.path("link.csv"))
         r = self.dosesim("run", "--csv", "link.csv")
