@@ -95,6 +95,7 @@ int command_compare(const options_t *o)
 
     int sim_rc = EXIT_DONE;
     for (size_t k = 0; k < n; k++) {
+        series[k].limit = SERIES_FIGURE_LIMIT;
         compare_sink_t sink = {&series[k]};
         int keep = outputs_need_series(&out);
         sim_hooks_t hooks = {keep ? on_sample : NULL, keep ? on_cycle_start : NULL, NULL, &sink};
@@ -123,7 +124,7 @@ int command_compare(const options_t *o)
     }
     int verdict_rc = compare_verdict_print(&verdict, o, designs, results, n);
     compare_verdict_free(&verdict);
-    fflush(stdout);
+    diag_flush_stdout();
 
     plot_t plot = {"Comparison: the last cycle of each design", "time from the start of the cycle, s", traces, n,
                    NULL, 0};
@@ -143,6 +144,5 @@ int command_compare(const options_t *o)
     }
     free(designs), free(results), free(warnings), free(series), free(traces);
     if (sim_rc != EXIT_DONE) return sim_rc;
-    if (ferror(stdout)) return EXIT_IO;
     return io_rc != EXIT_DONE ? io_rc : verdict_rc;
 }

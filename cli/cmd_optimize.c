@@ -282,7 +282,7 @@ int command_optimize(const options_t *o)
     }
     problem_t p;
     int rc = problem_setup(&p, o);
-    outfile_t log = {NULL, NULL, NULL}, best_file = {NULL, NULL, NULL}, report = {NULL, NULL, NULL};
+    outfile_t log = {NULL, NULL, NULL, NULL, 0}, best_file = {NULL, NULL, NULL, NULL, 0}, report = {NULL, NULL, NULL, NULL, 0};
     if (rc == EXIT_DONE && open_outputs(o, &log, &best_file, &report) != 0) rc = EXIT_USAGE;
     if (rc == EXIT_DONE && problem_alloc(&p, o->budget) != 0) {
         diag_error("out of memory for %ld evaluations", o->budget);

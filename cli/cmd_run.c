@@ -20,8 +20,8 @@
 #include "warnings.h"
 
 typedef struct run_sink {
-    FILE *csv;          /* NULL: no CSV */
-    const char *csv_path;
+    outfile_t *csv;     /* NULL: no CSV */
+    int csv_failed;     /* a write to the CSV failed: the run stopped, outfile_commit says why */
     series_t *series;   /* NULL: no figure */
     FILE *table;        /* NULL: --json, no rows as we go */
     int drive;
@@ -31,9 +31,10 @@ static int on_sample(const series_point_t *p, void *user, char *why, size_t why_
 {
     run_sink_t *s = user;
     if (s->csv != NULL) {
-        csv_write_point(s->csv, p);
-        if (ferror(s->csv)) {
-            snprintf(why, why_size, "cannot write '%s' (disk full?)", s->csv_path);
+        csv_write_point(s->csv->f, p);
+        if (outfile_failed(s->csv)) {
+            s->csv_failed = 1;
+            snprintf(why, why_size, "cannot write '%s': %s", s->csv->path, strerror(s->csv->error));
             return 1;
         }
     }
@@ -50,6 +51,7 @@ static void on_cycle_end(size_t index, const dose_cycle_t *c, int failed, void *
 {
     run_sink_t *s = user;
     if (s->table != NULL) table_cycles_row(s->table, s->drive, index, c, failed);
+    diag_check_stdout();
 }
 
 /* "dosesim 1.0.0 · hydraulic drive · 3 cycles · examples/hydraulic.ini" above the table. */
@@ -117,7 +119,7 @@ int command_run(const options_t *o)
         return EXIT_USAGE;
     }
     outputs_t out;
-    outfile_t config_out = {NULL, NULL, NULL};
+    outfile_t config_out = {NULL, NULL, NULL, NULL, 0};
     if ((rc = outputs_open(&out, o)) == EXIT_DONE && o->write_config_path != NULL &&
         outfile_open(&config_out, o->write_config_path) != 0) {
         outputs_abort(&out);
@@ -128,10 +130,10 @@ int command_run(const options_t *o)
         design_free(&design);
         return rc;
     }
-    series_t series = {NULL, 0, 0};
-    run_sink_t sink = {out.want_csv ? out.csv.f : NULL, o->csv_path, outputs_need_series(&out) ? &series : NULL,
+    series_t series = {NULL, 0, 0, SERIES_FIGURE_LIMIT};
+    run_sink_t sink = {out.want_csv ? &out.csv : NULL, 0, outputs_need_series(&out) ? &series : NULL,
                        o->json ? NULL : stdout, design.drive};
-    if (sink.csv != NULL) csv_write_header(sink.csv);
+    if (sink.csv != NULL) csv_write_header(sink.csv->f);
     if (!o->json) {
         print_title(&design, o->cycles);
         table_cycles_header(stdout, design.drive);
@@ -152,7 +154,7 @@ int command_run(const options_t *o)
     }
     if (req.count > 0 && !o->json) putchar('\n'), requirements_table(stdout, &req, verdict.values, NULL);
     int verdict_rc = req.count > 0 && !verdict.met ? EXIT_UNMET : EXIT_DONE;
-    fflush(stdout);
+    diag_flush_stdout();
 
     double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);
     for (size_t i = 0; starts != NULL && i < result.ncycles; i++) starts[i] = result.cycles[i].t_start;
@@ -167,7 +169,9 @@ int command_run(const options_t *o)
     if (o->write_config_path != NULL && write_config(&config_out, &design) != EXIT_DONE) io_rc = EXIT_IO;
     requirements_free(&req);
 
-    if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
+    /* A CSV that could not be written stopped the run: outputs_finish said why, exit status 1. */
+    if (sink.csv_failed) sim_rc = EXIT_IO;
+    else if (sim_rc != EXIT_DONE) diag_error("%s", result.error);
     size_t suspicious = warnings_suspicious(&warnings);
     if (sim_rc == EXIT_DONE && o->strict && suspicious > 0) {
         diag_error("--strict: %zu warning%s about results no real pump gives (above)", suspicious,
@@ -180,6 +184,5 @@ int command_run(const options_t *o)
     series_free(&series);
     design_free(&design);
     if (sim_rc != EXIT_DONE) return sim_rc;
-    if (ferror(stdout)) return EXIT_IO;
     return io_rc != EXIT_DONE ? io_rc : verdict_rc;
 }

@@ -143,24 +143,39 @@ int config_read(const char *path, settings_t *out, int *drive)
         diag_error("cannot read '%s': %s", path, strerror(errno));
         return EXIT_USAGE;
     }
+    int rc = config_parse(f, path, out, drive);
+    fclose(f);
+    return rc;
+}
+
+int config_parse(FILE *f, const char *path, settings_t *out, int *drive)
+{
     reader_t r = {path, 0, "", out->count, drive, 0, 0};
+    errno = 0;
     char *buf = NULL;
     size_t cap = 0;
     int rc = 0;
+    ssize_t len;
     /* every bad line is reported, not only the first */
-    while (getline(&buf, &cap, f) >= 0) {
+    while ((len = getline(&buf, &cap, f)) >= 0) {
         r.line++;
         char *text = buf;
+        if (strlen(buf) != (size_t)len) { /* the line would end at the NUL, unseen */
+            diag_located("%s:%ld: a NUL byte in the line (not a text file?)", path, r.line);
+            rc = -1;
+            continue;
+        }
         if (r.line == 1 && strncmp(text, "\xef\xbb\xbf", 3) == 0) text += 3; /* UTF-8 byte-order mark */
         text = trim(text);
         if (*text == '\0' || *text == '#' || *text == ';') continue;
         if ((*text == '[' ? parse_section(&r, text) : parse_assignment(&r, text, out)) != 0) rc = -1;
     }
-    if (rc == 0 && ferror(f)) {
-        diag_error("cannot read '%s': %s", path, strerror(errno));
+    /* getline returns -1 at the end of the file and on a failure alike (a read error, no memory
+     * for a long line): only the end of the file is the end of the configuration. */
+    if (!feof(f)) {
+        diag_error("cannot read '%s': %s", path, strerror(errno != 0 ? errno : EIO));
         rc = -1;
     }
     free(buf);
-    fclose(f);
     return rc == 0 ? EXIT_DONE : EXIT_USAGE;
 }
