@@ -5,6 +5,7 @@
  * who computes a row, never what it holds. */
 #include "study.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -43,6 +44,12 @@ static void fingerprint(study_t *s)
     }
     const design_table_t *t = &s->table;
     for (size_t k = 0; k < t->nparams; k++) fnv_text(&h, t->names[k]);
+    /* the requirements make columns: a resume or a merge with others would mix rows */
+    for (size_t k = 0; k < s->req.count; k++) fnv_text(&h, s->req.items[k].text);
+    if (s->req.count > 0) {
+        snprintf(text, sizeof text, "target %.17g", s->target_dose);
+        fnv_text(&h, text);
+    }
     for (size_t k = 0; k < t->nvalues; k++) fnv_text(&h, t->pool + t->offsets[k]);
     snprintf(s->fingerprint, sizeof s->fingerprint, "%016llx", (unsigned long long)h);
 }
@@ -75,6 +82,16 @@ int study_build(study_t *s, const options_t *o)
     int rc = design_build(&s->base, o->nconfigs ? o->configs[0] : NULL, o->drive, o->overrides, o->noverrides);
     if (rc != EXIT_DONE) return rc;
     if ((rc = design_table_build(&s->table, o, s->base.drive)) != EXIT_DONE) return rc;
+    criterion_names_init(&s->names);
+    s->target_dose = o->target_dose;
+    if (o->require_path != NULL &&
+        requirements_read(&s->req, &s->names, o->require_path, isfinite(o->target_dose), s->cycles) != 0)
+        return EXIT_USAGE;
+    if (s->req.count > STUDY_MAX_REQUIREMENTS) {
+        diag_error("--require '%s': %zu requirements; a sweep's rows carry at most %d", o->require_path,
+                   s->req.count, (int)STUDY_MAX_REQUIREMENTS);
+        return EXIT_USAGE;
+    }
     size_t n = s->table.ndesigns;
     s->npositions = n > s->shard_k ? (n - s->shard_k + s->shard_m - 1) / s->shard_m : 0;
     if (s->npositions == 0) {
@@ -90,6 +107,7 @@ size_t study_design_index(const study_t *s, size_t position) { return s->shard_k
 
 void study_free(study_t *s)
 {
+    requirements_free(&s->req);
     design_table_free(&s->table);
     design_free(&s->base);
 }

@@ -9,7 +9,9 @@
 #include <stdint.h>
 
 #include "args.h"
+#include "criterion.h"
 #include "design.h"
+#include "requirements.h"
 #include "study_design.h"
 
 typedef enum { STUDY_CSV = 0, STUDY_JSONL = 1 } study_format_t;
@@ -24,7 +26,14 @@ typedef struct study {
     size_t shard_k, shard_m;    /* this process computes designs k, k + m, k + 2m, ... (k 0-based) */
     size_t npositions;          /* designs in the shard */
     char fingerprint[17];       /* 16 hex digits */
+    /* --require FILE: a margin column per requirement and `feasible` (cli/study_verdict.h) */
+    criterion_names_t names;
+    requirements_t req;         /* count 0: no --require */
+    double target_dose;         /* --target-dose, m^3; NaN when not given */
 } study_t;
+
+/* The most requirements a sweep's rows carry (the margins are kept per design). */
+enum { STUDY_MAX_REQUIREMENTS = 32 };
 
 /* Build the study of a sweep's options. Returns EXIT_DONE, or EXIT_USAGE after a message. */
 int study_build(study_t *s, const options_t *o);

@@ -27,7 +27,7 @@ study_column_t *study_columns(const study_t *s, size_t *count)
 {
     size_t nfig;
     const figure_t *figs = figures_list(&nfig);
-    size_t n = 1 + s->table.nparams + 3 + 2 * (1 + nfig);
+    size_t n = 1 + s->table.nparams + 3 + 2 * (1 + nfig) + (s->req.count > 0 ? s->req.count + 1 : 0);
     study_column_t *c = calloc(n, sizeof *c);
     if (c == NULL) return NULL;
     size_t k = 0;
@@ -49,16 +49,25 @@ study_column_t *study_columns(const study_t *s, size_t *count)
             snprintf(c[k].unit, sizeof c->unit, "%s", si_unit(&figs[j]));
         }
     }
+    /* --require: a margin per requirement, named by its text (in the unit of its left side), then
+     * the verdict */
+    for (size_t j = 0; j < s->req.count; j++, k++) snprintf(c[k].name, sizeof c->name, "%s", s->req.items[j].text);
+    if (s->req.count > 0) snprintf(c[k++].name, sizeof c->name, "feasible");
     *count = n;
     return c;
 }
+
+static void csv_text(FILE *f, const char *text);
 
 void study_write_header(FILE *f, const study_t *s)
 {
     if (s->format != STUDY_CSV) return;
     size_t n;
     study_column_t *c = study_columns(s, &n);
-    for (size_t k = 0; c != NULL && k < n; k++) fprintf(f, "%s%s", k ? "," : "", c[k].name);
+    for (size_t k = 0; c != NULL && k < n; k++) {
+        if (k) fputc(',', f);
+        csv_text(f, c[k].name); /* a requirement's text may hold a comma: min(a, b) <= 1 */
+    }
     fputc('\n', f);
     free(c);
 }
@@ -135,6 +144,25 @@ static void figures(FILE *f, const study_t *s, const char *prefix, const dose_cy
     }
 }
 
+/* --require's cells: each margin (empty, or null, when it has no value) and feasible 0/1. */
+static void verdict(FILE *f, const study_t *s, const study_result_t *r)
+{
+    if (s->req.count == 0) return;
+    for (size_t k = 0; k < s->req.count; k++) {
+        if (s->format == STUDY_CSV) {
+            fputc(',', f);
+            if (isfinite(r->margins[k])) number(f, r->margins[k], s->format);
+        } else {
+            fputs(", ", f);
+            escape_json(f, s->req.items[k].text);
+            fputs(": ", f);
+            number(f, r->margins[k], s->format);
+        }
+    }
+    key(f, s, "", "feasible");
+    fputs(r->feasible ? "1" : "0", f);
+}
+
 char *study_row_text(const study_t *s, const study_result_t *r)
 {
     char *text = NULL;
@@ -168,6 +196,7 @@ char *study_row_text(const study_t *s, const study_result_t *r)
     fprintf(f, "%ld", r->cycles_done);
     figures(f, s, "", r->have_last ? &r->last : NULL);
     figures(f, s, "first.", r->have_first ? &r->first : NULL);
+    verdict(f, s, r);
     if (json) fputc('}', f);
     if (fclose(f) != 0) {
         free(text);

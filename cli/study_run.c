@@ -4,7 +4,9 @@
  * that is smaller. Steps are those attempted, accepted or rejected, as the library counts them. */
 #include "study_run.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *result_status_word(result_status_t status)
@@ -52,7 +54,9 @@ static result_status_t status_of(int code)
     return code == DOSE_ESTALL ? RESULT_STALLED : code == DOSE_EMAXSTEPS ? RESULT_STEP_CAP : RESULT_FAILED;
 }
 
-void study_run_design(const study_t *s, size_t index, void *model_mem, study_result_t *r)
+/* The design's cycles, each kept in all[] (s->cycles slots, or NULL) for the requirements. */
+static void run_design(const study_t *s, size_t index, void *model_mem, study_result_t *r, dose_cycle_t *all,
+                       size_t *nall)
 {
     memset(r, 0, sizeof *r);
     r->index = index;
@@ -85,6 +89,7 @@ void study_run_design(const study_t *s, size_t index, void *model_mem, study_res
         c.size = sizeof c;
         int rc = dose_run_cycle(m, &c);
         used += c.nsteps + c.nrejected; /* the library's budget counts every step attempted */
+        if (all != NULL) all[(*nall)++] = c;
         if (i == 0) r->first = c, r->have_first = 1;
         r->last = c, r->have_last = 1;
         if (rc < 0) {
@@ -99,4 +104,35 @@ void study_run_design(const study_t *s, size_t index, void *model_mem, study_res
         }
         r->cycles_done = i + 1;
     }
+}
+
+/* The verdict of --require on the cycles run: the same figures and rule as optimize's log
+ * (cli/study_verdict.c): feasible when every cycle ran, without cavitation or a stall, and
+ * every requirement is met. */
+static void judge(const study_t *s, study_result_t *r, const dose_cycle_t *cycles, size_t ncycles)
+{
+    double values[CRITERION_MAX_NAMES];
+    int ran = r->status == RESULT_OK;
+    criterion_input_t in = {cycles, ncycles, !ran, s->target_dose};
+    criterion_values(&s->names, &in, values);
+    int met = requirements_margins(&s->req, values, r->margins);
+    r->feasible = ran && met && values[s->names.cavitation] == 0.0 && values[s->names.stalled] == 0.0;
+}
+
+void study_run_design(const study_t *s, size_t index, void *model_mem, study_result_t *r)
+{
+    if (s->req.count == 0) {
+        run_design(s, index, model_mem, r, NULL, NULL);
+        return;
+    }
+    dose_cycle_t *cycles = calloc((size_t)s->cycles, sizeof *cycles);
+    size_t ncycles = 0;
+    run_design(s, index, model_mem, r, cycles, &ncycles);
+    if (cycles == NULL) { /* no memory for the verdict: no margins, not feasible (nothing claimed) */
+        for (size_t k = 0; k < s->req.count; k++) r->margins[k] = (double)NAN;
+        r->feasible = 0;
+        return;
+    }
+    judge(s, r, cycles, ncycles);
+    free(cycles);
 }

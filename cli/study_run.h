@@ -24,6 +24,9 @@ typedef struct study_result {
     long cycles_done;           /* cycles that ran to their end */
     int have_first, have_last;  /* figures of the first and the last cycle run (a failed one's so far) */
     dose_cycle_t first, last;
+    /* with --require: each requirement's margin (NaN: no value) and the verdict */
+    double margins[STUDY_MAX_REQUIREMENTS];
+    int feasible;
 } study_result_t;
 
 /* "ok", "invalid", "stalled", "step_cap", "failed". */

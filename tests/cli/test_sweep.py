@@ -411,5 +411,48 @@ class Mpi(TempDirTestCase):
         self.assertEqual(r.stderr.count("unknown parameter 'nosuch'"), 1, r.stderr)
 
 
+class Requirements(TempDirTestCase):
+    """sweep --require: a margin column per requirement and feasible, as optimize's log and
+    run --require judge a design; --report writes the study's report."""
+
+    def test_margins_and_verdict_agree_with_run_require(self):
+        self.write("req.txt", "duration <= 1.6\np_disp_max <= 7e6\ndose_spread <= 0.01  # between the cycles\n")
+        r = self.dosesim("sweep", "--vary", "line.delivery_pressure=4e6:9e6:3", "--cycles", "2", "--out", "s.csv",
+                         "--require", "req.txt", "--report", "s.html", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(self.path("s.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(list(rows[0])[-4:], ["duration <= 1.6", "p_disp_max <= 7e6", "dose_spread <= 0.01", "feasible"])
+        for row in rows:
+            self.assertAlmostEqual(float(row["duration <= 1.6"]), 1.6 - float(row["duration"]), delta=1e-12)
+            self.assertAlmostEqual(float(row["p_disp_max <= 7e6"]), 7e6 - float(row["p_disp_max"]), delta=1e-6)
+            met = all(float(row[k]) >= 0 for k in ("duration <= 1.6", "p_disp_max <= 7e6", "dose_spread <= 0.01"))
+            self.assertEqual(row["feasible"], "1" if met and row["status"] == "ok" else "0")
+        # the 9 MPa design exceeds the pressure limit: it is infeasible, the 4 MPa one is not
+        self.assertEqual([row["feasible"] for row in rows][0], "1")
+        self.assertEqual([row["feasible"] for row in rows][2], "0")
+        # the same verdict as run --require gives for that design
+        r = self.dosesim("run", "--cycles", "2", "--set", "line.delivery_pressure=9e6", "--require", "req.txt")
+        self.assertEqual(r.returncode, 4)
+        with open(self.path("s.html"), encoding="utf-8") as f:
+            html = f.read()
+        self.assertIn('id="heatmap"', html)
+        self.assertIn("line.delivery_pressure", html)
+
+    def test_report_needs_a_csv_and_requirements_change_the_study(self):
+        self.write("req.txt", "duration <= 1.6\n")
+        r = self.dosesim("sweep", "--vary", "dispenser.bore=0.018,0.02", "--out", "s.jsonl", "--report", "s.html")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--report needs --out FILE.csv", r.stderr)
+        fingerprints = []
+        for extra in ([], ["--require", "req.txt"]):
+            r = self.dosesim("sweep", "--vary", "dispenser.bore=0.018,0.02", "--cycles", "1", "--out", "s.csv",
+                             "--quiet", *extra)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(self.path("s.csv.meta.json")) as f:
+                fingerprints.append(json.load(f)["study"])
+        # the requirements make columns: a resume or merge must not mix rows with and without them
+        self.assertNotEqual(fingerprints[0], fingerprints[1])
+
 if __name__ == "__main__":
     unittest.main()
