@@ -1,4 +1,5 @@
 /* Parameters by name: the table, validation of single values, rules across parameters. */
+#include <math.h>
 #include <string.h>
 
 #include "test_util.h"
@@ -258,6 +259,35 @@ static void test_creation_and_caller_memory(void **state)
     assert_string_equal(dose_last_error(NULL), "no model (NULL)");
 }
 
+/* Cam angles typed to a few digits are accepted within 1e-4 of the turn and scaled to close it:
+ * a cycle then equals the one with the exact angles to the shares' precision, and a sum off by
+ * more is refused. */
+static void test_cam_angles_close_the_turn_within_a_tolerance(void **state)
+{
+    (void)state;
+    dose_model_t *exact = dose_model_new(DOSE_DRIVE_CAM), *typed = dose_model_new(DOSE_DRIVE_CAM);
+    assert_int_equal(dose_set(typed, "cam.rise", 3.14159), DOSE_OK);
+    assert_int_equal(dose_set(typed, "cam.return", 3.14159), DOSE_OK);
+    assert_int_equal(dose_validate(typed), DOSE_OK);
+    dose_cycle_t a, b;
+    memset(&a, 0, sizeof a), memset(&b, 0, sizeof b);
+    a.size = b.size = sizeof a;
+    assert_int_equal(dose_run_cycle(exact, &a), DOSE_OK);
+    assert_int_equal(dose_run_cycle(typed, &b), DOSE_OK);
+    /* the same shares of the turn (1/2 and 1/2): the same cycle to the integrator's tolerance */
+    assert_true(fabs(b.duration / a.duration - 1.0) < 1e-5);
+    assert_true(fabs(b.v_delivered / a.v_delivered - 1.0) < 1e-5);
+    assert_true(fabs(b.forward_duration / a.forward_duration - 1.0) < 1e-5);
+    /* unscaled, the rise would end 2.65e-6 rad early and the turn 5.3e-6 rad short; a share of
+     * the rise that differs tells the scaling apart from the refusal */
+    assert_int_equal(dose_set(typed, "cam.rise", 3.2), DOSE_OK);
+    assert_int_equal(dose_set(typed, "cam.return", 3.0), DOSE_OK);
+    assert_int_equal(dose_validate(typed), DOSE_EINCONSISTENT);
+    assert_non_null(strstr(dose_last_error(typed), "must be 2*pi to within"));
+    dose_model_free(exact);
+    dose_model_free(typed);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -266,6 +296,7 @@ int main(void)
         cmocka_unit_test(test_every_parameter_refuses_bad_values),
         cmocka_unit_test(test_labels),
         cmocka_unit_test(test_rules_across_parameters),
+        cmocka_unit_test(test_cam_angles_close_the_turn_within_a_tolerance),
         cmocka_unit_test(test_creation_and_caller_memory),
     };
     return cmocka_run_group_tests_name("params", tests, NULL, NULL);

@@ -34,7 +34,7 @@ class ConfigErrors(TempDirTestCase):
         r = self.dosesim(*args)
         self.assertEqual(r.returncode, 2)
         self.assertEqual(r.stderr.splitlines(), [
-            "pump.ini:3: cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = 6.14159265359: must be 2*pi "
+            "pump.ini:3: cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = 6.14159265359: must be 2*pi to within 0.000628319 "
             "(3 + 0 + 3.14159 + 0)",
             "pump.ini:4: cam.eccentricity = 0.05: its magnitude must be smaller than cam.base_radius (0.04)"])
 

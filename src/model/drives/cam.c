@@ -367,17 +367,25 @@ static void cam_state_scales(const dose_model_t *m, double *scale)
 
 /* ---- parameters, derived constants, rules, state, figures --------------------------------- */
 
+/* The four angles may miss 2*pi by CAM_TURN_TOLERANCE (angles typed to five or six digits:
+ * 3.14159 + 3.14159); beyond the old 1e-9 they are scaled to close the turn exactly, so that the
+ * shares of the turn are kept and nothing depends on how pi was written. */
+#define CAM_TURN_TOLERANCE 1e-4
+#define CAM_TURN_EXACT 1e-9
+
 static void cam_derive(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
     const cam_params_t *cp = cam_params(m);
     cam_data_t *cd = cam_data_mut(m);
     const double lengths[4] = {cp->rise, cp->dwell_top, cp->return_angle, cp->dwell_bottom};
+    double sum = lengths[0] + lengths[1] + lengths[2] + lengths[3];
+    double scale = sum > 0.0 && fabs(sum - DOSE_TWO_PI) > CAM_TURN_EXACT * DOSE_TWO_PI ? DOSE_TWO_PI / sum : 1.0;
     double start = 0.0;
     for (int k = 0; k < 4; k++) {
         cd->phase_start[k] = start;
-        cd->phase_length[k] = lengths[k];
-        start += lengths[k];
+        cd->phase_length[k] = scale == 1.0 ? lengths[k] : lengths[k] * scale;
+        start += cd->phase_length[k];
     }
     double r2 = cp->base_radius * cp->base_radius - cp->eccentricity * cp->eccentricity;
     cd->s0 = r2 > 0.0 ? sqrt(r2) : 0.0;
@@ -388,11 +396,12 @@ static void cam_validate(const dose_model_t *m, dose_rule_report_t *r)
 {
     const cam_params_t *cp = cam_params(m);
     double sum = cp->rise + cp->dwell_top + cp->return_angle + cp->dwell_bottom;
-    if (fabs(sum - DOSE_TWO_PI) > 1e-9 * DOSE_TWO_PI)
+    if (!(fabs(sum - DOSE_TWO_PI) <= CAM_TURN_TOLERANCE * DOSE_TWO_PI))
         dose_rule_broken(r,
-                         "cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = %.12g: must be 2*pi "
-                         "(%g + %g + %g + %g)",
-                         sum, cp->rise, cp->dwell_top, cp->return_angle, cp->dwell_bottom);
+                         "cam.rise + cam.dwell_top + cam.return + cam.dwell_bottom = %.12g: must be 2*pi to within "
+                         "%g (%g + %g + %g + %g)",
+                         sum, CAM_TURN_TOLERANCE * DOSE_TWO_PI, cp->rise, cp->dwell_top, cp->return_angle,
+                         cp->dwell_bottom);
     if (!(fabs(cp->eccentricity) < cp->base_radius))
         dose_rule_broken(r, "cam.eccentricity = %g: its magnitude must be smaller than cam.base_radius (%g)",
                          cp->eccentricity, cp->base_radius);
