@@ -227,6 +227,7 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-install
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
+	@$(MAKE) --no-print-directory docs-check
 	@$(MAKE) --no-print-directory check-sil
 	@$(MAKE) --no-print-directory check-firmware
 	@$(MAKE) --no-print-directory check-drive

@@ -16,7 +16,11 @@ Three checks, each failing with the file and line of the drift:
    standard library's doctest module, with ELLIPSIS and NORMALIZE_WHITESPACE), so what a
    document says a call prints is what it prints.
 
-3. References that resolve. Every relative link [text](path) or [text](path#anchor) names a file
+3. C examples that build and run. Every ```c block that holds a `main` is compiled as it stands
+   with -std=c99 -Wall -Wextra -Werror against include/dose.h and the static library, and run:
+   it must exit with 0 (an example checks what it shows and returns nonzero otherwise).
+
+4. References that resolve. Every relative link [text](path) or [text](path#anchor) names a file
    of the repository (and a heading of it), and no document cites a file that is not in the
    repository.
 
@@ -124,6 +128,29 @@ def check_examples(path, text):
     return ["%s: %d example(s) print otherwise than written:\n%s" % (path, failed, "".join(report))] if failed else []
 
 
+def check_c_examples(path, text):
+    import tempfile
+    blocks = [b for b in re.findall(r"```c\n(.*?)```", text, re.S) if re.search(r"\bint main\s*\(", b)]
+    problems = []
+    library = os.path.join(os.path.dirname(os.path.abspath(DOSESIM)), "libdose.a")
+    for k, block in enumerate(blocks):
+        with tempfile.TemporaryDirectory(prefix="docs-check-") as tmp:
+            source, program = os.path.join(tmp, "example.c"), os.path.join(tmp, "example")
+            with open(source, "w", encoding="utf-8") as f:
+                f.write(block)
+            cc = [os.environ.get("CC", "cc"), "-std=c99", "-Wall", "-Wextra", "-Werror", "-I",
+                  os.path.join(ROOT, "include"), source, library, "-lm", "-o", program]
+            r = subprocess.run(cc, capture_output=True, text=True)
+            if r.returncode != 0:
+                problems.append("%s: C example %d does not build:\n%s" % (path, k + 1, r.stderr))
+                continue
+            r = subprocess.run([program], capture_output=True, text=True, timeout=300, cwd=tmp)
+            if r.returncode != 0:
+                problems.append("%s: C example %d exits with %d:\n%s%s" % (path, k + 1, r.returncode, r.stdout,
+                                                                           r.stderr))
+    return problems
+
+
 def slug(heading):
     s = heading.strip().lower()
     s = re.sub(r"[^\w\- ]", "", s)
@@ -171,6 +198,7 @@ def main():
         elif not args.update:
             problems += found
         problems += check_examples(path, text if not args.update else updated)
+        problems += check_c_examples(path, text)
         problems += check_links(path, text)
     for p in problems:
         print(p)

@@ -119,7 +119,9 @@ class Identity(TempDirTestCase):
                     for key, value in cycle.items():
                         if key in ("cycle", "flags", "flag_bits"):
                             continue
-                        self.assertEqual(float(row[prefix + key]), float(value),
+                        # run --json writes null for a figure the drive does not have; the row
+                        # keeps the library's 0 there
+                        self.assertEqual(float(row[prefix + key]), 0.0 if value is None else float(value),
                                          "design %s, %s%s" % (row["index"], prefix, key))
 
 
