@@ -97,7 +97,8 @@ int command_compare(const options_t *o)
     for (size_t k = 0; k < n; k++) {
         compare_sink_t sink = {&series[k]};
         int keep = outputs_need_series(&out);
-        sim_hooks_t hooks = {keep ? on_sample : NULL, keep ? on_cycle_start : NULL, NULL, &sink};
+        sim_hooks_t hooks = {keep ? on_sample : NULL, keep ? on_cycle_start : NULL, NULL, &sink,
+                             o->json || o->report_path != NULL};
         if (simulate(&designs[k], o->cycles, o->sample_interval, &hooks, &results[k]) != EXIT_DONE) {
             sim_rc = EXIT_SIMULATION;
             diag_error("%s: %s", designs[k].label, results[k].error);

@@ -136,7 +136,8 @@ int command_run(const options_t *o)
         print_title(&design, o->cycles);
         table_cycles_header(stdout, design.drive);
     }
-    sim_hooks_t hooks = {sink.csv != NULL || sink.series != NULL ? on_sample : NULL, NULL, on_cycle_end, &sink};
+    sim_hooks_t hooks = {sink.csv != NULL || sink.series != NULL ? on_sample : NULL, NULL, on_cycle_end, &sink,
+                         o->json || out.want_report};
     run_result_t result;
     int sim_rc = simulate(&design, o->cycles, o->sample_interval, &hooks, &result);
 

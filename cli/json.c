@@ -8,6 +8,7 @@
 #include "drive.h"
 #include "escape.h"
 #include "figures.h"
+#include "headline.h"
 #include "number_text.h"
 
 static void number(FILE *f, double v)
@@ -77,6 +78,35 @@ static void setting_value(FILE *f, const design_t *d, const setting_t *s)
     fputs(", \"text\": ", f), escape_json(f, s->value);
 }
 
+/* The headline (cli/headline.h) in SI; null when no cycle completed, and for a figure that
+ * cannot be had (the spread of one cycle, a peak that was not observed). */
+static void headline_object(FILE *f, const run_result_t *r, const char *in)
+{
+    headline_t h;
+    headline_compute(r, &h);
+    if (!h.valid) {
+        fputs("null", f);
+        return;
+    }
+    const struct {
+        const char *key;
+        double value;
+    } members[] = {
+        {"dose", h.dose}, {"flow", h.flow}, {"stroke_rate", h.stroke_rate}, {"cycle_time", h.cycle_time},
+        {"dose_spread", h.dose_spread}, {"q_delivery_peak", h.q_delivery_peak},
+        {"q_delivery_mean", h.q_delivery_mean}, {"q_delivery_pulsation", h.q_delivery_pulsation},
+        {"q_supply_peak", h.q_supply_peak}, {"q_supply_mean", h.q_supply_mean},
+        {"q_supply_pulsation", h.q_supply_pulsation}, {"energy_per_dose", h.energy_per_dose},
+        {"mean_power", h.mean_power},
+    };
+    fprintf(f, "{\"cycle\": %zu, \"dose_spread_cycles\": %zu", h.cycle, h.ncomplete);
+    for (size_t k = 0; k < sizeof members / sizeof members[0]; k++) {
+        fprintf(f, ",\n%s  \"%s\": ", in, members[k].key);
+        number(f, members[k].value);
+    }
+    fputc('}', f);
+}
+
 /* The members of a design (no braces), indented for the top level or inside "designs". */
 static void design_members(FILE *f, const design_t *d, const run_result_t *r, const warnings_t *w, const char *in)
 {
@@ -94,6 +124,7 @@ static void design_members(FILE *f, const design_t *d, const run_result_t *r, co
     }
     fprintf(f, "],\n%s\"status\": \"%s\"", in, status_word(r));
     fprintf(f, ",\n%s\"error\": ", in), string_or_null(f, r->status != DOSE_OK ? r->error : NULL);
+    fprintf(f, ",\n%s\"headline\": ", in), headline_object(f, r, in);
     fprintf(f, ",\n%s\"cycles\": [\n", in);
     for (size_t i = 0; i < r->ncycles; i++) {
         fputs(in, f);

@@ -1,18 +1,25 @@
 /* The cycle loop on dose_run_cycle, with an observer that turns the library's samples into
  * series points. The library calls the observer on its grid, at every event that changes the
  * state or mode, and at the start of each run; consecutive samples that are the very same point
- * (an event right at a cycle's end is also the next cycle's start) are passed on once. */
+ * (an event right at a cycle's end is also the next cycle's start) are passed on once.
+ *
+ * The flows' peaks of each cycle are taken from every accepted step, never from the samples:
+ * the samples of a grid miss the top of a pulse that falls between two of its points. */
 #include "simulate.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "diag.h"
+#include "evaluate.h"
 
 typedef struct observer_context {
-    const sim_hooks_t *hooks;
+    const sim_hooks_t *hooks; /* NULL: only the peaks are wanted */
+    int track_peaks;          /* this observer sees every accepted step: it keeps the peaks */
+    cycle_peaks_t current;    /* the peaks of the cycle that runs */
     series_point_t last;
     int have_last;
     char why[sizeof ((run_result_t *)0)->reason];
@@ -24,9 +31,28 @@ static int same_point(const series_point_t *a, const series_point_t *b)
            a->omega == b->omega && a->p_disp == b->p_disp && a->p_pow == b->p_pow;
 }
 
+static void peaks_start(cycle_peaks_t *p) { p->q_delivery_max = p->q_supply_max = -HUGE_VAL; }
+
+static void peaks_see(cycle_peaks_t *p, const dose_sample_t *s)
+{
+    if (s->q_delivery > p->q_delivery_max) p->q_delivery_max = s->q_delivery;
+    if (s->q_supply > p->q_supply_max) p->q_supply_max = s->q_supply;
+}
+
+/* The peaks seen, NaN where nothing was (or nothing was asked). */
+static cycle_peaks_t peaks_seen(const cycle_peaks_t *p)
+{
+    cycle_peaks_t out = *p;
+    if (!(out.q_delivery_max > -HUGE_VAL)) out.q_delivery_max = NAN;
+    if (!(out.q_supply_max > -HUGE_VAL)) out.q_supply_max = NAN;
+    return out;
+}
+
 static int observe(const dose_sample_t *sample, void *user)
 {
     observer_context_t *ctx = user;
+    if (ctx->track_peaks) peaks_see(&ctx->current, sample);
+    if (ctx->hooks == NULL || ctx->hooks->on_sample == NULL) return 0;
     series_point_t p;
     series_point_from_sample(sample, &p);
     if (ctx->have_last && same_point(&p, &ctx->last)) return 0;
@@ -35,16 +61,39 @@ static int observe(const dose_sample_t *sample, void *user)
     return ctx->hooks->on_sample(&p, ctx->hooks->user, ctx->why, sizeof ctx->why);
 }
 
-static int keep_cycle(run_result_t *r, const dose_cycle_t *c)
+static int keep_cycle(run_result_t *r, const dose_cycle_t *c, const cycle_peaks_t *peaks)
 {
     if (r->ncycles == r->capacity) {
         size_t capacity = r->capacity ? 2 * r->capacity : 16;
         dose_cycle_t *cycles = realloc(r->cycles, capacity * sizeof *cycles);
         if (cycles == NULL) return -1;
-        r->cycles = cycles, r->capacity = capacity;
+        r->cycles = cycles;
+        cycle_peaks_t *kept = realloc(r->peaks, capacity * sizeof *kept);
+        if (kept == NULL) return -1;
+        r->peaks = kept, r->capacity = capacity;
     }
+    r->peaks[r->ncycles] = *peaks;
     r->cycles[r->ncycles++] = *c;
     return 0;
+}
+
+/* The twin of d for the peaks when the run samples a grid: the same settings, so the same steps
+ * (cli/evaluate.h), observed at every step. NULL when not needed or not possible (no memory):
+ * the peaks are then NaN and the run goes on. */
+static dose_model_t *peaks_twin(const design_t *d, const sim_hooks_t *hooks, double sample_interval,
+                                observer_context_t *twin_ctx)
+{
+    if (!hooks->want_peaks || hooks->on_sample == NULL || sample_interval <= 0.0) return NULL;
+    char err[256];
+    dose_model_t *twin = evaluate_model(d, NULL, NULL, 0, err, sizeof err);
+    if (twin == NULL) return NULL;
+    memset(twin_ctx, 0, sizeof *twin_ctx);
+    twin_ctx->track_peaks = 1;
+    if (dose_set_observer(twin, observe, twin_ctx, 0.0) != DOSE_OK) {
+        dose_model_free(twin);
+        return NULL;
+    }
+    return twin;
 }
 
 /* On a terminal only: a line that says which cycle runs, erased before the cycle's row of the
@@ -69,9 +118,16 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
     observer_context_t ctx;
     memset(&ctx, 0, sizeof ctx);
     ctx.hooks = hooks;
-    if (hooks->on_sample != NULL && dose_set_observer(d->model, observe, &ctx, sample_interval) != DOSE_OK) {
+    observer_context_t twin_ctx;
+    dose_model_t *twin = peaks_twin(d, hooks, sample_interval, &twin_ctx);
+    /* Without a grid to sample this observer sees every step and keeps the peaks itself. */
+    ctx.track_peaks = hooks->want_peaks && twin == NULL && (hooks->on_sample == NULL || sample_interval <= 0.0);
+    double interval = hooks->on_sample != NULL ? sample_interval : 0.0;
+    if ((hooks->on_sample != NULL || ctx.track_peaks) &&
+        dose_set_observer(d->model, observe, &ctx, interval) != DOSE_OK) {
         r->status = DOSE_EINVAL;
         snprintf(r->error, sizeof r->error, "%s", dose_last_error(d->model));
+        if (twin != NULL) dose_model_free(twin);
         return EXIT_SIMULATION;
     }
     int show_progress = isatty(STDERR_FILENO);
@@ -81,9 +137,16 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         dose_cycle_t c;
         memset(&c, 0, sizeof c);
         c.size = sizeof c;
+        peaks_start(&ctx.current);
         int rc = dose_run_cycle(d->model, &c);
+        cycle_peaks_t peaks = peaks_seen(&ctx.current);
+        if (twin != NULL) {
+            peaks_start(&twin_ctx.current);
+            dose_run_cycle(twin, NULL); /* it stops where d stopped: the same steps */
+            peaks = peaks_seen(&twin_ctx.current);
+        }
         progress_erase(show_progress);
-        if (keep_cycle(r, &c) != 0) {
+        if (keep_cycle(r, &c, &peaks) != 0) {
             rc = DOSE_ENOMEM;
             snprintf(ctx.why, sizeof ctx.why, "out of memory keeping the figures of %zu cycles", i + 1);
         }
@@ -98,6 +161,7 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         if (rc < 0) break;
     }
     dose_set_observer(d->model, NULL, NULL, 0.0);
+    if (twin != NULL) dose_model_free(twin);
     return r->status == DOSE_OK ? EXIT_DONE : EXIT_SIMULATION;
 }
 
@@ -114,6 +178,8 @@ int run_result_failed_at(const run_result_t *r, size_t index)
 void run_result_free(run_result_t *r)
 {
     free(r->cycles);
+    free(r->peaks);
     r->cycles = NULL;
+    r->peaks = NULL;
     r->ncycles = r->capacity = 0;
 }

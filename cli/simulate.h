@@ -8,9 +8,18 @@
 #include "design.h"
 #include "series.h"
 
+/* The peaks of a cycle's flows at full resolution: over every accepted step and every event the
+ * integrator computed, whatever the sampling interval of the series (which aliases peaks away).
+ * NaN when they were not asked for. */
+typedef struct cycle_peaks {
+    double q_delivery_max; /* Q1, m^3/s */
+    double q_supply_max;   /* Q2, m^3/s */
+} cycle_peaks_t;
+
 typedef struct run_result {
     dose_cycle_t *cycles;  /* the figures of every cycle run; after a failure the last entry is
                               the failed cycle's figures so far */
+    cycle_peaks_t *peaks;  /* one per cycle, beside cycles */
     size_t ncycles, capacity;
     int status;            /* DOSE_OK, or the code that stopped the run (DOSE_ESTALL, ...) */
     char error[640];       /* "cycle N: reason", when status != DOSE_OK */
@@ -26,6 +35,10 @@ typedef struct sim_hooks {
     /* After cycle index ended or failed (failed != 0: the run stops after it). May be NULL. */
     void (*on_cycle_end)(size_t index, const dose_cycle_t *c, int failed, void *user);
     void *user;
+    /* Nonzero: fill r->peaks from every accepted step. With samples on a grid (interval > 0) the
+     * library observes the grid only, so a twin model of the same settings, which takes the very
+     * same steps, is run beside it for the peaks (twice the work, nothing kept but the peaks). */
+    int want_peaks;
 } sim_hooks_t;
 
 /* Run ncycles cycles of d, sampling every sample_interval seconds of model time (0: every
