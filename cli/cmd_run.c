@@ -158,8 +158,9 @@ int command_run(const options_t *o)
     double *starts = malloc((result.ncycles ? result.ncycles : 1) * sizeof *starts);
     for (size_t i = 0; starts != NULL && i < result.ncycles; i++) starts[i] = result.cycles[i].t_start;
     char title[160];
-    snprintf(title, sizeof title, "%s drive%s%s: %zu cycle%s%s", drive_name(design.drive), design.config ? ", " : "",
-             design.config ? design.label : "", result.ncycles, result.ncycles == 1 ? "" : "s",
+    int named = design.config != NULL && strcmp(design.label, drive_name(design.drive)) != 0; /* the drive once */
+    snprintf(title, sizeof title, "%s%s%s drive: %zu cycle%s%s", named ? design.label : "", named ? ", " : "",
+             drive_name(design.drive), result.ncycles, result.ncycles == 1 ? "" : "s",
              result.status == DOSE_ESTALL ? ", the last one stalled" : result.status != DOSE_OK ? ", the last one failed" : "");
     plot_trace_t trace = {design.label, &series, 0, series.count, 0.0, design.drive, 1.0};
     plot_t plot = {title, "time t, s", &trace, 1, starts, starts ? result.ncycles : 0};

@@ -7,10 +7,12 @@
 #include <stdlib.h>
 
 #include "animation.h"
+#include "design_text.h"
 #include "drive.h"
 #include "escape.h"
 #include "figures.h"
-#include "units.h"
+#include "report_headline.h"
+#include "report_parameters.h"
 
 static const char style[] =
     "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;color:#1a1a1a;margin:24px auto;max-width:1010px;"
@@ -34,6 +36,15 @@ static const char style[] =
     "figure svg{max-width:100%;height:auto;border:1px solid #e3e3e3}\n"
     "figcaption{color:#555;font-size:12.5px;margin-top:4px}\n"
     "footer{margin-top:32px;color:#666;font-size:12px;border-top:1px solid #ddd;padding-top:6px}\n"
+    "section.headline{display:flex;flex-wrap:wrap;gap:8px;margin:8px 0 4px}\n"
+    "section.headline h3{flex-basis:100%;font-size:15px;margin:6px 0 0}\n"
+    ".tile{flex:1 1 210px;border:1px solid #d6dde8;background:#f6f8fb;border-radius:4px;padding:6px 10px}\n"
+    ".tile .name{color:#555;font-size:12px}\n"
+    ".tile .value{font-size:20px;font-weight:600;font-variant-numeric:tabular-nums}\n"
+    ".tile .value .unit{font-size:13px;font-weight:400;color:#444}\n"
+    ".tile .detail{color:#555;font-size:12px}\n"
+    "td .si,td.si{color:#777}\n"
+    "td .si{display:block;font-size:11px}\n"
     "code{font-family:'DejaVu Sans Mono',monospace;font-size:12.5px}\n";
 
 static void element(FILE *f, const char *tag, const char *attrs, const char *content)
@@ -169,61 +180,6 @@ static void warnings_section(FILE *f, const report_t *r)
     fputs("</ul>\n", f);
 }
 
-static void format_param(const dose_param_info_t *p, double v, char *out, size_t size)
-{
-    if ((p->flags & DOSE_PARAM_KIND_MASK) == DOSE_PARAM_ENUM && v >= 0 && (int)v < p->nlabels)
-        snprintf(out, size, "%s", p->labels[(int)v]);
-    else
-        snprintf(out, size, "%.6g", v);
-}
-
-static void parameters_table(FILE *f, const report_t *r)
-{
-    char text[96], unit[64];
-    fputs("<div class=\"scroll\"><table class=\"parameters\">\n<thead><tr><th>parameter</th><th>unit</th>", f);
-    if (r->compare)
-        for (size_t d = 0; d < r->n; d++) element(f, "th", "class=\"num\"", r->designs[d].label);
-    else
-        fputs("<th class=\"num\">value</th><th class=\"num\">default</th><th>set in</th>", f);
-    fputs("<th>description</th></tr></thead>\n<tbody>\n", f);
-    int count = dose_param_count();
-    for (int i = 0; i < count; i++) {
-        dose_param_info_t p;
-        if (!drive_param_info(i, -1, &p)) continue;
-        int used = 0, changed = 0;
-        for (size_t d = 0; d < r->n; d++) {
-            used |= (p.drives & (1 << r->designs[d].drive)) != 0;
-            changed |= design_origin(&r->designs[d], p.name) != NULL;
-        }
-        if (!used) continue;
-        fputs(changed ? "<tr class=\"changed\">" : "<tr>", f);
-        fputs("<td><code>", f);
-        escape_xml(f, p.name);
-        fputs("</code></td>", f);
-        element(f, "td", NULL, units_pretty(p.unit, unit, sizeof unit));
-        for (size_t d = 0; d < r->n; d++) {
-            const design_t *des = &r->designs[d];
-            double v = 0.0;
-            if (p.drives & (1 << des->drive)) {
-                dose_get(des->model, p.name, &v);
-                format_param(&p, v, text, sizeof text);
-            } else {
-                snprintf(text, sizeof text, "\xe2\x80\x94");
-            }
-            element(f, "td", "class=\"num\"", text);
-            if (!r->compare) {
-                format_param(&p, des->drive == DOSE_DRIVE_CAM ? p.default_cam : p.default_hydraulic, text, sizeof text);
-                element(f, "td", "class=\"num\"", text);
-                const char *origin = design_origin(des, p.name);
-                element(f, "td", NULL, origin ? origin : "default");
-            }
-        }
-        element(f, "td", NULL, p.doc);
-        fputs("</tr>\n", f);
-    }
-    fputs("</tbody></table></div>\n", f);
-}
-
 void report_write(FILE *f, const report_t *r)
 {
     char title[256], solver[96];
@@ -233,8 +189,7 @@ void report_write(FILE *f, const report_t *r)
         for (size_t d = 0; d < r->n && used < sizeof title; d++)
             used += (size_t)snprintf(title + used, sizeof title - used, "%s %s", d ? "," : "", r->designs[d].label);
     } else {
-        snprintf(title, sizeof title, "Dosing system, %s drive%s%s", drive_name(first->drive),
-                 first->config ? ": " : "", first->config ? first->label : "");
+        design_title(first, title, sizeof title);
     }
     solver_text(first, solver, sizeof solver);
 
@@ -251,13 +206,26 @@ void report_write(FILE *f, const report_t *r)
         fprintf(f, "%ld cycle%s%s \xc2\xb7 solver ", r->cycles, r->cycles == 1 ? "" : "s",
                 r->compare ? " per design, the last one compared" : "");
     escape_xml(f, solver);
-    if (!r->compare) {
-        fputs(" \xc2\xb7 configuration: ", f);
-        escape_xml(f, first->config ? first->config : "built-in defaults");
-    }
     fputs(" \xc2\xb7 libdose ", f);
     escape_xml(f, dose_version_string());
     fputs("</p>\n", f);
+    for (size_t d = 0; d < r->n; d++) {
+        fputs("<p class=\"meta design\">", f);
+        if (r->compare) {
+            fputs("<strong>", f);
+            escape_xml(f, r->designs[d].label);
+            fputs(":</strong> ", f);
+        }
+        design_describe_xml(f, &r->designs[d]);
+        fputs("</p>\n", f);
+    }
+
+    fputs("<h2 id=\"headline\">Headline</h2>\n", f);
+    for (size_t d = 0; d < r->n; d++)
+        report_headline(f, &r->results[d], r->compare ? r->designs[d].label : NULL);
+    fputs("<p class=\"meta\">Figures of the last complete cycle (the first starts from rest). Mean flows are the "
+          "cycle's volumes over its duration; peaks are taken over every integration step, whatever --sample; "
+          "pulsation = (peak \xe2\x88\x92 mean)/mean.</p>\n", f);
 
     warnings_section(f, r);
     fputs("<h2 id=\"figures\">Cycle figures</h2>\n", f);
@@ -275,8 +243,9 @@ void report_write(FILE *f, const report_t *r)
     fputs("</figcaption>\n</figure>\n", f);
 
     fputs("<h2 id=\"parameters\">Parameters</h2>\n", f);
-    fputs("<p>Values in SI units; rows set by the configuration or the command line are highlighted.</p>\n", f);
-    parameters_table(f, r);
+    fputs("<p>Values in engineering units with the SI value beside (the unit the library, config files and --set "
+          "take without a unit); rows set by the configuration or the command line are highlighted.</p>\n", f);
+    report_parameters(f, r);
 
     fputs("<footer>Made by dosesim with libdose ", f);
     escape_xml(f, dose_version_string());
