@@ -27,6 +27,8 @@ enum {
     PANEL_HEIGHT = 118, /* plot area */
     PANEL_GAP = 16,
     FOOTER = 50,        /* time tick labels and axis label */
+    CYCLE_ROW = 16,     /* the row of cycle labels above the first panel, when there are cycles */
+    CYCLE_LABEL_GAP = 4, /* px between two cycle labels */
     Y_TICKS = 5,
     X_TICKS = 10
 };
@@ -270,25 +272,73 @@ static void grid_and_axes(FILE *f, const frame_t *fr, int last_panel, const char
              time_label);
 }
 
-/* Dashed lines where cycles start. Their "cycle N" labels sit in the first panel's title row,
- * where no curve runs, each one only if it clears the title and the label before it. */
-static void cycle_markers(FILE *f, const frame_t *fr, const plot_t *p, double label_y, double title_end)
+/* Dashed lines where cycles start (the first, at the axis' left edge, needs none). */
+static void cycle_markers(FILE *f, const frame_t *fr, const plot_t *p)
 {
-    char label[32];
-    double free_from = title_end;
     for (size_t k = 0; k < p->ncycle_starts; k++) {
         double t = p->cycle_starts[k];
         if (t <= fr->x.lo || t >= fr->x.hi) continue;
         double x = px_x(fr, t);
         fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#777\" stroke-width=\"1\" "
                    "stroke-dasharray=\"4 3\"/>\n", x, fr->top, x, fr->top + fr->height);
-        snprintf(label, sizeof label, "cycle %zu", k + 1);
-        double width = 6.0 * (double)strlen(label);
-        if (label_y > 0.0 && x - width / 2 > free_from + 8) {
-            text(f, x, label_y, "middle", "font-size=\"10.5\" fill=\"#555\"", label);
-            free_from = x + width / 2;
-        }
     }
+}
+
+/* Width of a cycle label in px: DejaVu Sans at CYCLE_FONT px, about 0.64 em per digit or
+ * letter of "cycle " (tests/cli/test_svg.py checks the labels apart with the same estimate). */
+#define CYCLE_FONT 10.5
+static double label_width(const char *s) { return 0.64 * CYCLE_FONT * (double)strlen(s); }
+
+/* The px span [*a, *b] of cycle k on the time axis: from its start to the next one's (the
+ * axis' end for the last). */
+static void cycle_span(const frame_t *fr, const plot_t *p, size_t k, double *a, double *b)
+{
+    double t0 = fmax(p->cycle_starts[k], fr->x.lo);
+    double t1 = k + 1 < p->ncycle_starts ? fmin(p->cycle_starts[k + 1], fr->x.hi) : fr->x.hi;
+    *a = px_x(fr, t0), *b = px_x(fr, t1);
+}
+
+/* Whether labels of the given form, one every `every` cycles from the first, fit their spans
+ * with a gap: each label is centred on its cycle and must stay clear of the next one drawn. */
+static int labels_fit(const frame_t *fr, const plot_t *p, size_t every, int words)
+{
+    char label[32];
+    double prev_end = -HUGE_VAL;
+    for (size_t k = 0; k < p->ncycle_starts; k += every) {
+        double a, b;
+        cycle_span(fr, p, k, &a, &b);
+        snprintf(label, sizeof label, words ? "cycle %zu" : "%zu", k + 1);
+        double w = label_width(label), mid = (a + b) / 2;
+        if (mid - w / 2 < prev_end + CYCLE_LABEL_GAP) return 0;
+        prev_end = mid + w / 2;
+    }
+    return 1;
+}
+
+/* The cycles' labels, in a row of their own above the first panel, each centred on its cycle:
+ * "cycle 1", "cycle 2", ... when they all fit; else "cycle" at the row's left and the numbers;
+ * else the numbers of every 2nd, 5th, 10th, 20th, 50th, ... cycle from the first (1, 3, 5, ... or
+ * 1, 6, 11, ...), the smallest step at which they stay apart. */
+static void cycle_labels(FILE *f, const frame_t *fr, const plot_t *p, double y)
+{
+    if (p->ncycle_starts < 2) return;
+    int words = labels_fit(fr, p, 1, 1);
+    size_t every = 1;
+    for (size_t base = 1; !words && !labels_fit(fr, p, every, 0); ) {
+        if (every == base) every = 2 * base;
+        else if (every == 2 * base) every = 5 * base;
+        else base *= 10, every = base;
+    }
+    char label[32];
+    fprintf(f, "<g class=\"cycle-labels\" data-every=\"%zu\" font-size=\"%.1f\" fill=\"#555\">\n", every, CYCLE_FONT);
+    if (!words) text(f, fr->left - 7, y, "end", "font-style=\"italic\"", "cycle");
+    for (size_t k = 0; k < p->ncycle_starts; k += every) {
+        double a, b;
+        cycle_span(fr, p, k, &a, &b);
+        snprintf(label, sizeof label, words ? "cycle %zu" : "%zu", k + 1);
+        text(f, (a + b) / 2, y, "middle", "class=\"cycle\"", label);
+    }
+    fputs("</g>\n", f);
 }
 
 typedef struct legend_entry {
@@ -330,6 +380,9 @@ static void legend(FILE *f, const plot_t *p, int bands, double y)
     }
 }
 
+/* The title and legend, and the row of cycle labels when there is more than one cycle. */
+static int header_height(const plot_t *p) { return HEADER + (p->ncycle_starts > 1 ? CYCLE_ROW : 0); }
+
 void svg_write(FILE *f, const plot_t *p, int standalone)
 {
     int shown[NPANELS], npanels = 0;
@@ -338,7 +391,7 @@ void svg_write(FILE *f, const plot_t *p, int standalone)
         for (size_t t = 0; t < p->ntraces; t++) shown[k] |= panel_shows(&panels[k], &p->traces[t]);
         npanels += shown[k];
     }
-    int height = HEADER + npanels * (PANEL_TITLE + PANEL_HEIGHT + PANEL_GAP) - PANEL_GAP + FOOTER;
+    int height = header_height(p) + npanels * (PANEL_TITLE + PANEL_HEIGHT + PANEL_GAP) - PANEL_GAP + FOOTER;
     if (standalone)
         fputs("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n", f);
     fprintf(f, "<svg%s version=\"1.1\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" font-family=\"" FONT "\">\n",
@@ -360,7 +413,7 @@ void svg_write(FILE *f, const plot_t *p, int standalone)
     time_range(p, &tlo, &thi);
     axis_t x_axis;
     axis_nice(tlo, thi, X_TICKS, 0, &x_axis);
-    double top = HEADER;
+    double top = header_height(p);
     int index = 0;
     for (int k = 0; k < NPANELS; k++) {
         if (!shown[k]) continue;
@@ -368,7 +421,7 @@ void svg_write(FILE *f, const plot_t *p, int standalone)
         frame_t fr = {MARGIN_LEFT, top + PANEL_TITLE, WIDTH - MARGIN_LEFT - MARGIN_RIGHT, PANEL_HEIGHT, x_axis, {0, 0, 0, 0}};
         double vmin, vmax;
         panel_range(panel, p, &vmin, &vmax);
-        axis_nice(vmin, vmax, Y_TICKS, 1, &fr.y);
+        axis_for_data(vmin, vmax, Y_TICKS, &fr.y);
         int last = index == npanels - 1;
 
         fprintf(f, "<g class=\"panel\" id=\"panel-%s\">\n", panel->id);
@@ -382,8 +435,8 @@ void svg_write(FILE *f, const plot_t *p, int standalone)
         if (bands) motor_on_bands(f, &fr, &p->traces[0]);
         grid_and_axes(f, &fr, last, p->time_label);
         /* DejaVu Sans at 12.5 px: about 6.9 px per character */
-        double title_end = MARGIN_LEFT + 20 + 6.9 * (double)units_display_width(title) + 6.9 * (double)strlen(panel->unit);
-        cycle_markers(f, &fr, p, index == 0 ? top + 14 : 0.0, title_end);
+        cycle_markers(f, &fr, p);
+        if (index == 0) cycle_labels(f, &fr, p, top - 4);
         for (size_t t = 0; t < p->ntraces; t++) {
             const plot_trace_t *tr = &p->traces[t];
             if (!panel_shows(panel, tr) || tr->count == 0) continue;
@@ -411,6 +464,6 @@ void svg_time_geometry(const plot_t *p, svg_time_geometry_t *g)
     time_range(p, &g->t_lo, &g->t_hi);
     g->x_lo = MARGIN_LEFT;
     g->x_hi = WIDTH - MARGIN_RIGHT;
-    g->y_top = HEADER + PANEL_TITLE;
-    g->y_bottom = HEADER + npanels * (PANEL_TITLE + PANEL_HEIGHT + PANEL_GAP) - PANEL_GAP;
+    g->y_top = header_height(p) + PANEL_TITLE;
+    g->y_bottom = header_height(p) + npanels * (PANEL_TITLE + PANEL_HEIGHT + PANEL_GAP) - PANEL_GAP;
 }

@@ -35,6 +35,22 @@ void axis_nice(double min, double max, int target, int widen, axis_t *a)
     a->decimals = decimals > 0 ? decimals : 0;
 }
 
+void axis_for_data(double min, double max, int target, axis_t *a)
+{
+    if (!isfinite(min) || !isfinite(max) || min > max) min = 0.0, max = 1.0;
+    double margin = AXIS_MARGIN * (max - min);
+    double lo = min - margin, hi = max + margin;
+    if (min >= 0.0 && lo < 0.0) lo = 0.0;
+    if (max <= 0.0 && hi > 0.0) hi = 0.0;
+    axis_nice(lo, hi, target, 0, a); /* opens a range of zero width, sets the decimals */
+    if (a->hi > a->lo && target >= 2) {
+        /* the step from the range itself: about target ticks in it, not in a rounded-out one */
+        a->step = nice_number((a->hi - a->lo) / (target - 1), 1);
+        int decimals = (int)-floor(log10(a->step) + 1e-9);
+        a->decimals = decimals > 0 ? decimals : 0;
+    }
+}
+
 double axis_first_tick(const axis_t *a)
 {
     double first = ceil(a->lo / a->step - 1e-9) * a->step;

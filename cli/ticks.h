@@ -14,6 +14,11 @@ typedef struct axis {
  * whole ticks (value axes); widen == 0 keeps [min, max] as it is (the time axis). A range of
  * zero width is opened around its value. */
 void axis_nice(double min, double max, int target, int widen, axis_t *a);
+/* A value axis for data in [min, max]: the data's range and AXIS_MARGIN of it on each side,
+ * never across zero when the data is all on one side of it (0…20 mm of data: 0…20.8 mm),
+ * with about target ticks inside it. */
+#define AXIS_MARGIN 0.04
+void axis_for_data(double min, double max, int target, axis_t *a);
 /* The first tick at or above a->lo. */
 double axis_first_tick(const axis_t *a);
 /* A tick value as text ("0.25", "150", never "-0"). */
