@@ -40,8 +40,9 @@ void axis_for_data(double min, double max, int target, axis_t *a)
     if (!isfinite(min) || !isfinite(max) || min > max) min = 0.0, max = 1.0;
     double margin = AXIS_MARGIN * (max - min);
     double lo = min - margin, hi = max + margin;
-    if (min >= 0.0 && lo < 0.0) lo = 0.0;
-    if (max <= 0.0 && hi > 0.0) hi = 0.0;
+    double zero = 1e-9 * (max - min); /* round-off: x = -5e-17 m at the bottom of a 20 mm stroke */
+    if (min >= -zero && lo < 0.0) lo = fmin(min, 0.0);
+    if (max <= zero && hi > 0.0) hi = fmax(max, 0.0);
     axis_nice(lo, hi, target, 0, a); /* opens a range of zero width, sets the decimals */
     if (a->hi > a->lo && target >= 2) {
         /* the step from the range itself: about target ticks in it, not in a rounded-out one */

@@ -55,10 +55,15 @@ class Report(TempDirTestCase):
         for p in params():
             if p.drives & (1 << DRIVE_HYDRAULIC):
                 self.assertIn(p.name.decode(), rows)
-        self.assertEqual(rows["dispenser.bore"][1], "m")
-        self.assertEqual(rows["motor.breakdown_torque"][1], "N·m")
-        self.assertEqual(rows["dispenser.dead_volume"][1], "m³")
+        # engineering units, the SI value beside: [name, unit, value, SI, default, set in, description]
+        self.assertEqual(rows["dispenser.bore"][1:5], ["mm", "20", "0.02 m", "20"])
+        self.assertEqual(rows["line.delivery_pressure"][1:4], ["MPa", "6", "6e+06 Pa"])
+        self.assertEqual(rows["motor.sync_speed"][1:3], ["rpm", "1500"])
+        self.assertEqual(rows["dispenser.dead_volume"][1:4], ["mL", "2", "2e-06 m³"])
+        self.assertEqual(rows["dispenser.wall_modulus"][1:3], ["GPa", "200"])
+        self.assertEqual(rows["motor.breakdown_torque"][1:4], ["N·m", "5.7", ""])  # already SI: no second value
         self.assertEqual(rows["valve.supply_conductance"][1], "m⁴/(s·√N)")
+        self.assertEqual(rows["pump.type"][1:4], ["", "gear", ""])
         # the cycle figures: one column per cycle, rows with units
         figures = next(t for t in root.iter("table") if t.get("class") == "figures")
         head = [all_text(th) for th in figures.iter("th")]
