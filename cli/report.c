@@ -13,6 +13,7 @@
 #include "figures.h"
 #include "report_headline.h"
 #include "report_parameters.h"
+#include "svg_cam.h"
 
 static const char style[] =
     "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;color:#1a1a1a;margin:24px auto;max-width:1010px;"
@@ -180,6 +181,43 @@ static void warnings_section(FILE *f, const report_t *r)
     fputs("</ul>\n", f);
 }
 
+/* The points of trace t within [t0, t1] of model time: *first and the count returned. */
+static size_t points_within(const plot_trace_t *t, double t0, double t1, size_t *first)
+{
+    size_t lo = t->first, end = t->first + t->count;
+    while (lo < end && t->series->points[lo].t < t0) lo++;
+    size_t hi = lo;
+    while (hi < end && t->series->points[hi].t <= t1) hi++;
+    *first = lo;
+    return hi - lo;
+}
+
+/* For each cam design: its last complete cycle over the cam angle (cli/svg_cam.c). */
+static void cam_section(FILE *f, const report_t *r)
+{
+    int any = 0;
+    for (size_t d = 0; d < r->n && d < r->plot->ntraces; d++) {
+        const run_result_t *res = &r->results[d];
+        size_t complete = res->ncycles - (res->status != DOSE_OK && res->ncycles > 0 ? 1 : 0);
+        if (r->designs[d].drive != DOSE_DRIVE_CAM || complete == 0) continue;
+        const dose_cycle_t *c = &res->cycles[complete - 1];
+        const plot_trace_t *t = &r->plot->traces[d];
+        size_t first, count = points_within(t, c->t_start, c->t_start + c->duration, &first);
+        if (count < 2) continue;
+        if (!any) fputs("<h2 id=\"cam\">Cam over its angle</h2>\n", f);
+        any = 1;
+        char title[128];
+        snprintf(title, sizeof title, "%s%scycle %zu over the cam angle", r->compare ? r->designs[d].label : "",
+                 r->compare ? ": " : "", complete);
+        fputs("<figure>\n", f);
+        svg_cam_write(f, t->series, first, count, title);
+        fputs("<figcaption>Lift, pressure angle (dashed: the 30\xc2\xb0 usually allowed) and follower force of the "
+              "last complete cycle. The force is the cam moment over the cam's slope s\xe2\x80\xb2 = v/\xcf\x89; where "
+              "the cam is nearly flat (|s\xe2\x80\xb2| under 5 % of its largest: dwells, the ends of rise and "
+              "return) it cannot be recovered so and is not drawn.</figcaption>\n</figure>\n", f);
+    }
+}
+
 void report_write(FILE *f, const report_t *r)
 {
     char title[256], solver[96];
@@ -241,6 +279,7 @@ void report_write(FILE *f, const report_t *r)
     escape_xml(f, r->compare ? "The last cycle of each design, time from its start (the paper's Figure 7 panels)."
                              : "Every cycle of the run on one time axis (the paper's Figure 7 panels).");
     fputs("</figcaption>\n</figure>\n", f);
+    cam_section(f, r);
 
     fputs("<h2 id=\"parameters\">Parameters</h2>\n", f);
     fputs("<p>Values in engineering units with the SI value beside (the unit the library, config files and --set "

@@ -13,6 +13,7 @@ void series_point_from_sample(const dose_sample_t *s, series_point_t *p)
     p->drive_torque = s->drive_torque, p->motor_torque = s->motor_torque;
     p->u = s->u;
     p->mode = s->mode;
+    p->load_torque = s->load_torque, p->pressure_angle = s->pressure_angle;
 }
 
 int series_append(series_t *s, const series_point_t *p)

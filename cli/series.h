@@ -14,6 +14,8 @@ typedef struct series_point {
     double drive_torque, motor_torque;
     double u;
     int mode;                        /* DOSE_MODE_* */
+    double load_torque;              /* pump or cam moment on the driven shaft, N*m (not in the CSV) */
+    double pressure_angle;           /* cam pressure angle, rad (0 hydraulic; not in the CSV) */
 } series_point_t;
 
 typedef struct series {
