@@ -202,5 +202,55 @@ class FigureLabelsAndRanges(TempDirTestCase):
         self.assertTrue(20.0 < hi < 21.5, hi)
 
 
+class CamPanels(TempDirTestCase):
+    def cam_figure(self, *args):
+        r = self.dosesim("run", "--drive", "cam", "--cycles", "2", "--report", "cam.html", *args)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(self.path("cam.html"), encoding="utf-8") as f:
+            root = ET.fromstring(f.read())
+        figs = [s for s in root.iter("svg") if s.get("id") == "cam-figure"]
+        self.assertEqual(len(figs), 1)
+        return {g.get("id"): g for g in figs[0].iter("g") if g.get("class") == "panel"}
+
+    def curve_values(self, panel):
+        """The curve's points as (angle in degrees, value), through the axes' tick labels."""
+        ticks = [(float(t.text), float(t.get("y")) - 4) for t in panel.iter("text")
+                 if t.get("text-anchor") == "end" and re.fullmatch(r"-?\d+(\.\d+)?", t.text or "")]
+        (v1, y1), (v2, y2) = ticks[0], ticks[-1]
+        rect = next(r for r in panel.iter("rect") if r.get("fill") == "none")
+        left, width = float(rect.get("x")), float(rect.get("width"))
+        path = next(p for p in panel.iter("path") if p.get("d"))
+        pts = [tuple(map(float, m)) for m in re.findall(r"[ML]([\d.]+) ([\d.-]+)", path.get("d"))]
+        return [((x - left) / width * 360, v1 + (y - y1) * (v2 - v1) / (y2 - y1)) for x, y in pts]
+
+    def test_lift_pressure_angle_and_follower_force_over_the_cam_angle(self):
+        panels = self.cam_figure("--set", "cam.base_radius=0.012")
+        self.assertEqual(list(panels), ["panel-cam-lift", "panel-cam-alpha", "panel-cam-force"])
+        d = json.loads(self.dosesim("run", "--drive", "cam", "--cycles", "2", "--json", "--set",
+                                    "cam.base_radius=0.012").stdout)
+        last = d["cycles"][-1]
+        lift = self.curve_values(panels["panel-cam-lift"])
+        self.assertAlmostEqual(max(v for _, v in lift), 20.0, delta=0.3)  # the stroke, mm, at 180°
+        self.assertAlmostEqual(max(lift, key=lambda p: p[1])[0], 180.0, delta=10)
+        alpha = self.curve_values(panels["panel-cam-alpha"])
+        alpha_max = math.degrees(last["pressure_angle_max"])
+        self.assertGreater(alpha_max, 30)  # a small base circle: the 30° line is drawn
+        self.assertAlmostEqual(max(abs(v) for _, v in alpha), alpha_max, delta=0.02 * alpha_max)
+        self.assertEqual(len([l for l in panels["panel-cam-alpha"].iter("line") if l.get("class") == "limit"]), 2)
+        # the follower force in the rise: mostly the dispenser pressure on the plunger, A2·p_disp
+        # (docs/model.md, "Cam drive"), plus spring, friction and inertia of a few per cent
+        force = self.curve_values(panels["panel-cam-force"])
+        pressure_force = math.pi / 4 * 0.02 ** 2 * last["p_disp_max"]
+        rise = [v for a, v in force if 45 <= a <= 135]
+        self.assertTrue(rise)
+        self.assertTrue(0.95 * pressure_force < max(rise) < 1.25 * pressure_force, (max(rise), pressure_force))
+
+    def test_hydraulic_report_has_no_cam_panels(self):
+        r = self.dosesim("run", "--cycles", "1", "--report", "h.html")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(self.path("h.html"), encoding="utf-8") as f:
+            self.assertNotIn("cam-figure", f.read())
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -13,7 +13,7 @@ import zlib
 from cli_support import TempDirTestCase
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-WINDOW = (1200, 1600)
+WINDOW = (1200, 2600)  # tall enough for the report's headline, tables and its figure
 
 # Colours the figure draws with (cli/svg.c): the run's curves, the supply flow, the motor-on band.
 RUN_BLUE = (0x0B, 0x53, 0x94)
@@ -75,14 +75,14 @@ def near(color, target, tolerance=24):
 
 @unittest.skipIf(CHROMIUM is None, "headless Chromium is not installed (Debian: apt-get install chromium)")
 class Rendering(TempDirTestCase):
-    def screenshot(self, page):
+    def screenshot(self, page, window=WINDOW):
         png = self.path(os.path.basename(page) + ".png")
         profile = tempfile.mkdtemp(prefix="dosesim-chromium-")
         self.addCleanup(shutil.rmtree, profile, ignore_errors=True)
         subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                         "--disable-background-networking", "--disable-component-update", "--disable-sync",
                         "--hide-scrollbars", f"--user-data-dir={profile}", f"--screenshot={png}",
-                        f"--window-size={WINDOW[0]},{WINDOW[1]}", "file://" + page],
+                        f"--window-size={window[0]},{window[1]}", "file://" + page],
                        capture_output=True, timeout=180)
         self.assertTrue(os.path.exists(png), "Chromium wrote no screenshot")
         if os.environ.get("DOSESIM_KEEP_SCREENSHOTS"):  # to look at them: a directory to copy them to
@@ -119,6 +119,21 @@ class Rendering(TempDirTestCase):
         # text at the top of the page: the title and the tables are dark pixels there
         top = [p for row in rows[0:400] for p in row]
         self.assertGreater(sum(1 for p in top if sum(p) < 200), 2000)
+
+    def test_headline_and_cam_panels_render(self):
+        r = self.dosesim("run", "--drive", "cam", "--cycles", "2", "--report", "cam.html")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = self.assert_drawn(self.screenshot(self.path("cam.html")), 100, {"curves": RUN_BLUE})
+        # the headline's tiles (cli/report.c: border #d6dde8) right under the title
+        tile_border = (0xD6, 0xDD, 0xE8)
+        top = [p for row in rows[60:420] for p in row]
+        self.assertGreater(sum(1 for p in top if near(p, tile_border, 6)), 1500, "no headline tiles at the top")
+        # the page is long: the cam's panels over its angle come after the time figure, near its end
+        width, height, tall = self.screenshot(self.path("cam.html"), (1200, 4400))
+        blue_rows = [y for y, row in enumerate(tall) if sum(1 for p in row[100:1000] if near(p, RUN_BLUE)) > 3]
+        # two figures of blue curves: the time histories and, a gap of tables and captions below, the cam
+        gaps = [b - a for a, b in zip(blue_rows, blue_rows[1:]) if b - a > 60]
+        self.assertTrue(gaps, "only one figure of curves on the page")
 
     def dump_dom(self, page):
         """The page's DOM after its scripts ran for a second of virtual time, and Chromium's log."""
