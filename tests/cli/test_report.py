@@ -108,7 +108,8 @@ class Report(TempDirTestCase):
         self.assert_self_contained(html, root)
         figures = next(t for t in root.iter("table") if t.get("class") == "figures")
         self.assertEqual([all_text(th) for th in figures.iter("th")][2:], ["hydraulic", "cam"])
-        self.assertEqual(len(list(root.iter("svg"))), 1)
+        # the time histories, and the cam design's last cycle over the cam angle
+        self.assertEqual([s.get("id") for s in root.iter("svg")], [None, "cam-figure"])
 
 
 if __name__ == "__main__":
