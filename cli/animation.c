@@ -8,6 +8,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "drive.h"
 #include "escape.h"
 
 #define PI 3.14159265358979323846
@@ -145,7 +146,7 @@ void animation_write(FILE *f, const design_t *d, const run_result_t *r, const pl
     }
     double stroke = 0.02;
     dose_get(d->model, "plunger.stroke", &stroke);
-    int cam = d->drive == DOSE_DRIVE_CAM;
+    int cam = (drive_reports(d->drive) & DOSE_REPORTS_CAM) != 0;
     /* the cam profile: lift against the shaft angle over the cycle, on a 45 px base circle */
     double profile[PROFILE];
     for (int i = 0; i < PROFILE; i++) {
