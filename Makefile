@@ -82,7 +82,7 @@ CMOCKA_LIBS := -lcmocka
 BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
-.PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
+.PHONY: FORCE all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
         check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
 
 all: lib cli
@@ -135,7 +135,15 @@ $(BUILD)/libdose.so: $(BUILD)/$(SONAME)
 # dosesim sees only the public header (no -Isrc), and links the static library so that it runs
 # from the build tree and once installed without a library search path.
 # dosesim sweep runs designs on threads (cli/study_pool.c): -pthread.
-$(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
+# The CLI's optional parts (NLopt) change its flags: objects built before `make check` installed
+# NLopt are rebuilt with it, because they depend on a file that holds the flags.
+CLI_FLAGS_FILE := $(BUILD)/cli/flags
+$(CLI_FLAGS_FILE): FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(CLI_CFLAGS) $(CLI_LIBS)' | cmp -s - $@ || echo '$(CLI_CFLAGS) $(CLI_LIBS)' > $@
+FORCE:
+
+$(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile $(CLI_FLAGS_FILE)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(CLI_CFLAGS) -pthread -c $< -o $@
 
@@ -143,7 +151,7 @@ $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
 	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) $(CLI_LIBS) -lm
 
 # The MPI program shares every object of dosesim but its main.
-$(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile
+$(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile $(CLI_FLAGS_FILE)
 	@mkdir -p $(dir $@)
 	$(MPICC) $(ALL_CFLAGS) $(CLI_CFLAGS) -Icli -pthread -c $< -o $@
 

@@ -43,6 +43,8 @@ fi
 if [ -x /usr/bin/python3 ]; then
     /usr/bin/python3 -c 'import setuptools, wheel' >/dev/null 2>&1 || missing="$missing python3-setuptools python3-wheel"
     /usr/bin/python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || missing="$missing python3-venv"
+else
+    missing="$missing python3-setuptools python3-wheel python3-venv"
 fi
 # dosesim-mpi and its tests (dosesim sweep across MPI ranks)
 command -v mpicc >/dev/null 2>&1 || missing="$missing libopenmpi-dev"

@@ -104,7 +104,9 @@ class FigureMemory(TempDirTestCase):
         self.assertGreater(rows, 131072)  # more than the series holds (SERIES_FIGURE_LIMIT): thinned
         with open(self.path("run.svg")) as f:
             svg = f.read()
-        for panel_id, body in re.findall(r'<g class="panel" id="panel-([a-z_]+)">(.*?)</g>', svg, re.S):
+        # a panel runs to the next one (it holds groups of its own, such as the cycle labels)
+        for panel_id, body in re.findall(r'<g class="panel" id="panel-([a-z_]+)">(.*?)(?=<g class="panel"|</svg>)',
+                                         svg, re.S):
             ticks = [(float(y) - 4.0, float(v)) for y, v in
                      re.findall(r'<text x="63.0" y="([-\d.]+)" text-anchor="end"[^>]*>([-\d.]+)</text>', body)]
             (y0, v0), (y1, v1) = ticks[0], ticks[-1]
