@@ -197,8 +197,11 @@ docs-update: all
 	@DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) $(PYTHON) tools/docs_check.py --update
 
 # Each C test program prints cmocka's summary; the loop goes on after a failure and fails at the end.
+# TEST_SKIP: test programs (by name) a wrapper leaves out, e.g. check-valgrind's slowest.
+TEST_SKIP ?=
+TEST_RUN := $(filter-out $(addprefix $(BUILD)/tests/,$(TEST_SKIP)),$(TEST_BINS))
 check-c: $(TEST_BINS)
-	@failed=0; for t in $(TEST_BINS); do \
+	@failed=0; for t in $(TEST_RUN); do \
 	    echo "== $$t"; $(TEST_WRAPPER) ./$$t || failed=$$((failed + 1)); \
 	done; \
 	if [ $$failed -ne 0 ]; then echo "$$failed C test program(s) failed"; exit 1; fi
@@ -268,8 +271,12 @@ check-sanitize: check-deps
 
 check-valgrind:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh valgrind
-	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind CFLAGS="-O1 -g" \
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind CFLAGS="-O1 -g" TEST_SKIP="$(VALGRIND_SKIP)" \
 	    TEST_WRAPPER="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect" check-c
+
+# test_model_stiff takes 50 times its native time under valgrind (5 of CI's minutes) and runs under
+# ASan and UBSan in check-sanitize; `make check-valgrind VALGRIND_SKIP=` runs it too.
+VALGRIND_SKIP ?= test_model_stiff
 
 # ---- fuzzing ---------------------------------------------------------------------------------
 
