@@ -377,6 +377,156 @@ static void test_going_on_after_a_root(void **state)
     dose_ode_free(ode);
 }
 
+/* ---- a second crossing soon after a restart at a root ------------------------------------ */
+
+/* y' = speed, g = sign (y - a)(y - b): roots at y = a and y = b = a + 2^-13, both exact doubles,
+ * so a restart exactly at either makes g exactly 0 there. */
+struct restart_pair {
+    double speed, sign, a, b;
+};
+
+static int pair_speed(double t, const double *y, double *f, void *u)
+{
+    const struct restart_pair *p = u;
+    (void)t, (void)y;
+    f[0] = p->speed;
+    return 0;
+}
+
+static int pair_roots(double t, const double *y, double *g, void *u)
+{
+    const struct restart_pair *p = u;
+    (void)t;
+    g[0] = p->sign * (y[0] - p->a) * (y[0] - p->b);
+    return 0;
+}
+
+/* Restart at the first root (g exactly 0 there) and expect the second, one 8000th of the time
+ * unit later, well inside the first step: forward from a to b, or backward from b to a.
+ * direction filters the roots watched (0: both). */
+static void second_root_after_restart(int method, double speed, double sign, int backward,
+                                      int direction)
+{
+    struct restart_pair p = {speed, sign, 1.0, 1.0 + 0x1p-13};
+    dose_ode_t *ode = dose_ode_new(1, pair_speed, &p);
+    const double t0 = (backward ? p.b : p.a) / speed, t1 = (backward ? p.a : p.b) / speed;
+    const double tout = backward ? 0.5 / speed : 2.0 / speed;
+    /* between the roots g has the sign -sign; past the second root along the run, +sign */
+    const int expected = sign > 0 ? 1 : -1;
+    double y = backward ? p.b : p.a, t;
+    int which[1], rc;
+    assert_int_equal(dose_ode_set_method(ode, method), DOSE_OK);
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-10, 1e-12), DOSE_OK);
+    /* HINIT's choice for speed 1 (0.004), in the problem's time unit */
+    assert_int_equal(dose_ode_set_initial_step(ode, 0.004 / speed), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, pair_roots, &direction), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, t0, &y), DOSE_OK);
+    rc = dose_ode_advance(ode, tout, &t, &y);
+    if (direction != 0 && direction != expected) {
+        assert_int_equal(rc, DOSE_OK); /* the only crossing is in the direction not watched */
+        assert_int_equal(stats_of(ode).nroots, 0);
+        dose_ode_free(ode);
+        return;
+    }
+    if (rc != DOSE_ROOT)
+        fail_msg("method %d, speed %g, sign %g, %s: no root after the restart at t = %.17g (rc %d, "
+                 "first step %g)", method, speed, sign, backward ? "backward" : "forward", t0, rc,
+                 stats_of(ode).h_last);
+    assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+    assert_int_equal(which[0], expected);
+    if (!(fabs(t - t1) <= 1e-9 * fabs(t1)))
+        fail_msg("method %d: second root at %.17g, expected %.17g", method, t, t1);
+    if (stats_of(ode).naccept != 1)
+        fail_msg("method %d: the second root is not inside the first step (%g)", method,
+                 stats_of(ode).h_last);
+    assert_int_equal(dose_ode_advance(ode, tout, &t, &y), DOSE_OK);
+    assert_true(t == tout);
+    assert_int_equal(stats_of(ode).nroots, 1);
+    dose_ode_free(ode);
+}
+
+static void test_second_root_soon_after_a_restart(void **state)
+{
+    const int methods[] = {DOSE_METHOD_DOPRI5, DOSE_METHOD_RK4, DOSE_METHOD_RODAS4,
+                           DOSE_METHOD_RODAS5P};
+    (void)state;
+    for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++) {
+        for (int backward = 0; backward <= 1; backward++) {
+            second_root_after_restart(methods[k], 1.0, 1.0, backward, 0);  /* g rises through b */
+            second_root_after_restart(methods[k], 1.0, -1.0, backward, 0); /* g falls through b */
+            second_root_after_restart(methods[k], 1.0, 1.0, backward, 1);
+            second_root_after_restart(methods[k], 1.0, -1.0, backward, -1);
+            second_root_after_restart(methods[k], 1.0, 1.0, backward, -1); /* not watched */
+            /* so slow that the state has not moved at t0 + 100 ulps of the step: the sign is
+             * looked for farther on */
+            second_root_after_restart(methods[k], 1e-3, 1.0, backward, 0);
+        }
+    }
+}
+
+/* The way the issue met it: the first root found by a run, the restart at its reported time and
+ * state, and the second root found after the restart as it is without one. */
+static void test_restart_at_a_found_root_keeps_the_next(void **state)
+{
+    struct restart_pair p = {1.0, 1.0, 1.0, 1.0 + 1e-4};
+    double t_plain = 0.0;
+    (void)state;
+    for (int restart = 0; restart <= 1; restart++) {
+        dose_ode_t *ode = dose_ode_new(1, pair_speed, &p);
+        double y = 0.0, t;
+        int which[1];
+        assert_int_equal(dose_ode_set_roots(ode, 1, pair_roots, NULL), DOSE_OK);
+        assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+        assert_int_equal(dose_ode_advance(ode, 2.0, &t, &y), DOSE_ROOT);
+        assert_true(fabs(t - 1.0) < 1e-12);
+        y = 1.0; /* the caller puts the state exactly on the root, as an event handler does */
+        if (restart)
+            assert_int_equal(dose_ode_init(ode, t, &y), DOSE_OK);
+        assert_int_equal(dose_ode_advance(ode, 2.0, &t, &y), DOSE_ROOT);
+        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+        assert_int_equal(which[0], 1);
+        assert_true(fabs(t - (1.0 + 1e-4)) < 1e-9);
+        if (restart)
+            assert_true(fabs(t - t_plain) < 1e-9);
+        t_plain = t;
+        dose_ode_free(ode);
+    }
+}
+
+static int lands_and_stays(double t, const double *y, double *g, void *u)
+{
+    (void)t, (void)u;
+    g[0] = y[0] < 1.0 ? 1.0 - y[0] : 0.0; /* falls to 0 at y = 1 and stays exactly there */
+    return 0;
+}
+
+/* A g_i that lands on 0 at its root and stays exactly 0 has no further roots: none is reported
+ * again (each step's ends are 0), and none past the step or behind the last one (found by
+ * tests/fuzz/fuzz_ode.c: roots were reported step after step, one beyond the step's end). */
+static void test_landed_on_zero_and_stays(void **state)
+{
+    (void)state;
+    for (unsigned samples = 0; samples <= 4; samples += 4) {
+        dose_ode_t *ode = dose_ode_new(1, unit_speed, NULL);
+        double y = 0.0, t, t_root;
+        int which[1];
+        assert_int_equal(dose_ode_set_initial_step(ode, 0.3), DOSE_OK);
+        assert_int_equal(dose_ode_set_root_samples(ode, samples), DOSE_OK);
+        assert_int_equal(dose_ode_set_roots(ode, 1, lands_and_stays, NULL), DOSE_OK);
+        assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+        assert_int_equal(dose_ode_advance(ode, 3.0, &t_root, &y), DOSE_ROOT);
+        assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
+        assert_int_equal(which[0], -1);
+        assert_true(fabs(t_root - 1.0) < 1e-14);
+        int rc = dose_ode_advance(ode, 3.0, &t, &y);
+        if (rc != DOSE_OK)
+            fail_msg("samples %u: rc %d at t = %.17g after the root at %.17g", samples, rc, t, t_root);
+        assert_true(t == 3.0);
+        assert_int_equal(stats_of(ode).nroots, 1);
+        dose_ode_free(ode);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -391,6 +541,9 @@ int main(void)
         cmocka_unit_test(test_simultaneous_roots),
         cmocka_unit_test(test_root_precision),
         cmocka_unit_test(test_going_on_after_a_root),
+        cmocka_unit_test(test_second_root_soon_after_a_restart),
+        cmocka_unit_test(test_restart_at_a_found_root_keeps_the_next),
+        cmocka_unit_test(test_landed_on_zero_and_stays),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

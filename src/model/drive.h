@@ -102,6 +102,7 @@ typedef struct dose_drive {
     void (*begin_segment)(struct dose_model *m);
     /* Apply the roots that fired (which[] from dose_ode_root_info): DOSE_SEGMENT_* | DOSE_SENSOR_*. */
     int (*on_roots)(struct dose_model *m, const int *which);
+    /* A sample's t is the public time, dose_model_time(m) (m->t counts from the clock's epoch). */
     void (*sample)(const struct dose_model *m, const double *y, dose_sample_t *s);
     /* The cam's pressure angle |alpha| at the state s, for the cycle's extreme; NULL if none. */
     double (*pressure_angle)(const struct dose_model *m, const plant_state_t *s);

@@ -204,7 +204,7 @@ int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double in
 int dose_reset(dose_model_t *m)
 {
     if (m == NULL) return DOSE_EINVAL;
-    m->t = 0.0;
+    dose_model_clock_set(m, 0.0);
     m->u = 0.0;
     m->follows_defaults = 1;
     m->ops->initial_state(m);
@@ -220,7 +220,7 @@ int dose_get_state(const dose_model_t *m, dose_state_t *s)
     dose_state_t full;
     memset(&full, 0, sizeof full);
     full.mode = m->mode;
-    full.t = m->t;
+    full.t = dose_model_time(m);
     full.phi = m->plant.phi;
     full.omega = m->plant.omega;
     full.x = m->plant.x;
@@ -260,7 +260,7 @@ int dose_set_state(dose_model_t *m, const dose_state_t *s)
                           (unsigned)s->size, (unsigned)STATE_SIZE_V1_0);
     int rc = check_state(m, s);
     if (rc != DOSE_OK) return rc;
-    m->t = s->t;
+    dose_model_clock_set(m, s->t);
     m->u = s->u;
     m->plant.phi = s->phi;
     m->plant.omega = s->omega;

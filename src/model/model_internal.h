@@ -67,7 +67,8 @@ struct dose_model {
     double drive_data[DOSE_DRIVE_DATA_DOUBLES]; /* the drive's data struct (drive.h) */
 
     /* state */
-    double t, u;
+    double t, u;            /* t: time since the clock's epoch (clock.c) */
+    double clock_hi, clock_lo; /* the epoch, an exact sum of two doubles (clock.c) */
     int mode;
     int follows_defaults;   /* still the default initial state: follows parameter changes */
     plant_state_t plant;
@@ -142,5 +143,13 @@ int dose_plunger_check_state(const dose_model_t *m, const dose_state_t *s);
 /* Q1 (delivery valve, to the consumer) and Q2 (supply valve, from the tank) at p_disp. */
 void dose_dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in);
 int dose_model_validate(dose_model_t *m);
+/* clock.c: the public time of the model's time t (m->t: dose_model_time), and back; the epoch
+ * set to a public time (t = 0 there) or moved to the current time (m->t = 0, the public time
+ * kept). */
+double dose_model_time_at(const dose_model_t *m, double t);
+double dose_model_time(const dose_model_t *m);
+double dose_model_time_since_epoch(const dose_model_t *m, double t_public);
+void dose_model_clock_set(dose_model_t *m, double t_public);
+void dose_model_clock_rebase(dose_model_t *m);
 
 #endif

@@ -19,7 +19,7 @@ static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const do
     const int reports = m->ops->reports;
     full.flags = run->flags;
     if (st->stiff) full.flags |= DOSE_FLAG_STIFF;
-    full.t_start = c->t_start;
+    full.t_start = dose_model_time_at(m, c->t_start);
     full.duration = m->t - c->t_start;
     if (m->ops->forward_duration != NULL)
         full.forward_duration = m->ops->forward_duration(m, c->t_start);
@@ -117,15 +117,17 @@ static int observe_now(dose_model_t *m)
     return observe(m, y);
 }
 
-/* Grid samples inside the step (t_prev, t]; *next_grid advances past them. When the observer
- * stops the run, the model is left at the sample it saw last (the dense output there). */
+/* Grid samples inside the step (t_prev, t]; *next_grid (public time: the grid is k * interval
+ * of it) advances past them. When the observer stops the run, the model is left at the sample
+ * it saw last (the dense output there). */
 static int observe_grid(dose_model_t *m, double t, double *next_grid)
 {
     if (m->observer == NULL || m->observer_interval <= 0.0) return DOSE_OK;
     double y[DOSE_MODEL_MAX_STATES], t_model = m->t;
-    while (*next_grid <= t) {
-        if (dose_ode_dense(m->ode, *next_grid, y) == DOSE_OK) {
-            m->t = *next_grid;
+    while (dose_model_time_since_epoch(m, *next_grid) <= t) {
+        const double t_grid = dose_model_time_since_epoch(m, *next_grid);
+        if (dose_ode_dense(m->ode, t_grid, y) == DOSE_OK) {
+            m->t = t_grid;
             if (observe(m, y) != DOSE_OK) {
                 m->ops->unpack(m, y, &m->plant);
                 return DOSE_ECALLBACK;
@@ -162,7 +164,7 @@ static int restart_after_event(dose_model_t *m)
 static int integration_failed(dose_model_t *m, int rc, double t)
 {
     if (rc == DOSE_ECALLBACK && m->error->code == DOSE_ECALLBACK) return rc; /* the hook said what failed */
-    return dose_model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
+    return dose_model_fail(m, rc, "integration failed at t = %.9g s: %s", dose_model_time_at(m, t), dose_strerror(rc));
 }
 
 /* Everything that can refuse a run, before anything of the model changes: a refused run leaves
@@ -220,9 +222,10 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
 
     cycle_tracker_t tracker;
     dose_tracker_start(m, &tracker);
-    double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(m->t / m->observer_interval) : 0.0;
+    const double t_public = dose_model_time(m);
+    double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(t_public / m->observer_interval) : 0.0;
     if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
-    if (m->observer_interval > 0.0 && next_grid <= m->t) next_grid += m->observer_interval;
+    if (m->observer_interval > 0.0 && next_grid <= t_public) next_grid += m->observer_interval;
 
     uint64_t max_steps = (uint64_t)m->params.solver_max_steps;
     double y[DOSE_MODEL_MAX_STATES];
@@ -260,7 +263,7 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
         dose_ode_get_stats(m->ode, &st);
         if (st.nsteps >= max_steps) {
             rc = dose_model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s",
-                            m->params.solver_max_steps, m->t);
+                            m->params.solver_max_steps, dose_model_time(m));
             break;
         }
     }
@@ -283,10 +286,10 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (m == NULL) return DOSE_EINVAL;
     if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
-    double t_end = m->t + dt;
-    if (!(t_end > m->t)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
     int rc = prepare_run(m);
-    return rc != DOSE_OK ? rc : integrate(m, t_end, CONTROL_HELD, u, NULL);
+    if (rc != DOSE_OK) return rc;
+    dose_model_clock_rebase(m); /* m->t = 0: the run integrates exactly dt at any model time */
+    return integrate(m, m->t + dt, CONTROL_HELD, u, NULL);
 }
 
 int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
@@ -295,5 +298,7 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
     if (out != NULL && out->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
     int rc = prepare_run(m);
-    return rc != DOSE_OK ? rc : integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
+    if (rc != DOSE_OK) return rc;
+    dose_model_clock_rebase(m);
+    return integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
 }

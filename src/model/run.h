@@ -11,7 +11,8 @@
 
 /* A run starts at the model's state with the control input u held (control CONTROL_HELD) or the
  * built-in cycle controller (CONTROL_CYCLE): run context reset, the drive's run and first
- * segment begun. The caller then (re)starts its integrator at m->t from the drive's pack(). */
+ * segment begun. The caller then (re)starts its integrator at m->t from the drive's pack()
+ * (m->t: the time since the model clock's epoch, clock.c). */
 void dose_run_begin(dose_model_t *m, control_kind_t control, double u);
 /* The roots that fired (which[i] = +1 rose, -1 fell, 0 not), after the caller moved the model
  * to their time (m->t, unpack): the drive's mode rules, then the controller. Returns the

@@ -26,7 +26,7 @@
 
 static void output(const struct dose_ode *ode, double t_now, double *t, double *y)
 {
-    *t = t_now;
+    *t = dose_ode_public_time(ode, t_now);
     if (y != ode->y)
         dose_ode_state_at(ode, t_now, y);
 }
@@ -162,22 +162,32 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
     return DOSE_OK;
 }
 
-int dose_ode_integrate(dose_ode_t *ode, double tout, int one_step, double *t, double *y)
+int dose_ode_integrate(dose_ode_t *ode, double tout_caller, int one_step, double *t, double *y)
 {
+    double tout, t_user_caller;
     int rc;
-    if (ode == NULL || t == NULL || y == NULL || !isfinite(tout))
+    if (ode == NULL || t == NULL || y == NULL || !isfinite(tout_caller))
         return DOSE_EINVAL;
     if (!ode->initialized)
         return DOSE_ESTATE;
+    /* tout is judged as the caller sees the times, then taken to internal time (ode_internal.h) */
+    tout = dose_ode_internal_time(ode, tout_caller);
+    t_user_caller = dose_ode_public_time(ode, ode->t_user);
+    if (!isfinite(tout))
+        return DOSE_EINVAL; /* tout - t0 overflows */
     if (ode->dir == 0) {
-        if (tout == ode->t_user) {
-            output(ode, tout, t, y);
+        if (tout_caller == t_user_caller) {
+            output(ode, ode->t_user, t, y);
             return DOSE_OK;
         }
-        ode->dir = tout > ode->t_user ? 1 : -1; /* a fresh start: the first tout sets it */
-    } else if ((tout - ode->t_user) * ode->dir < 0.0) {
+        ode->dir = tout_caller > t_user_caller ? 1 : -1; /* a fresh start: the first tout sets it */
+    } else if ((tout_caller - t_user_caller) * ode->dir < 0.0) {
         return DOSE_EINVAL;
     }
+    if ((tout - ode->t_user) * ode->dir <= 0.0)
+        tout = ode->t_user; /* not behind the caller's point as the caller sees it */
+    ode->tout_public = tout_caller;
+    ode->tout_internal = tout;
 
     if (ode->ng > 0 && ode->roots.need_baseline) {
         rc = dose_ode_roots_baseline(ode);

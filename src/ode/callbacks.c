@@ -17,11 +17,12 @@ static int all_finite(const double *v, size_t n)
     return 1;
 }
 
+/* t is internal (ode_internal.h): the callbacks see the caller's time. */
 int dose_ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt)
 {
     int rc;
     ode->stats.nfev++;
-    rc = ode->rhs(t, y, dydt, ode->user);
+    rc = ode->rhs(dose_ode_public_time(ode, t), y, dydt, ode->user);
     if (rc < 0)
         return DOSE_ECALLBACK;
     if (rc > 0)
@@ -33,7 +34,7 @@ int dose_ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *d
  * not help, so any nonzero return is fatal, and a non-finite g is an error of its own. */
 int dose_ode_call_roots(struct dose_ode *ode, double t, const double *y, double *g)
 {
-    if (ode->g(t, y, g, ode->user) != 0)
+    if (ode->g(dose_ode_public_time(ode, t), y, g, ode->user) != 0)
         return DOSE_ECALLBACK;
     return all_finite(g, ode->ng) ? 0 : DOSE_ENONFINITE;
 }

@@ -132,10 +132,14 @@ void dose_ode_free(dose_ode_t *ode)
         free(ode);
 }
 
-/* Forget the step history and restart at (t0, ode->y): the FSAL stage is stale (y may have
- * jumped), the controller starts afresh, root functions get new reference signs. */
+/* Forget the step history and restart at (t0, ode->y), t0 internal: the FSAL stage is stale (y
+ * may have jumped), the controller starts afresh, root functions get new reference signs. */
 static void restart(struct dose_ode *ode, double t0)
 {
+    if (t0 != ode->tout_internal) { /* (a method switch at the last tout keeps it exact) */
+        ode->tout_public = ode->epoch + t0;
+        ode->tout_internal = t0;
+    }
     ode->t = t0;
     ode->t_user = t0;
     ode->t_old = t0;
@@ -162,8 +166,26 @@ int dose_ode_init(dose_ode_t *ode, double t0, const double *y0)
         if (!isfinite(y0[i]))
             return DOSE_EINVAL;
     memmove(ode->y, y0, ode->n * sizeof *y0);
-    restart(ode, t0);
+    ode->epoch = t0;
+    ode->tout_internal = NAN; /* the last run's tout means nothing now */
+    restart(ode, 0.0);
     return DOSE_OK;
+}
+
+/* t - epoch, except for the times the caller was given (the integrator's and the caller's
+ * points, the start of the last step, the last tout): those map back exactly, so that handing
+ * one back is never taken as a point behind the caller's or outside the step. */
+double dose_ode_internal_time(const struct dose_ode *ode, double t)
+{
+    if (t == ode->tout_public)
+        return ode->tout_internal;
+    if (t == dose_ode_public_time(ode, ode->t_user))
+        return ode->t_user;
+    if (t == dose_ode_public_time(ode, ode->t))
+        return ode->t;
+    if (t == dose_ode_public_time(ode, ode->t_old))
+        return ode->t_old;
+    return t - ode->epoch;
 }
 
 void dose_ode_state_at(const struct dose_ode *ode, double t, double *y)
@@ -329,23 +351,25 @@ int dose_ode_root_info(const dose_ode_t *ode, int *which)
     return DOSE_OK;
 }
 
-int dose_ode_dense(const dose_ode_t *ode, double t, double *y)
+int dose_ode_dense(const dose_ode_t *ode, double t_caller, double *y)
 {
-    double lo, hi;
-    if (ode == NULL || y == NULL || !isfinite(t))
+    double lo, hi, t;
+    if (ode == NULL || y == NULL || !isfinite(t_caller))
         return DOSE_EINVAL;
     if (!ode->initialized)
         return DOSE_ESTATE;
     if (!ode->have_step) {
-        if (t != ode->t)
+        if (t_caller != dose_ode_public_time(ode, ode->t))
             return DOSE_EINVAL;
         memcpy(y, ode->y, ode->n * sizeof *y);
         return DOSE_OK;
     }
+    /* the step as the caller sees it; inside, the internal time is kept within the step */
     lo = dose_smaller(ode->t_old, ode->t);
     hi = dose_larger(ode->t_old, ode->t);
-    if (t < lo || t > hi)
+    if (t_caller < dose_ode_public_time(ode, lo) || t_caller > dose_ode_public_time(ode, hi))
         return DOSE_EINVAL;
+    t = dose_larger(lo, dose_smaller(dose_ode_internal_time(ode, t_caller), hi));
     dose_ode_state_at(ode, t, y);
     return DOSE_OK;
 }

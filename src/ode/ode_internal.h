@@ -101,10 +101,15 @@ struct ode_root_candidate {
 /* Root-finding state: g at the left end of the part of the current step not yet searched. */
 struct ode_roots {
     int need_baseline;                       /* g at (t_user, y) not evaluated yet */
+    int wake_pending;                        /* some g_i is 0 where watching (re)started: the
+                                                next search takes its sign just after there */
+    int any_woken;                           /* some woken[i] set */
     int dg_left_known;                       /* dg_left valid */
+    double wake_t;                           /* where the woken g_i got their sign */
     double g_left[DOSE_ODE_MAX_ROOTS];
     signed char s_left[DOSE_ODE_MAX_ROOTS];  /* sign of g_i there; 0 = inactive (g_i == 0) */
     signed char dg_left[DOSE_ODE_MAX_ROOTS]; /* sign of dg_i/dt (integration direction) there */
+    signed char woken[DOSE_ODE_MAX_ROOTS];   /* sign taken at wake_t: its left end in the piece */
     int info[DOSE_ODE_MAX_ROOTS];            /* the last DOSE_ROOT's report */
     /* scratch of one search, part of the object so that nothing is allocated */
     double g_right[DOSE_ODE_MAX_ROOTS];
@@ -143,6 +148,12 @@ struct dose_ode {
     /* run state */
     int initialized;            /* dose_ode_init has been called */
     int dir;                    /* +1 / -1, 0 until the first advance after init */
+    /* Time: the fields below hold internal times, the caller's time minus epoch (t0 of
+     * dose_ode_init), so that step control never sees a large |t|; the caller and the
+     * callbacks see epoch + the internal time (ode.c, dose_ode_public_time). */
+    double epoch;
+    double tout_public;         /* the caller's last tout, reported exactly when reached */
+    double tout_internal;       /* its internal time */
     double t;                   /* end of the last accepted step: the integrator's point */
     double t_user;              /* the caller's point: t, or inside the last step after a root */
     double t_old;               /* start of the last accepted step */
@@ -204,5 +215,14 @@ int dose_ode_integrate(struct dose_ode *ode, double tout, int one_step, double *
 /* ode.c */
 /* The state at time t inside the last accepted step (exactly y at its end). */
 void dose_ode_state_at(const struct dose_ode *ode, double t, double *y);
+/* The caller's time of an internal time: epoch + t, rounded once, as exact as a double allows;
+ * the caller's tout itself when t is its internal time, so that *t == tout on arrival whatever
+ * the rounding. (Inline: every callback goes through it.) */
+static inline double dose_ode_public_time(const struct dose_ode *ode, double t)
+{
+    return t == ode->tout_internal ? ode->tout_public : ode->epoch + t;
+}
+/* And back (a time the caller was given maps back to the internal time it came from). */
+double dose_ode_internal_time(const struct dose_ode *ode, double t);
 
 #endif /* DOSE_ODE_INTERNAL_H */

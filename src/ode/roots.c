@@ -14,13 +14,18 @@
  * together. The reported time is on the far side of every reported crossing (g_i has already
  * changed sign or is exactly 0 there), so restarting there does not find them again.
  *
- * A g_i exactly 0 where the search starts afresh (dose_ode_init, dose_ode_set_roots) is inactive
- * until a sample shows it nonzero; that sample sets its reference sign without a root. A g_i
- * that lands exactly on 0 during the run (at its root, or at a sample in an unwatched direction)
- * counts as crossed: its reference sign becomes the one it was heading for.
+ * A g_i exactly 0 where watching (re)starts (dose_ode_init, dose_ode_set_roots, or the time of
+ * a root reported for other functions) takes its reference sign just after that point, as
+ * CVODE does: the next search evaluates g on the interpolant at t + delta, with CVODE's
+ * delta = 100 uround (|t| + |h|) after a root, ten times farther while g_i is still exactly 0,
+ * up to the first sample. Its first piece then starts there, so a second crossing soon after a
+ * restart is found; a g_i still 0 at the first sample is inactive until a sample shows it
+ * nonzero. A g_i that lands exactly on 0 during the run (at its root, or at a sample in an
+ * unwatched direction) counts as crossed: its reference sign becomes the one it was heading for.
  */
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "minmax.h"
 #include "ode/ode_internal.h"
@@ -28,6 +33,7 @@
 #define PROBE_FRACTION 1e-8     /* one-sided difference step, relative to the sample spacing */
 #define LOCATE_MAX_ITER 300
 #define LOCALMIN_MAX_ITER 100
+#define WAKE_DELTA (100.0 * DBL_EPSILON) /* CVODE's ttol / (|t| + |h|) (cvRcheck2) */
 
 static int sgn(double x) { return (x > 0.0) - (x < 0.0); }
 
@@ -48,6 +54,13 @@ static int eval_g(struct dose_ode *ode, double t, double *g)
     return dose_ode_call_roots(ode, t, ode->yroot, g);
 }
 
+static void forget_woken(struct ode_roots *r)
+{
+    if (r->any_woken)
+        memset(r->woken, 0, sizeof r->woken);
+    r->any_woken = 0;
+}
+
 int dose_ode_roots_baseline(struct dose_ode *ode)
 {
     struct ode_roots *r = &ode->roots;
@@ -55,10 +68,48 @@ int dose_ode_roots_baseline(struct dose_ode *ode)
     int rc = eval_g(ode, ode->t_user, r->g_left);
     if (rc != 0)
         return rc;
-    for (i = 0; i < ode->ng; i++)
+    r->wake_pending = 0;
+    for (i = 0; i < ode->ng; i++) {
         r->s_left[i] = (signed char)sgn(r->g_left[i]);
+        r->wake_pending |= r->s_left[i] == 0;
+    }
+    forget_woken(r);
     r->dg_left_known = 0;
     r->need_baseline = 0;
+    return 0;
+}
+
+/* The g_i exactly 0 at ta take the sign they have just after it, at ta + delta on the interpolant,
+ * delta growing tenfold while some are still 0 and short of the first sample b. */
+static int wake_zeros(struct dose_ode *ode, double ta, double b)
+{
+    struct ode_roots *r = &ode->roots;
+    double delta = WAKE_DELTA * (fabs(ta) + fabs(ode->h_done));
+    size_t i;
+    int rc, pending = 1;
+
+    r->wake_pending = 0;
+    if (b < ta)
+        delta = -delta;
+    for (; pending && fabs(delta) < fabs(b - ta); delta *= 10.0) {
+        const double tw = ta + delta;
+        if ((rc = eval_g(ode, tw, r->g_probe)) != 0)
+            return rc;
+        pending = 0;
+        for (i = 0; i < ode->ng; i++) {
+            if (r->s_left[i] != 0 || r->woken[i])
+                continue;
+            if (r->g_probe[i] == 0.0) {
+                pending = 1;
+                continue;
+            }
+            r->s_left[i] = (signed char)sgn(r->g_probe[i]);
+            r->g_left[i] = r->g_probe[i];
+            r->woken[i] = 1;
+            r->any_woken = 1;
+            r->wake_t = tw; /* the latest: a piece starting there holds every woken crossing */
+        }
+    }
     return 0;
 }
 
@@ -211,8 +262,8 @@ static int locate(struct dose_ode *ode, struct ode_root_candidate *k)
         double tpos, gpos;
         if ((rc = seek_sign(ode, k->i, -k->sg, lo, hi, 1, NULL, &found, &tpos, &gpos)) != 0)
             return rc;
-        if (!found) {
-            k->root = lo + (hi > lo ? tol : -tol);
+        if (!found) { /* just past lo, never past the bracket (nor the step) */
+            k->root = fabs(hi - lo) > tol ? lo + (hi > lo ? tol : -tol) : hi;
             return 0;
         }
         lo = tpos;
@@ -271,11 +322,14 @@ static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_e
         int found;
         double tneg, gneg;
 
+        const double lo = r->woken[i] ? r->wake_t : a;
         if (s == 0)
             continue; /* inactive: wakes up at the first nonzero sample */
+        if (gb == 0.0 && r->g_left[i] == 0.0)
+            continue; /* still exactly on the 0 it landed on at its root: no new crossing */
         if (sgn(gb) != s) { /* crossed (or landed on 0) */
             if (allowed(ode, i, -s)) {
-                k->i = i, k->lo = a, k->hi = b, k->clo = s * r->g_left[i], k->chi = s * gb;
+                k->i = i, k->lo = lo, k->hi = b, k->clo = s * r->g_left[i], k->chi = s * gb;
                 k->sg = s, k->dir = -s;
                 ++*ncand;
             }
@@ -283,6 +337,8 @@ static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_e
         }
         if (!allowed(ode, i, -s) && !allowed(ode, i, s))
             continue;
+        if (r->woken[i])
+            continue; /* a dip right after its zero at the start is not told from that zero */
         /* same sign at both ends: a dip between them? */
         if (!r->dg_left_known) {
             if ((rc = probe(ode, a, delta, 0, r->g_left, r->dg_left)) != 0)
@@ -353,12 +409,17 @@ static int report(struct dose_ode *ode, size_t ncand, double *troot)
         r->info[i] = 0;
         r->s_left[i] = (signed char)sgn(r->g_left[i]);
     }
+    forget_woken(r);
     for (j = 0; j < ncand; j++)
         if ((r->cand[j].root - first) * dir <= tol) {
             r->info[r->cand[j].i] = r->cand[j].dir;
             /* exactly 0 at its root: it is on its way to the sign it crossed to */
             r->s_left[r->cand[j].i] = (signed char)r->cand[j].dir;
         }
+    /* others exactly 0 at the reported time take their sign just after it */
+    r->wake_pending = 0;
+    for (i = 0; i < ode->ng; i++)
+        r->wake_pending |= r->s_left[i] == 0;
     r->dg_left_known = 0;
     *troot = last;
     return DOSE_ROOT;
@@ -378,6 +439,8 @@ int dose_ode_roots_search(struct dose_ode *ode, double ta, double tb, double *tr
         return 0;
     for (j = 1; j <= pieces; j++) {
         const double b = j == pieces ? tb : ta + (tb - ta) * ((double)j / (double)pieces);
+        if (j == 1 && r->wake_pending && (rc = wake_zeros(ode, ta, b)) != 0)
+            return rc;
         if ((rc = eval_g(ode, b, r->g_right)) != 0)
             return rc;
         if ((rc = piece_candidates(ode, a, b, j == pieces, delta, &ncand)) != 0)
@@ -386,6 +449,7 @@ int dose_ode_roots_search(struct dose_ode *ode, double ta, double tb, double *tr
             return report(ode, ncand, troot);
         /* no root here: b becomes the left end; new signs (crossings not asked for, zeros,
          * functions waking up) are taken as they are */
+        forget_woken(r);
         for (i = 0; i < ode->ng; i++) {
             r->g_left[i] = r->g_right[i];
             if (r->g_right[i] != 0.0)

@@ -96,7 +96,7 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
 
     ode->stats.njac++;
     if (ode->jac != NULL) {
-        if (ode->jac(t, y, f0, jac, ode->user) != 0)
+        if (ode->jac(dose_ode_public_time(ode, t), y, f0, jac, ode->user) != 0)
             return DOSE_ECALLBACK;
     } else {
         memcpy(yp, y, n * sizeof *yp);
@@ -115,8 +115,10 @@ static int rosenbrock_jacobian(struct dose_ode *ode)
     if (ode->autonomous) {
         memset(fx, 0, n * sizeof *fx);
     } else {
-        double tp = t + sqrt(FD_UROUND * fmax(1.0e-5, fabs(t)));
-        delt = tp - t;
+        /* the increment of the caller's time, which f sees (t is internal: ode_internal.h) */
+        const double t_caller = dose_ode_public_time(ode, t);
+        double tp = t + sqrt(FD_UROUND * fmax(1.0e-5, fabs(t_caller)));
+        delt = dose_ode_public_time(ode, tp) - t_caller;
         if ((rc = dose_ode_call_rhs(ode, tp, y, fp)) != 0)
             return rc;
         for (i = 0; i < n; i++)

@@ -184,7 +184,7 @@ static void actuator_sample(const dose_model_t *m, const double *y, dose_sample_
     const plant_state_t *o = &m->origin;
     memset(s, 0, sizeof *s);
     s->size = sizeof *s;
-    s->mode = m->mode, s->t = m->t, s->u = m->u;
+    s->mode = m->mode, s->t = dose_model_time(m), s->u = m->u;
     s->x = y[LA_X], s->v = y[LA_V], s->p_disp = y[LA_P_DISP];
     s->p8 = m->params.dispenser_overflow_pressure;
     s->v_out = o->v_out + y[LA_V_OUT], s->v_in = o->v_in + y[LA_V_IN], s->e_motor = o->e_motor + y[LA_E_ACT];

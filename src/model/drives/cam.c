@@ -323,7 +323,7 @@ static void cam_sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     memset(s, 0, sizeof *s);
     s->size = sizeof *s;
     s->mode = m->mode;
-    s->t = m->t;
+    s->t = dose_model_time(m);
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[CY_PHI], s->omega = y[CY_OMEGA], s->p_disp = y[CY_P_DISP];
     s->p8 = p->dispenser_overflow_pressure;

@@ -202,7 +202,7 @@ static void hydraulic_sample(const dose_model_t *m, const double *y, dose_sample
     memset(s, 0, sizeof *s);
     s->size = sizeof *s;
     s->mode = m->mode;
-    s->t = m->t;
+    s->t = dose_model_time(m);
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[HY_PHI], s->omega = y[HY_OMEGA], s->x = y[HY_X], s->v = y[HY_V];
     s->p_pow = y[HY_P_POW], s->p_disp = y[HY_P_DISP];
