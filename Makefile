@@ -83,7 +83,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
+        check-valgrind check-tsan fuzz fuzz-build fuzz-deps fuzz-ode abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
 
 all: lib cli
 
@@ -99,6 +99,7 @@ help:
 	@echo "make check-valgrind  all C tests under valgrind"
 	@echo "make check-tsan    the threaded tests built with ThreadSanitizer"
 	@echo "make fuzz          each libFuzzer target of tests/fuzz for FUZZ_SECONDS=$(FUZZ_SECONDS) (clang)"
+	@echo "make fuzz-ode      the fuzz_ode target alone (dose_ode on random problems with roots)"
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
@@ -306,6 +307,11 @@ fuzz: fuzz-build
 	    if [ $$rc -ne 0 ]; then tail -n 60 $(BUILD)/fuzz/$$t.log; \
 	        echo "fuzz: $$t failed (the input is in $(BUILD)/fuzz/, the log $(BUILD)/fuzz/$$t.log)"; exit 1; fi; \
 	done
+
+# One target alone, as `make fuzz` runs it: dose_ode on random small problems with roots
+# (tests/fuzz/fuzz_ode.c; docs/ode.md, "Fuzzing").
+fuzz-ode: FUZZ_BINS := $(BUILD)/fuzz/fuzz_ode
+fuzz-ode: fuzz
 
 # ---- threads ---------------------------------------------------------------------------------
 
