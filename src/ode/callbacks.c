@@ -8,13 +8,15 @@
 
 #include "ode/ode_internal.h"
 
+/* x * 0 is 0 for every finite x and NaN for a NaN or an infinity: one multiply-add per value
+ * and no branch (this runs after every evaluation). */
 static int all_finite(const double *v, size_t n)
 {
+    double probe = 0.0;
     size_t i;
     for (i = 0; i < n; i++)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
+        probe += v[i] * 0.0;
+    return probe == 0.0;
 }
 
 int dose_ode_call_rhs(struct dose_ode *ode, double t, const double *y, double *dydt)
