@@ -130,6 +130,7 @@ static void test_double_crossing_inside_one_step(void **state)
     double_crossing(0, 0.5, 0.5 + 1e-6, 1);    /* only the step's ends are sampled */
     double_crossing(7, 0.123, 0.123 + 1e-7, 1);
     double_crossing(4, 0.5 + 1e-6, 0.5, 1);    /* same function */
+    double_crossing(1, 0.37, 0.37 + 1e-6, 1);  /* the three samples do not lie clear of zero */
 }
 
 struct dip {
@@ -200,6 +201,37 @@ static void test_shallow_dip_costs_one_evaluation(void **state)
     assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
     assert_true(deep.calls > d.calls + 2); /* the minimization goes on past its first point */
+    dose_ode_free(ode);
+}
+
+/* With samples inside the step, a dip whose three samples lie clear of zero (the lowest above
+ * twice the parabola's bound, roots.c) is not probed at all: the start, the middle and the end. */
+static void test_dip_clear_of_zero_costs_no_probe(void **state)
+{
+    (void)state;
+    struct counted_dip d = {{0.5, 1.0}, 0}; /* g = 1.25, 1, 1.25: bend 0.5 */
+    dose_ode_t *ode = dose_ode_new(1, unit_speed, &d);
+    double y = 0.0, t;
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_root_samples(ode, 1), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, counted_near_miss, NULL), DOSE_OK);
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).naccept, 1);
+    assert_int_equal(stats_of(ode).nroots, 0);
+    assert_int_equal(d.calls, 3);
+    dose_ode_free(ode);
+
+    struct counted_dip close = {{0.5, 0.4}, 0}; /* 0.65, 0.4, 0.65: bend 0.5 above the lowest */
+    ode = dose_ode_new(1, unit_speed, &close);
+    assert_int_equal(dose_ode_set_initial_step(ode, 1.0), DOSE_OK);
+    assert_int_equal(dose_ode_set_root_samples(ode, 1), DOSE_OK);
+    assert_int_equal(dose_ode_set_roots(ode, 1, counted_near_miss, NULL), DOSE_OK);
+    y = 0.0;
+    assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
+    assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_OK);
+    assert_int_equal(stats_of(ode).nroots, 0);
+    assert_true(close.calls > 3); /* probed */
     dose_ode_free(ode);
 }
 
@@ -386,6 +418,7 @@ int main(void)
         cmocka_unit_test(test_double_crossing_inside_one_step),
         cmocka_unit_test(test_dip_without_crossing_not_reported),
         cmocka_unit_test(test_shallow_dip_costs_one_evaluation),
+        cmocka_unit_test(test_dip_clear_of_zero_costs_no_probe),
         cmocka_unit_test(test_near_tangent_crossings_in_a_run),
         cmocka_unit_test(test_root_at_t0_and_at_tout),
         cmocka_unit_test(test_simultaneous_roots),

@@ -108,6 +108,7 @@ struct ode_roots {
     int info[DOSE_ODE_MAX_ROOTS];            /* the last DOSE_ROOT's report */
     /* scratch of one search, part of the object so that nothing is allocated */
     double g_right[DOSE_ODE_MAX_ROOTS];
+    double g_window[2][DOSE_ODE_MAX_ROOTS];  /* the samples either side of a piece (roots.c) */
     double g_probe[DOSE_ODE_MAX_ROOTS];
     double g_work[DOSE_ODE_MAX_ROOTS];
     signed char dg_right[DOSE_ODE_MAX_ROOTS];

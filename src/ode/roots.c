@@ -8,6 +8,13 @@
  *     end (signs of one-sided differences), i.e. a local minimum of |g_i| inside; a minimizer
  *     (Brent's localmin) looks for a point where g_i has changed sign, which catches two
  *     crossings far closer together than the sample spacing.
+ * With more than one piece, the dip test is left out for a g_i whose three samples around the
+ * piece (its ends and the next sample, or the one before for the last piece) lie clear of zero:
+ * bend = 2 |g_mid - (g_first + g_last) / 2| bounds how far the parabola through them leaves
+ * their range (by bend / 2), and the test is skipped when the lowest |g_i| of the three exceeds
+ * twice that (the interpolant of an accepted step is a low-degree polynomial, as the extremes'
+ * test in src/model/tracker.c argues). In a dosing cycle no dip of such a g_i was found to cross
+ * (bench/README.md), while its probes were half of the root functions' evaluations.
  * The first piece with a crossing in an allowed direction holds the earliest root: every such
  * crossing there is located (Illinois, safeguarded by bisection) to a few ulps of
  * max(|t|, |h|); the earliest wins, and all located within that tolerance of it are reported
@@ -21,6 +28,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "minmax.h"
 #include "ode/ode_internal.h"
@@ -255,9 +263,19 @@ static int locate(struct dose_ode *ode, struct ode_root_candidate *k)
     return 0;
 }
 
-/* Candidates of the piece [a, b]: sign changes and dips of the active g_i. */
+/* Do the samples g0, g1, g2 (equally spaced, the same sign s) lie so far from zero that the
+ * interpolant cannot dip to it between them? */
+static int clear_of_zero(int s, double g0, double g1, double g2)
+{
+    const double bend = 2.0 * fabs(g1 - 0.5 * (g0 + g2));
+    const double low = dose_smaller(dose_smaller(s * g0, s * g2), s * g1);
+    return low > bend;
+}
+
+/* Candidates of the piece [a, b]: sign changes and dips of the active g_i. window, when given,
+ * holds the two samples that make three with the piece's ends, in time order with them. */
 static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_end, double delta,
-                            size_t *ncand)
+                            const double *const *window, size_t *ncand)
 {
     struct ode_roots *r = &ode->roots;
     int dg_right_known = 0, rc;
@@ -282,6 +300,8 @@ static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_e
             continue;
         }
         if (!allowed(ode, i, -s) && !allowed(ode, i, s))
+            continue;
+        if (window != NULL && clear_of_zero(s, window[0][i], window[1][i], window[2][i]))
             continue;
         /* same sign at both ends: a dip between them? */
         if (!r->dg_left_known) {
@@ -364,12 +384,18 @@ static int report(struct dose_ode *ode, size_t ncand, double *troot)
     return DOSE_ROOT;
 }
 
+static double sample_time(double ta, double tb, unsigned j, unsigned pieces)
+{
+    return j == pieces ? tb : ta + (tb - ta) * ((double)j / (double)pieces);
+}
+
 int dose_ode_roots_search(struct dose_ode *ode, double ta, double tb, double *troot)
 {
     struct ode_roots *r = &ode->roots;
     const unsigned pieces = ode->root_samples + 1u;
     const double delta = PROBE_FRACTION * (tb - ta) / pieces;
-    double a = ta;
+    double a = ta, *g_before = r->g_window[0], *g_next = r->g_window[1];
+    int have_next = 0;
     unsigned j;
     size_t i, ncand;
     int rc;
@@ -377,13 +403,28 @@ int dose_ode_roots_search(struct dose_ode *ode, double ta, double tb, double *tr
     if (ta == tb)
         return 0;
     for (j = 1; j <= pieces; j++) {
-        const double b = j == pieces ? tb : ta + (tb - ta) * ((double)j / (double)pieces);
-        if ((rc = eval_g(ode, b, r->g_right)) != 0)
+        const double b = sample_time(ta, tb, j, pieces);
+        const double *window[3] = {NULL, NULL, NULL};
+        if (have_next)
+            memcpy(r->g_right, g_next, ode->ng * sizeof *g_next);
+        else if ((rc = eval_g(ode, b, r->g_right)) != 0)
             return rc;
-        if ((rc = piece_candidates(ode, a, b, j == pieces, delta, &ncand)) != 0)
+        have_next = 0;
+        if (j < pieces) {
+            /* the next sample already: three samples around the piece (should it fail, it is
+             * evaluated again as the next piece's end and fails there) */
+            have_next = eval_g(ode, sample_time(ta, tb, j + 1, pieces), g_next) == 0;
+            if (have_next)
+                window[0] = r->g_left, window[1] = r->g_right, window[2] = g_next;
+        } else if (pieces > 1) {
+            window[0] = g_before, window[1] = r->g_left, window[2] = r->g_right;
+        }
+        if ((rc = piece_candidates(ode, a, b, j == pieces, delta, window[0] != NULL ? window : NULL,
+                                   &ncand)) != 0)
             return rc;
         if (ncand > 0)
             return report(ode, ncand, troot);
+        memcpy(g_before, r->g_left, ode->ng * sizeof *g_before);
         /* no root here: b becomes the left end; new signs (crossings not asked for, zeros,
          * functions waking up) are taken as they are */
         for (i = 0; i < ode->ng; i++) {
