@@ -1,9 +1,11 @@
 /* bench/cycle: the cost of one dosing cycle for both default drives, per method and tolerance.
  * Figures, not pass/fail: cycles per second, accepted steps, right-hand-side evaluations and
  * events per cycle, and the cycle's own figures so that runs can be compared for accuracy.
- * Then many cycles in a row per stiff method (a sweep's view): the mean cost, the worst cycle's
- * steps and how much the dose varies between cycles that should be alike. */
+ * Then many cycles in a row per stiff method (a sweep's view): the mean cost, the median and the
+ * worst cycle's steps, the outliers, and how much the dose varies between cycles that should be
+ * alike. `--many` prints only that second table. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -12,7 +14,8 @@
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    /* the process's CPU time: on a shared machine the time other processes run does not count */
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -51,13 +54,22 @@ static void bench(int drive, const char *method, double rtol)
     dose_model_free(m);
 }
 
-/* n cycles in a row on one model: mean cycles/s and steps, the worst cycle's steps, and the
- * spread (max - min) / max of the dose over the cycles after the first. */
+static int by_value(const void *a, const void *b)
+{
+    unsigned long long x = *(const unsigned long long *)a, y = *(const unsigned long long *)b;
+    return (x > y) - (x < y);
+}
+
+/* n cycles in a row on one model: mean cycles/s and steps, the median and the worst cycle's
+ * steps, how many cycles take more than 1.5 times the median (the outliers), and the spread
+ * (max - min) / max of the dose over the cycles after the first. */
+#define MANY_MAX 100
 static void bench_many(int drive, const char *method, double rtol, int n)
 {
     dose_model_t *m = new_model(drive, method, rtol);
     if (m == NULL) return;
-    unsigned long long steps = 0, worst = 0;
+    if (n > MANY_MAX) n = MANY_MAX;
+    unsigned long long steps = 0, worst = 0, per_cycle[MANY_MAX];
     double dose_min = 0.0, dose_max = 0.0, t0 = now();
     int k, rc = DOSE_OK;
     for (k = 0; k < n && rc == DOSE_OK; k++) {
@@ -66,6 +78,7 @@ static void bench_many(int drive, const char *method, double rtol, int n)
         c.size = sizeof c;
         rc = dose_run_cycle(m, &c);
         steps += c.nsteps;
+        per_cycle[k] = c.nsteps;
         if (c.nsteps > worst) worst = c.nsteps;
         if (k == 1 || (k > 1 && c.v_delivered < dose_min)) dose_min = c.v_delivered;
         if (k == 1 || (k > 1 && c.v_delivered > dose_max)) dose_max = c.v_delivered;
@@ -75,27 +88,35 @@ static void bench_many(int drive, const char *method, double rtol, int n)
         printf("%-9s %-7s %7.0e  FAILED in cycle %d: %s\n", drive ? "hydraulic" : "cam", method, rtol, k,
                dose_last_error(m));
     } else {
-        printf("%-9s %-7s %7.0e %7d %10.1f %10.1f %8llu %10.1e\n", drive ? "hydraulic" : "cam", method, rtol, n,
-               n / elapsed, (double)steps / n, worst, (dose_max - dose_min) / dose_max);
+        qsort(per_cycle, (size_t)n, sizeof per_cycle[0], by_value);
+        unsigned long long median = per_cycle[n / 2];
+        int outliers = 0;
+        for (k = 0; k < n; k++) outliers += 2 * per_cycle[k] > 3 * median;
+        printf("%-9s %-7s %7.0e %7d %10.1f %10.1f %7llu %8llu %8d %10.1e\n", drive ? "hydraulic" : "cam", method, rtol,
+               n, n / elapsed, (double)steps / n, median, worst, outliers, (dose_max - dose_min) / dose_max);
     }
     dose_model_free(m);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     static const char *const methods[] = {"dopri5", "rodas4", "rodas5p"};
     static const double rtols[] = {1e-6, 1e-9};
-    printf("libdose %s: one dosing cycle (the last of >= 3 cycles and >= 1 s of runs)\n", dose_version_string());
-    printf("%-9s %-7s %7s %10s %10s %10s %8s %9s %10s\n", "drive", "method", "rtol", "cycles/s", "steps",
-           "rhs evals", "events", "cycle s", "dose mL");
-    for (int drive = DOSE_DRIVE_HYDRAULIC; drive >= DOSE_DRIVE_CAM; drive--)
-        for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++)
-            for (size_t r = 0; r < sizeof rtols / sizeof rtols[0]; r++) bench(drive, methods[k], rtols[r]);
+    const int many_only = argc > 1 && strcmp(argv[1], "--many") == 0;
+    printf("libdose %s\n", dose_version_string());
+    if (!many_only) {
+        printf("one dosing cycle (the last of >= 3 cycles and >= 1 s of runs)\n");
+        printf("%-9s %-7s %7s %10s %10s %10s %8s %9s %10s\n", "drive", "method", "rtol", "cycles/s", "steps",
+               "rhs evals", "events", "cycle s", "dose mL");
+        for (int drive = DOSE_DRIVE_HYDRAULIC; drive >= DOSE_DRIVE_CAM; drive--)
+            for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++)
+                for (size_t r = 0; r < sizeof rtols / sizeof rtols[0]; r++) bench(drive, methods[k], rtols[r]);
+    }
 
     static const double sweep_rtols[] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
     printf("\nmany cycles in a row on one model\n");
-    printf("%-9s %-7s %7s %7s %10s %10s %8s %10s\n", "drive", "method", "rtol", "cycles", "cycles/s",
-           "steps", "worst", "dose spread");
+    printf("%-9s %-7s %7s %7s %10s %10s %7s %8s %8s %10s\n", "drive", "method", "rtol", "cycles", "cycles/s",
+           "steps", "median", "worst", ">1.5x", "dose spread");
     for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++)
         for (size_t r = 0; r < sizeof sweep_rtols / sizeof sweep_rtols[0]; r++) {
             if (drive == DOSE_DRIVE_HYDRAULIC && r % 2 == 1) continue; /* 1e-4, 1e-6, 1e-8 */

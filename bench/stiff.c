@@ -6,7 +6,7 @@
  * steps, RHS evaluations, Jacobians, LU factorizations, and the speed ratios at the same rtol
  * and at matched accuracy. Figures, not tests.
  *
- *   build/bench/stiff [--repeat N] [--min-time S] [--tsv]
+ *   build/bench/stiff [--repeat N] [--min-time S] [--tsv | --cvode-sweep]
  *
  * --repeat N: timing trials per configuration, interleaved over the configurations, the best is
  * kept (default 3); each trial repeats the cycle for at least --min-time seconds (default 0.2). --tsv: machine-readable rows (read by
@@ -41,9 +41,18 @@
  * cvode-t: tuned for this model: BDF stability limit detection (CVodeSetStabLimDet; orders 3-5
  * are not A-stable and the model's lightly damped hydraulic modes cap their steps) and up to 20
  * error-test failures per step (CVODE's 7 end the default cam cycle at rtol 1e-6, where the
- * delivery valve's sqrt law has an infinite derivative). */
-enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_RODAS5P, SOLVER_CVODE, SOLVER_CVODE_TUNED, N_SOLVERS };
-static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "rodas5p", "cvode", "cvode-t"};
+ * delivery valve's sqrt law has an infinite derivative).
+ * cvode-j: CVODE's defaults with the drive's analytic Jacobian (the one libdose's stiff methods
+ * use, src/model/drives/NAME_jacobian.c).
+ * cvode-best: the strongest CVODE a user could run, per drive and rtol: the fastest of the grid
+ * of settings in cvode_grid (the analytic Jacobian or difference quotients, stability limit
+ * detection, the maximum order, how often the Newton matrix is set up, the nonlinear
+ * convergence coefficient; always 20 error-test failures), picked by short timings
+ * (best_settings), then timed like every other row; --cvode-sweep prints the whole grid. */
+enum { SOLVER_DOPRI5, SOLVER_RODAS4, SOLVER_RODAS5P, SOLVER_CVODE, SOLVER_CVODE_TUNED, SOLVER_CVODE_JAC,
+       SOLVER_CVODE_BEST, N_SOLVERS };
+static const char *const solver_names[N_SOLVERS] = {"dopri5", "rodas4", "rodas5p", "cvode", "cvode-t", "cvode-j",
+                                                    "cvode-best"};
 static const int libdose_methods[SOLVER_CVODE] = {DOSE_METHOD_DOPRI5, DOSE_METHOD_RODAS4, DOSE_METHOD_RODAS5P};
 enum { N_DRIVES = 2, N_RTOLS = 5, MAX_ROWS = N_DRIVES * N_SOLVERS * N_RTOLS };
 static const int drives[N_DRIVES] = {DOSE_DRIVE_HYDRAULIC, DOSE_DRIVE_CAM};
@@ -54,7 +63,8 @@ static const double rtols[N_RTOLS] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    /* the process's CPU time: on a shared machine the time other processes run does not count */
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -123,6 +133,20 @@ static int cv_rhs(realtype t, N_Vector y, N_Vector ydot, void *user)
     return cv->m->ops->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), cv->m) == 0 ? 0 : -1;
 }
 
+/* The drive's analytic Jacobian (row-major) into CVODE's dense matrix (column-major). */
+static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector tmp1, N_Vector tmp2,
+                  N_Vector tmp3)
+{
+    cvode_run_t *cv = user;
+    const size_t n = cv->m->ops->n_states;
+    double jac[DOSE_MODEL_MAX_STATES * DOSE_MODEL_MAX_STATES];
+    (void)tmp1, (void)tmp2, (void)tmp3;
+    if (cv->m->ops->jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), jac, cv->m) != 0) return -1;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++) SM_ELEMENT_D(J, (sunindextype)i, (sunindextype)j) = jac[i * n + j];
+    return 0;
+}
+
 static int cv_roots(realtype t, N_Vector y, realtype *g, void *user)
 {
     cvode_run_t *cv = user;
@@ -141,11 +165,48 @@ static void cvode_close(cvode_run_t *cv)
     free(cv);
 }
 
+/* What a CVODE run changes from CVODE's defaults (0: the default). */
+typedef struct cvode_settings {
+    int analytic_jacobian;
+    int stab_lim_det;
+    int max_err_test_fails;
+    int max_order;
+    long lsetup_frequency;  /* CVodeSetLSetupFrequency (default 20) */
+    double nonlin_conv_coef; /* CVodeSetNonlinConvCoef (default 0.1) */
+} cvode_settings_t;
+
+static const cvode_settings_t cvode_presets[N_SOLVERS] = {
+    [SOLVER_CVODE_TUNED] = {0, 1, 20, 0, 0, 0.0},
+    [SOLVER_CVODE_JAC] = {1, 0, 0, 0, 0, 0.0},
+};
+
+/* The grid cvode-best picks from: 2 x 2 x 3 x 3 x 2 = 72 settings. */
+enum { GRID_ORDERS = 3, GRID_LSETUPS = 3, GRID_COEFS = 2, GRID_SIZE = 2 * 2 * GRID_ORDERS * GRID_LSETUPS * GRID_COEFS };
+static cvode_settings_t cvode_grid(int k)
+{
+    static const int orders[GRID_ORDERS] = {2, 3, 5};
+    static const long lsetups[GRID_LSETUPS] = {1, 5, 20};
+    static const double coefs[GRID_COEFS] = {0.1, 0.3};
+    cvode_settings_t set = {0, 0, 20, 0, 0, 0.0};
+    set.nonlin_conv_coef = coefs[k % GRID_COEFS], k /= GRID_COEFS;
+    set.lsetup_frequency = lsetups[k % GRID_LSETUPS], k /= GRID_LSETUPS;
+    set.max_order = orders[k % GRID_ORDERS], k /= GRID_ORDERS;
+    set.stab_lim_det = k % 2, k /= 2;
+    set.analytic_jacobian = k % 2;
+    return set;
+}
+
+static void print_settings(const cvode_settings_t *set)
+{
+    printf("jac %s, stald %d, maxord %d, lsetup %ld, nlcoef %.1f", set->analytic_jacobian ? "analytic" : "dq",
+           set->stab_lim_det, set->max_order, set->lsetup_frequency, set->nonlin_conv_coef);
+}
+
 /* A model with the default parameters and CVODE set up on its drive: BDF, dense direct linear
- * solver with CVODE's default difference-quotient Jacobian, the model's rtol and atol_i =
- * rtol * scale_i (as configure_solver in src/model/run.c), rootfinding on the drive's root
- * functions with their directions. */
-static cvode_run_t *cvode_open(int drive, double rtol, int tuned)
+ * solver with CVODE's default difference-quotient Jacobian or the drive's analytic one, the
+ * model's rtol and atol_i = rtol * scale_i (as configure_solver in src/model/run.c), rootfinding
+ * on the drive's root functions with their directions, and the settings' changes. */
+static cvode_run_t *cvode_open(int drive, double rtol, const cvode_settings_t *set)
 {
     cvode_run_t *cv = calloc(1, sizeof *cv);
     if (cv == NULL) return NULL;
@@ -178,7 +239,18 @@ static cvode_run_t *cvode_open(int drive, double rtol, int tuned)
      * CVODE then keeps it inactive until it leaves 0, as libdose does; no warning for that */
     if (CVodeSetNoInactiveRootWarn(cv->mem) != CV_SUCCESS) goto fail;
     if (CVodeSetMaxNumSteps(cv->mem, 100000) != CV_SUCCESS) goto fail;
-    if (tuned && (CVodeSetStabLimDet(cv->mem, SUNTRUE) != CV_SUCCESS || CVodeSetMaxErrTestFails(cv->mem, 20) != CV_SUCCESS))
+    if (set->analytic_jacobian) {
+        /* the Jacobian resolves the valves' kinks to the solver's pressure tolerance, as
+         * configure_solver in src/model/run.c tells it */
+        cv->m->thresholds.pressure = rtol * scale[ops->pressure_state];
+        cv->m->thresholds.speed = rtol * scale[ops->speed_state];
+        if (CVodeSetJacFn(cv->mem, cv_jac) != CV_SUCCESS) goto fail;
+    }
+    if (set->stab_lim_det && CVodeSetStabLimDet(cv->mem, SUNTRUE) != CV_SUCCESS) goto fail;
+    if (set->max_err_test_fails && CVodeSetMaxErrTestFails(cv->mem, set->max_err_test_fails) != CV_SUCCESS) goto fail;
+    if (set->max_order && CVodeSetMaxOrd(cv->mem, set->max_order) != CV_SUCCESS) goto fail;
+    if (set->lsetup_frequency && CVodeSetLSetupFrequency(cv->mem, set->lsetup_frequency) != CV_SUCCESS) goto fail;
+    if (set->nonlin_conv_coef > 0.0 && CVodeSetNonlinConvCoef(cv->mem, set->nonlin_conv_coef) != CV_SUCCESS)
         goto fail;
     return cv;
 fail:
@@ -289,14 +361,77 @@ static int measure(cycle_fn cycle, void *ctx, int repeat, double min_time, row_t
     return 0;
 }
 
+#ifdef HAVE_SUNDIALS
+/* cvode-best's settings per drive and rtol, picked once (the further trials reuse them). */
+static cvode_settings_t best_found[N_DRIVES][N_RTOLS];
+static int best_known[N_DRIVES][N_RTOLS];
+
+static int rtol_index(double rtol)
+{
+    for (int k = 0; k < N_RTOLS; k++)
+        if (rtols[k] == rtol) return k;
+    return -1;
+}
+
+/* One timing of CVODE with the settings (seconds per cycle), or HUGE_VAL when it fails. */
+static double cvode_time(int d, double rtol, const cvode_settings_t *set, int repeat, double min_time)
+{
+    row_t r;
+    memset(&r, 0, sizeof r);
+    cvode_run_t *cv = cvode_open(drives[d], rtol, set);
+    int rc = cv != NULL ? measure(cvode_cycle, cv, repeat, min_time, &r) : -1;
+    cvode_close(cv);
+    return rc == 0 ? r.seconds : HUGE_VAL;
+}
+
+/* The grid timed once each, then its fastest BEST_FINALISTS again with three trials: the
+ * fastest of those. Picked once per drive and rtol (the further trials reuse it). */
+#define BEST_FINALISTS 6
+static const cvode_settings_t *best_settings(int d, double rtol, double min_time)
+{
+    const int k = rtol_index(rtol);
+    if (k < 0) return NULL;
+    if (!best_known[d][k]) {
+        double seconds[GRID_SIZE];
+        int finalist[BEST_FINALISTS], nf = 0;
+        for (int g = 0; g < GRID_SIZE; g++) {
+            const cvode_settings_t set = cvode_grid(g);
+            seconds[g] = cvode_time(d, rtol, &set, 1, 0.25 * min_time);
+        }
+        for (int f = 0; f < BEST_FINALISTS; f++) { /* the fastest, the next fastest, ... */
+            int pick = -1;
+            for (int g = 0; g < GRID_SIZE; g++)
+                if (seconds[g] < HUGE_VAL && (pick < 0 || seconds[g] < seconds[pick])) pick = g;
+            if (pick < 0) break;
+            finalist[nf++] = pick;
+            seconds[pick] = HUGE_VAL;
+        }
+        double fastest = HUGE_VAL;
+        for (int f = 0; f < nf; f++) {
+            const cvode_settings_t set = cvode_grid(finalist[f]);
+            double t = cvode_time(d, rtol, &set, 3, 0.25 * min_time);
+            if (t < fastest) {
+                fastest = t;
+                best_found[d][k] = set;
+                best_known[d][k] = 1;
+            }
+        }
+        if (!best_known[d][k]) return NULL;
+    }
+    return &best_found[d][k];
+}
+#endif
+
 static int run_config(int d, int solver, double rtol, int repeat, double min_time, row_t *r)
 {
     int rc = -1;
     memset(r, 0, sizeof *r);
     r->drive = d, r->solver = solver, r->rtol = rtol;
-    if (solver == SOLVER_CVODE || solver == SOLVER_CVODE_TUNED) {
+    if (solver >= SOLVER_CVODE) {
 #ifdef HAVE_SUNDIALS
-        cvode_run_t *cv = cvode_open(drives[d], rtol, solver == SOLVER_CVODE_TUNED);
+        const cvode_settings_t *set = &cvode_presets[solver];
+        if (solver == SOLVER_CVODE_BEST) set = best_settings(d, rtol, min_time);
+        cvode_run_t *cv = set != NULL ? cvode_open(drives[d], rtol, set) : NULL;
         if (cv != NULL) rc = measure(cvode_cycle, cv, repeat, min_time, r);
         cvode_close(cv);
 #endif
@@ -332,11 +467,11 @@ static const row_t *find_row(const row_t *rows, int nrows, int d, int solver, do
 static void print_ratios(const row_t *rows, int nrows, int d)
 {
     for (int k = 0; k < N_RTOLS; k++) {
-        const row_t *ro = find_row(rows, nrows, d, SOLVER_RODAS4, rtols[k]);
+        const row_t *ro = find_row(rows, nrows, d, SOLVER_RODAS5P, rtols[k]);
         if (ro == NULL) continue;
-        printf("%-9s rodas4 %6.0e (err %.1e, %8.1f cycles/s)", drive_names[d], rtols[k], row_error(ro), 1.0 / ro->seconds);
+        printf("%-9s rodas5p %6.0e (err %.1e, %8.1f cycles/s)", drive_names[d], rtols[k], row_error(ro), 1.0 / ro->seconds);
         for (int s = 0; s < N_SOLVERS; s++) {
-            if (s == SOLVER_RODAS4) continue;
+            if (s == SOLVER_RODAS5P) continue;
             const row_t *same = find_row(rows, nrows, d, s, rtols[k]);
             const row_t *match = fastest_within(rows, nrows, d, s, row_error(ro));
             if (same == NULL) continue;
@@ -350,6 +485,43 @@ static void print_ratios(const row_t *rows, int nrows, int d)
     }
 }
 
+#ifdef HAVE_SUNDIALS
+/* --cvode-sweep: CVODE on both drives at rtol 1e-4, 1e-6 and 1e-8 over the settings a user would
+ * try (the analytic Jacobian or difference quotients, stability limit detection, the maximum
+ * order, how often the Newton matrix is set up, the nonlinear convergence coefficient), always
+ * with 20 error-test failures (the cam cycle fails with CVODE's 7 at some rtol): where
+ * the grid cvode-best picks from. */
+static int cvode_sweep(double min_time)
+{
+    static const double sweep_rtols[3] = {1e-4, 1e-6, 1e-8};
+    printf("%-9s %6s %-8s %5s %6s %6s %6s %10s %8s %9s %9s\n", "drive", "rtol", "jac", "stald", "maxord", "lsetup",
+           "nlcoef", "cycles/s", "steps", "nfev", "err");
+    for (int d = 0; d < N_DRIVES; d++) {
+        row_t ref;
+        if (run_config(d, SOLVER_DOPRI5, REFERENCE_RTOL, 1, 0.0, &ref) != 0) return 1;
+        for (int k = 0; k < 3; k++)
+            for (int g = 0; g < GRID_SIZE; g++) {
+                const cvode_settings_t set = cvode_grid(g);
+                row_t r;
+                memset(&r, 0, sizeof r);
+                cvode_run_t *cv = cvode_open(drives[d], sweep_rtols[k], &set);
+                int rc = cv != NULL ? measure(cvode_cycle, cv, 1, min_time, &r) : -1;
+                cvode_close(cv);
+                printf("%-9s %6.0e %-8s %5d %6d %6ld %6.1f ", drive_names[d], sweep_rtols[k],
+                       set.analytic_jacobian ? "analytic" : "dq", set.stab_lim_det, set.max_order,
+                       set.lsetup_frequency, set.nonlin_conv_coef);
+                if (rc != 0) {
+                    printf("%10s\n", "failed");
+                    continue;
+                }
+                double err = fmax(fabs(r.v_delivered / ref.v_delivered - 1.0), fabs(r.duration / ref.duration - 1.0));
+                printf("%10.1f %8llu %9llu %9.1e\n", 1.0 / r.seconds, r.steps, r.nfev, err);
+            }
+    }
+    return 0;
+}
+#endif
+
 int main(int argc, char **argv)
 {
     int repeat = 3, tsv = 0;
@@ -361,8 +533,12 @@ int main(int argc, char **argv)
             min_time = atof(argv[++i]);
         } else if (strcmp(argv[i], "--tsv") == 0) {
             tsv = 1;
+#ifdef HAVE_SUNDIALS
+        } else if (strcmp(argv[i], "--cvode-sweep") == 0) {
+            return cvode_sweep(min_time);
+#endif
         } else {
-            fprintf(stderr, "usage: %s [--repeat N] [--min-time S] [--tsv]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--repeat N] [--min-time S] [--tsv | --cvode-sweep]\n", argv[0]);
             return 2;
         }
     }
@@ -424,9 +600,18 @@ int main(int argc, char **argv)
             }
         }
     }
+#ifdef HAVE_SUNDIALS
+    for (int d = 0; d < N_DRIVES; d++)
+        for (int k = 0; k < N_RTOLS; k++) {
+            if (!best_known[d][k]) continue;
+            printf(tsv ? "best\t%s\t%.0e\t" : "cvode-best %-9s rtol %.0e: ", drive_names[d], rtols[k]);
+            print_settings(&best_found[d][k]);
+            printf("\n");
+        }
+#endif
     if (!tsv) {
-        printf("\nratios: rodas4 cycles/s over the other's, at the same rtol and at matched accuracy (the\n"
-               "other's fastest run whose error max(err_vdel, err_dur) is at most rodas4's)\n");
+        printf("\nratios: rodas5p (the default) cycles/s over the other's, at the same rtol and at matched\n"
+               "accuracy (the other's fastest run whose error max(err_vdel, err_dur) is at most rodas5p's)\n");
         for (int d = 0; d < N_DRIVES; d++) print_ratios(rows, nrows, d);
     }
     return 0;

@@ -11,19 +11,31 @@ with the model's state scales.
 
   python3 bench/stiff_scipy.py [--repeat N] [--build DIR] [--no-c] [--c-tsv FILE] [--quick] [--markdown]
 
-- Radau (SciPy's finite-difference Jacobian) runs full cycles at several rtols.
+What the SciPy rows measure: solve_ivp driving a right-hand side written in Python/NumPy (one
+Python call per evaluation, about 10-20 us each against libdose's 20-40 ns in C), and the event
+functions in Python too. So they measure what a Python user gets from SciPy, not SciPy's
+integrator alone.
+
+- radau: Radau with SciPy's finite-difference Jacobian (n Python right-hand sides per Jacobian)
+  runs full cycles at several rtols.
+- radau-j: the same with the drives' analytic Jacobian written in Python (Hydraulic.jac, Cam.jac:
+  the exact derivatives, checked against central differences when the script starts).
 - RK45 would take 15-20 s per cycle (about 250,000 steps: its step is held near 1e-5 s by
   stability), so it is timed over 8 windows of 1% of the cycle, spread evenly across it, each
   started from the state of a Radau rtol-1e-8 run at that instant, and scaled by cycle duration /
   total window length (marked rk45* in the table; its error is not available).
 - Unless --no-c, it runs DIR/bench/stiff --tsv (DIR: --build, default build/ of the project, as
-  the Makefile's BUILD; libdose DOPRI5, RODAS4 and SUNDIALS CVODE; `make bench` builds it) or
+  the Makefile's BUILD; libdose DOPRI5, RODAS4, Rodas5P and SUNDIALS CVODE in four settings:
+  defaults, tuned, with the analytic Jacobian, and the best of a grid of settings per drive and
+  rtol; `make bench` builds it) or
   reads that program's output from --c-tsv, checks that the SciPy cycles agree with the libdose
   reference (DOPRI5, rtol 1e-10), and prints one table with every solver and the ratios of
   each libdose stiff method (RODAS4, Rodas5P) to each, at the same rtol and at matched accuracy.
 
 Timings are the best of --repeat trials (default 3), interleaved over the configurations; a run
-longer than 2 s is not repeated.
+longer than 2 s is not repeated. They are the process's CPU time (time.process_time, as the C
+benchmarks' CLOCK_PROCESS_CPUTIME_ID): on a shared machine the time other processes run does not
+count.
 """
 
 import argparse
@@ -86,6 +98,38 @@ def valve(G, dp, delta):
 
 def orifice(G, dp):
     return G * math.sqrt(dp) if dp >= 0.0 else -G * math.sqrt(-dp)
+
+
+# ---- derivatives for the analytic Jacobians (radau-j) --------------------------------------------
+# What a Python user would write: the exact derivatives of the right-hand side, with the valves'
+# and the orifice's infinite slope at dp = 0 cut at an ulp of the line pressure (as libdose's
+# exact tangent, src/model/jacobian_elements.c, without its treatment of the kink).
+
+
+def kloss_slope(p, omega_m):
+    """d kloss / d omega_m"""
+    s = (p["w0"] - omega_m) / p["w0"]
+    den = s * s + p["sk"] ** 2
+    return -2.0 * p["Mk"] * p["sk"] * (p["sk"] ** 2 - s * s) / (den * den) / p["w0"]
+
+
+def valve_slope(G, dp, delta, line):
+    """d valve / d dp"""
+    if not dp > 0.0:
+        return 0.0
+    dp = max(dp, 2.2e-16 * max(abs(line), 1.0))
+    if delta > 0.0:
+        r = dp * dp + delta * delta
+        return G * (0.5 * dp * dp + delta * delta) / (r * math.sqrt(math.sqrt(r)))
+    return 0.5 * G / math.sqrt(dp)
+
+
+def orifice_slope(G, dp, line):
+    return 0.5 * G / math.sqrt(max(abs(dp), 2.2e-16 * max(abs(line), 1.0)))
+
+
+def sign(x):
+    return float(x > 0.0) - float(x < 0.0)
 
 
 # Plunger modes (libdose's DOSE_MODE_*)
@@ -163,6 +207,46 @@ class Hydraulic:
         dp_disp = (self.A2 * v - q_out + q_in) / (self.K2 * (p["disp"]["dead"] + self.A2 * (p["L"] - x)))
         return np.array([omega, domega, dx, dv, dp_pow, dp_disp, q_out, q_in, motor * i * omega])
 
+    def jac(self, t, y):
+        p = self.p
+        omega, x, v, p_pow, p_disp = y[1], y[2], y[3], y[4], y[5]
+        i = p["gear_ratio"]
+        J = np.zeros((9, 9))
+        motor = self.u * kloss(p, i * omega)
+        dmotor = self.u * kloss_slope(p, i * omega) * i
+        J[0, 1] = 1.0
+        J[1, 1] = (dmotor * i * p["gear_eff"] - p["b_shaft"]) / self.inertia
+        J[1, 4] = -self.g1 / self.inertia
+        if self.mode == SLIDE_FWD or self.mode == SLIDE_BWD:
+            direction = 1.0 if self.mode == SLIDE_FWD else -1.0
+            m = p["mass"]
+            J[2, 3] = 1.0
+            J[3, 2] = -p["c_spring"] / m
+            J[3, 3] = -self.B4 * sign(v) * direction / m
+            J[3, 4] = (self.A1 - self.B5 * sign(p_pow) * direction) / m
+            J[3, 5] = (-self.A2 - self.B6 * sign(p_disp) * direction) / m
+        d_out = valve_slope(p["G_press"], p_disp - p["p_press"], p["delta"], p["p_press"])
+        d_in = valve_slope(p["G_supply"], p["p_supply"] - p_disp, p["delta"], p["p_supply"])
+        q_out = valve(p["G_press"], p_disp - p["p_press"], p["delta"])
+        q_in = valve(p["G_supply"], p["p_supply"] - p_disp, p["delta"])
+        q_unload = (1.0 - self.u) * orifice(p["G_unload"], p_pow - p["p0"])
+        d_unload = (1.0 - self.u) * orifice_slope(p["G_unload"], p_pow - p["p0"], p["p0"]) if self.u < 1.0 else 0.0
+        c1 = self.K1 * (p["power"]["dead"] + self.A1 * x)
+        n1 = self.g2 * omega - q_unload - self.A1 * v
+        J[4, 1] = self.g2 / c1
+        J[4, 2] = -n1 * self.K1 * self.A1 / (c1 * c1)
+        J[4, 3] = -self.A1 / c1
+        J[4, 4] = -d_unload / c1
+        c2 = self.K2 * (p["disp"]["dead"] + self.A2 * (p["L"] - x))
+        n2 = self.A2 * v - q_out + q_in
+        J[5, 2] = n2 * self.K2 * self.A2 / (c2 * c2)
+        J[5, 3] = self.A2 / c2
+        J[5, 5] = (-d_out - d_in) / c2
+        J[6, 5] = d_out
+        J[7, 5] = -d_in
+        J[8, 1] = i * (motor + omega * dmotor)
+        return J
+
     def settle(self, y, rest_mode):
         F, F0 = self.force(y[2], y[4], y[5]), self.breakaway(y[4], y[5])
         if F > F0 and rest_mode != AT_TOP:
@@ -228,6 +312,12 @@ def poly7(tau):
     return (t3 * tau * (35.0 - 84.0 * tau + 70.0 * t2 - 20.0 * t3),
             t3 * (140.0 - 420.0 * tau + 420.0 * t2 - 140.0 * t3),
             t2 * (420.0 - 1680.0 * tau + 2100.0 * t2 - 840.0 * t3))
+
+
+def poly7_jerk(tau):
+    """the third derivative of poly7"""
+    t2 = tau * tau
+    return tau * (840.0 - 5040.0 * tau + 8400.0 * t2 - 4200.0 * t2 * tau)
 
 
 RISE, DWELL_TOP, RETURN, DWELL_BOTTOM = 0, 1, 2, 3
@@ -301,6 +391,53 @@ class Cam:
         dp = (self.A2 * v - q_out + q_in) / (self.K2 * (p["disp"]["dead"] + self.A2 * (p["L"] - s)))
         return np.array([omega, domega, dp, q_out, q_in, motor * i * omega])
 
+    def jerk(self, phi):
+        """d s'' / d phi"""
+        L, beta = self.p["L"], self.lengths[self.phase]
+        if self.phase in (RISE, RETURN):
+            f3 = L * poly7_jerk((phi - self.phase_start) / beta) / beta ** 3
+            return f3 if self.phase == RISE else -f3
+        return 0.0
+
+    def jac(self, t, y):
+        p = self.p
+        phi, omega, p_disp = y[0], y[1], y[2]
+        s, sp, spp = self.profile(phi)
+        sppp = self.jerk(phi)
+        i = p["gear_ratio"]
+        J = np.zeros((6, 6))
+        motor = self.u * kloss(p, i * omega)
+        dmotor = self.u * kloss_slope(p, i * omega) * i
+        v = sp * omega
+        ms = self.motion_sign
+        friction = (p["F0"] + self.B4 * abs(v) + self.B6 * abs(p_disp) + self.B8 * abs(p["p8"])) * ms
+        rest = self.A2 * p_disp - self.A4 * p["p8"] + p["c_spring"] * (p["x0"] + s) + friction
+        rest_phi = p["c_spring"] * sp + self.B4 * sign(v) * ms * spp * omega
+        rest_omega = self.B4 * sign(v) * ms * sp
+        rest_p = self.A2 + self.B6 * sign(p_disp) * ms
+        num = motor * i * p["gear_eff"] - sp * self.inertial * spp * omega * omega - sp * rest - p["b_shaft"] * omega
+        den = self.inertia + self.inertial * sp * sp
+        num_phi = -self.inertial * (spp * spp + sp * sppp) * omega * omega - (spp * rest + sp * rest_phi)
+        num_omega = dmotor * i * p["gear_eff"] - 2.0 * sp * self.inertial * spp * omega - sp * rest_omega - p["b_shaft"]
+        den_phi = 2.0 * self.inertial * sp * spp
+        J[0, 1] = 1.0
+        J[1, 0] = (num_phi * den - num * den_phi) / (den * den)
+        J[1, 1] = num_omega / den
+        J[1, 2] = -sp * rest_p / den
+        d_out = valve_slope(p["G_press"], p_disp - p["p_press"], p["delta"], p["p_press"])
+        d_in = valve_slope(p["G_supply"], p["p_supply"] - p_disp, p["delta"], p["p_supply"])
+        q_out = valve(p["G_press"], p_disp - p["p_press"], p["delta"])
+        q_in = valve(p["G_supply"], p["p_supply"] - p_disp, p["delta"])
+        c2 = self.K2 * (p["disp"]["dead"] + self.A2 * (p["L"] - s))
+        n2 = self.A2 * v - q_out + q_in
+        J[2, 0] = self.A2 * spp * omega / c2 + n2 * self.K2 * self.A2 * sp / (c2 * c2)
+        J[2, 1] = self.A2 * sp / c2
+        J[2, 2] = (-d_out - d_in) / c2
+        J[3, 2] = d_out
+        J[4, 2] = -d_in
+        J[5, 1] = i * (motor + omega * dmotor)
+        return J
+
     def begin_segment(self, y, t):
         self.direction = 1 if y[1] >= 0.0 else -1
         sign = 1 if self.phase == RISE else (-1 if self.phase == RETURN else 0)
@@ -357,9 +494,10 @@ class Work:
         self.nlu += sol.nlu
 
 
-def run(model, method, rtol, t_from=0.0, y_from=None, t_stop=None, snapshot_times=(), first_step=None):
+def run(model, method, rtol, t_from=0.0, y_from=None, t_stop=None, snapshot_times=(), first_step=None, jac=False):
     """Integrate the model's cycle from (t_from, y_from) (default: the cycle's start) until it ends
-    or until t_stop. Returns (t, y, work, snapshots): snapshots are (t, y, model copy) taken at
+    or until t_stop, with the model's analytic Jacobian when jac (else SciPy's finite
+    differences). Returns (t, y, work, snapshots): snapshots are (t, y, model copy) taken at
     snapshot_times (the integration is stopped and restarted there)."""
     if y_from is None:
         y = model.initial()
@@ -373,8 +511,9 @@ def run(model, method, rtol, t_from=0.0, y_from=None, t_stop=None, snapshot_time
     while not model.done and t < t_end:
         terminal, located = model.events()
         t_seg = min([t_end] + pending[:1])
+        options = dict(jac=model.jac) if jac else {}
         sol = solve_ivp(model.rhs, (t, t_seg), y, method=method, rtol=rtol, atol=atol,
-                        events=terminal + located, first_step=first_step)
+                        events=terminal + located, first_step=first_step, **options)
         work.add(sol)
         if sol.status < 0:
             raise RuntimeError("%s %s rtol %g: %s at t = %g" % (model.name, method, rtol, sol.message, t))
@@ -408,11 +547,14 @@ def make(drive):
 # ---- the C side: libdose and CVODE rows from build/bench/stiff --tsv ------------------------------
 
 
-def read_c_rows(text):
+def read_c_rows(text, settings=None):
+    """The rows of build/bench/stiff --tsv; the settings cvode-best picked go to settings."""
     refs, rows = {}, []
     for line in text.splitlines():
         f = line.split("\t")
-        if f[0] == "ref":
+        if f[0] == "best" and settings is not None:
+            settings.append("%s rtol %s: %s" % (f[1], f[2], f[3]))
+        elif f[0] == "ref":
             refs[f[1]] = (float(f[2]), float(f[3]))
         elif f[0] == "fail":
             rows.append(dict(drive=f[1], solver=f[2], rtol=float(f[3]), cps=None, steps=None, rejected=None,
@@ -423,6 +565,25 @@ def read_c_rows(text):
                              rejected=int(f[6]), nfev=int(f[7]), njac=int(f[8]), nlu=int(f[9]),
                              events=int(f[10]), duration=float(f[11]), v_delivered=float(f[12])))
     return refs, rows
+
+
+def check_jacobians():
+    """The analytic Jacobians against central differences at states along a Radau cycle."""
+    for drive in ("hydraulic", "cam"):
+        worst = 0.0
+        for ts, ys, ms in run(make(drive), "Radau", 1e-6, snapshot_times=[0.05, 0.2, 0.4])[3]:
+            J, Jn = ms.jac(ts, ys), np.zeros((len(ys), len(ys)))
+            for j in range(len(ys)):
+                h = 1e-7 * max(abs(ys[j]), 1e-3 * ms.scales()[j])
+                yp, ym = ys.copy(), ys.copy()
+                yp[j] += h
+                ym[j] -= h
+                Jn[:, j] = (ms.rhs(ts, yp) - ms.rhs(ts, ym)) / (2.0 * h)
+            worst = max(worst, (np.abs(J - Jn) / (np.abs(Jn).max(axis=1, keepdims=True) + 1e-300)).max())
+        print("check %-9s: analytic Jacobian against central differences at 3 states: %.1e of the row's largest"
+              % (drive, worst))
+        if not worst < 1e-5:
+            sys.exit("the %s Jacobian of this script does not match its right-hand side" % drive)
 
 
 def main():
@@ -439,10 +600,10 @@ def main():
     warnings.filterwarnings("ignore", category=RuntimeWarning, module="scipy")
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-    refs, c_rows = {}, []
+    refs, c_rows, best_settings = {}, [], []
     if args.c_tsv:
         with open(args.c_tsv) as f:
-            refs, c_rows = read_c_rows(f.read())
+            refs, c_rows = read_c_rows(f.read(), best_settings)
     elif not args.no_c:
         exe = os.path.join(args.build or os.path.join(root, "build"), "bench", "stiff")
         if not os.access(exe, os.X_OK):
@@ -450,9 +611,10 @@ def main():
         print("running %s --tsv --repeat %d ..." % (os.path.relpath(exe), args.repeat), flush=True)
         out = subprocess.run([exe, "--tsv", "--repeat", str(args.repeat)], check=True, stdout=subprocess.PIPE,
                              universal_newlines=True).stdout
-        refs, c_rows = read_c_rows(out)
+        refs, c_rows = read_c_rows(out, best_settings)
 
     print("SciPy %s, NumPy %s, Python %s" % (scipy.__version__, np.__version__, sys.version.split()[0]))
+    check_jacobians()
     radau_rtols = [1e-4, 1e-6] if args.quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
     n_windows, window_fraction = (3, 0.01) if args.quick else (8, 0.01)
     # the jobs: (drive, solver, rtol, function); Radau runs whole cycles, RK45 the windows
@@ -461,6 +623,8 @@ def main():
     for drive in ("hydraulic", "cam"):
         for rtol in radau_rtols:
             jobs.append((drive, "radau", rtol, lambda drive=drive, rtol=rtol: run(make(drive), "Radau", rtol)))
+            jobs.append((drive, "radau-j", rtol,
+                         lambda drive=drive, rtol=rtol: run(make(drive), "Radau", rtol, jac=True)))
         # RK45 over windows spread evenly across the cycle, each started from the state of a
         # tight Radau run at that instant
         t_cycle = run(make(drive), "Radau", 1e-8)[0]
@@ -486,19 +650,19 @@ def main():
         for j, (drive, solver, rtol, fn) in enumerate(jobs):
             if trial > 0 and best[j] > 2.0:
                 continue
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             results[j] = fn()
-            best[j] = min(best[j], time.perf_counter() - t0)
+            best[j] = min(best[j], time.process_time() - t0)
             if trial == 0:
-                print("  %-9s scipy %-5s rtol %.0e: %.3f s" % (drive, solver, rtol, best[j]), flush=True)
+                print("  %-9s scipy %-7s rtol %.0e: %.3f s" % (drive, solver, rtol, best[j]), flush=True)
 
     py_rows = []
     for j, (drive, solver, rtol, _) in enumerate(jobs):
         seconds = best[j]
-        if solver == "radau":
+        if solver in ("radau", "radau-j"):
             t, y, work, _ = results[j]
             duration, v_delivered = figures(make(drive), t, y)
-            py_rows.append(dict(drive=drive, solver="radau", rtol=rtol, cps=1.0 / seconds, steps=work.steps,
+            py_rows.append(dict(drive=drive, solver=solver, rtol=rtol, cps=1.0 / seconds, steps=work.steps,
                                 rejected=None, nfev=work.nfev, njac=work.njev, nlu=work.nlu,
                                 events=work.events, duration=duration, v_delivered=v_delivered, scaled=False))
         else:
@@ -537,11 +701,11 @@ def main():
     for drive in ("hydraulic", "cam"):
         if drive in refs:
             print("%-9s reference: duration %.10f s, v_delivered %.8e m^3" % (drive, refs[drive][0], refs[drive][1]))
-    # the table: one row per run; the last column is libdose RODAS4's cycles/s at the same rtol
-    # over the row's
+    # the table: one row per run; the last column is libdose Rodas5P's (the default's) cycles/s at
+    # the same rtol over the row's
     head = ["drive", "solver", "rtol", "cycles/s", "steps", "rejected", "nfev", "njac", "nLU", "events",
-            "err_vdel", "err_dur", "rodas4/this"]
-    widths = [9, 7, 6, 10, 8, 8, 9, 6, 6, 6, 8, 8, 11]
+            "err_vdel", "err_dur", "rodas5p/this"]
+    widths = [9, 10, 6, 10, 8, 8, 9, 6, 6, 6, 8, 8, 12]
 
     def line(cells):
         if args.markdown:
@@ -551,21 +715,26 @@ def main():
     print(line(head))
     if args.markdown:
         print("|" + "|".join("---" if k < 2 else "---:" for k in range(len(head))) + "|")
-    order = {"dopri5": 0, "rodas4": 1, "rodas5p": 2, "cvode": 3, "cvode-t": 4, "radau": 5, "rk45": 6}
+    order = {"dopri5": 0, "rodas4": 1, "rodas5p": 2, "cvode": 3, "cvode-t": 4, "cvode-j": 5, "cvode-best": 6,
+             "radau": 7, "radau-j": 8, "rk45": 9}
     for drive in ("hydraulic", "cam"):
         for r in sorted((r for r in rows if r["drive"] == drive), key=lambda r: (order.get(r["solver"], 9), -r["rtol"])):
             name = r["solver"] + ("*" if r.get("scaled") else "")
             if r.get("failed"):
                 print(line([drive, name, "%.0e" % r["rtol"], "failed"] + [""] * (len(head) - 4)))
                 continue
-            ro = [x for x in rows if x["drive"] == drive and x["solver"] == "rodas4" and x["rtol"] == r["rtol"]]
-            ratio = "%.3gx" % (ro[0]["cps"] / r["cps"]) if ro and r["solver"] != "rodas4" else ""
+            ro = [x for x in rows if x["drive"] == drive and x["solver"] == "rodas5p" and x["rtol"] == r["rtol"]]
+            ratio = "%.3gx" % (ro[0]["cps"] / r["cps"]) if ro and r["solver"] != "rodas5p" else ""
             print(line([drive, name, "%.0e" % r["rtol"], "%.4g" % r["cps"], fmt_i(r["steps"]), fmt_i(r["rejected"]),
                         fmt_i(r["nfev"]), fmt_i(r["njac"]), fmt_i(r["nlu"]), fmt_i(r["events"]), fmt_e(r["err_vdel"]),
                         fmt_e(r["err_dur"]), ratio]))
 
     # Ratios: each libdose stiff method at each rtol against the fastest run of each other solver
     # that is at least as accurate (max of both errors), and against the same rtol.
+    if best_settings:
+        print("\ncvode-best's settings (the fastest of its grid per drive and rtol):")
+        for line in best_settings:
+            print("  " + line)
     for stiff in ("rodas4", "rodas5p"):
         ratios_and_targets(rows, stiff)
 
@@ -582,7 +751,8 @@ def ratios_and_targets(rows, stiff):
     """The ratios of one libdose stiff method over the others, and the issue's targets."""
     print("\nratios: libdose %s cycles/s over the other's; 'matched' = the other's fastest run whose" % stiff)
     print("error max(err_vdel, err_dur) is at most %s's (the rtol it needed in brackets)" % stiff)
-    others = [s for s in ("dopri5", "rodas4", "rodas5p", "cvode", "cvode-t", "radau")
+    others = [s for s in ("dopri5", "rodas4", "rodas5p", "cvode", "cvode-t", "cvode-j", "cvode-best", "radau",
+                          "radau-j")
               if s != stiff and any(r["solver"] == s for r in rows)]
     for drive in ("hydraulic", "cam"):
         for ro in sorted((r for r in rows if r["drive"] == drive and r["solver"] == stiff), key=lambda r: -r["rtol"]):
@@ -609,7 +779,8 @@ def ratios_and_targets(rows, stiff):
         ro = ro[0]
         print("\ntargets: default hydraulic cycle, libdose %s at rtol 1e-6 (%.4g cycles/s, error %.1e)"
               % (stiff, ro["cps"], ro["err"]))
-        for s, target in (("dopri5", 30.0), ("cvode", 1.5), ("cvode-t", 1.5), ("radau", 300.0)):
+        for s, target in (("dopri5", 30.0), ("cvode", 1.5), ("cvode-t", 1.5), ("cvode-j", 1.5), ("cvode-best", 1.5),
+                          ("radau", 300.0), ("radau-j", 300.0)):
             cand = [r for r in rows if r["drive"] == "hydraulic" and r["solver"] == s and r["cps"] is not None]
             if not cand:
                 continue
@@ -622,7 +793,7 @@ def ratios_and_targets(rows, stiff):
             else:
                 match_x, match_txt = None, "no run as accurate"
             shown = match_x if match_x is not None else same_x
-            print("  vs %-8s >= %5.1fx: %s at the same rtol, %s at matched accuracy (%s): %s" % (
+            print("  vs %-10s >= %5.1fx: %s at the same rtol, %s at matched accuracy (%s): %s" % (
                 s, target, "%.1fx" % same_x if same_x else "-", "%.1fx" % match_x if match_x else "-", match_txt,
                 "met" if shown is not None and shown >= target else "NOT met"))
 
