@@ -312,7 +312,7 @@ fuzz: fuzz-build
 
 # The tests that run models in threads (with hooks and observers), built with ThreadSanitizer:
 # any data race fails them.
-TSAN_TESTS := test_model_threads
+TSAN_TESTS := test_model_threads test_api_interrupt
 check-tsan:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh tsan
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/tsan CFLAGS="-O1 -g -fsanitize=thread -fno-omit-frame-pointer" \

@@ -66,13 +66,15 @@ DOSE_API const char *dose_version_string(void);
     X(DOSE_ESTEP, -3, "step size underflow") /* the integrator cannot go on */                     \
     X(DOSE_EMAXSTEPS, -4, "maximum number of steps reached") /* the step budget of one call */     \
     X(DOSE_ECALLBACK, -5, "a user callback failed") /* rhs, root, jacobian, hook, observer */      \
-    X(DOSE_ENONFINITE, -6, "non-finite value (NaN or infinity) computed") /* rhs or hook */        \
+    X(DOSE_ENONFINITE, -6, "non-finite value (NaN or infinity) computed") /* by the integrator */ \
     X(DOSE_EUNKNOWN, -7, "unknown name") /* unknown parameter name or enumeration label */         \
     X(DOSE_ERANGE, -8, "value out of range") /* a value outside its documented bounds */           \
     X(DOSE_EINCONSISTENT, -9, "inconsistent parameters") /* valid alone, contradict each other */  \
     X(DOSE_ESTALL, -10, "cycle stalled: cycle.t_max reached") /* a cycle did not end in time */    \
     X(DOSE_ESTATE, -11, "call out of order") /* e.g. advance before init */                        \
-    X(DOSE_ESINGULAR, -12, "singular iteration matrix") /* the stiff method's, stayed singular */
+    X(DOSE_ESINGULAR, -12, "singular iteration matrix") /* the stiff method's, stayed singular */ \
+    X(DOSE_EMISUSE, -13, "called from inside a hook or observer of the same model") /* 1.3 */    \
+    X(DOSE_EINTERRUPTED, -14, "interrupted") /* dose_interrupt or the progress callback; 1.3 */
 
 #define DOSE_STATUS_ENUMERATOR_(name, value, text) name = (value),
 enum { DOSE_STATUS_CODES(DOSE_STATUS_ENUMERATOR_) };
@@ -294,7 +296,11 @@ typedef struct dose_cycle {
 /** Motor hook: torque at the motor shaft (N*m) for motor speed omega_motor (rad/s). */
 typedef double (*dose_motor_fn)(double omega_motor, void *user);
 /** Cam hook: s[0] = s(phi) (m), s[1] = ds/dphi, s[2] = d2s/dphi2 for phi in [0, 2*pi).
- *  Return 0 on success, nonzero to stop the run (DOSE_ECALLBACK). */
+ *  Return 0 on success, nonzero to stop the run (DOSE_ECALLBACK). A NaN or infinite s[k], like
+ *  a motor hook's non-finite torque, stops it with DOSE_ECALLBACK too, the model at the last
+ *  good point.
+ *  Inside a hook or observer, a call that changes or runs the same model returns DOSE_EMISUSE
+ *  and changes nothing; dose_model_free is deferred to the end of the running call. */
 typedef int (*dose_cam_fn)(double phi, double s[3], void *user);
 /** Observer: return 0 to go on, nonzero to stop the run (DOSE_ECALLBACK, state kept). */
 typedef int (*dose_observer_fn)(const dose_sample_t *sample, void *user);
@@ -302,6 +308,8 @@ typedef int (*dose_observer_fn)(const dose_sample_t *sample, void *user);
 /** A new model of the given drive with every parameter at its default and the default initial
  *  state; NULL on a bad drive or no memory. */
 DOSE_API dose_model_t *dose_model_new(int drive);
+/** Free a model of dose_model_new. Called from inside one of m's hooks or observer, the model
+ *  is freed when the call that runs the hook returns (that call's result is still returned). */
 DOSE_API void dose_model_free(dose_model_t *m);
 /** Bytes a model needs (for dose_model_init_in). */
 DOSE_API size_t dose_model_size(void);
@@ -379,6 +387,22 @@ DOSE_API int dose_drive_find(const char *name);
 /** The default of parameter `index` for a drive (any drive of dose_drive_count; the
  *  dose_param_info_t fields default_cam and default_hydraulic stay for callers of 1.0/1.1). */
 DOSE_API int dose_param_default(int index, int drive, double *value);
+
+/* ---- interrupting a run, its progress (since 1.3) ----------------------------------------- */
+
+/** Stop the run in progress on m (dose_step, dose_run_cycle) at its next step boundary: it
+ *  returns DOSE_EINTERRUPTED with the state of that boundary, consistent and resumable (the
+ *  figures so far in the cycle's *out), and the request is used up. Safe to call from another
+ *  thread or from a signal handler (one atomic store) and from a hook or observer of m. A request
+ *  made while no run is in progress is dropped when the next run starts (as sqlite3_interrupt). */
+DOSE_API void dose_interrupt(dose_model_t *m);
+
+/** Progress callback: the model time t and the steps the running call has taken. Return 0 to go
+ *  on, nonzero to stop the run as dose_interrupt does (DOSE_EINTERRUPTED). */
+typedef int (*dose_progress_fn)(double t, uint64_t steps, void *user);
+/** Call f during every run after each `every` accepted steps (every >= 1) and at every event.
+ *  f NULL removes it. */
+DOSE_API int dose_set_progress(dose_model_t *m, dose_progress_fn f, void *user, uint64_t every);
 
 #ifdef __cplusplus
 }

@@ -29,6 +29,25 @@ static void clear_error(dose_model_t *m)
     m->error->text[0] = '\0';
 }
 
+/* ---- the busy guard (docs/api.md, "The error contract") ---------------------------------- */
+
+/* Inside a hook or observer the model is in the middle of a computation: a call that changed it
+ * would pull the state from under the running integrator, and freeing it would crash it. Such a
+ * call is refused, changing nothing (not even dose_last_error, which belongs to the running
+ * call); a free is deferred to the end of that call. */
+int dose_model_refuse_busy(const dose_model_t *m)
+{
+    return m->guard->busy > 0 ? DOSE_EMISUSE : DOSE_OK;
+}
+
+void dose_model_enter(const dose_model_t *m) { m->guard->busy++; }
+
+int dose_model_leave(const dose_model_t *m, int rc)
+{
+    if (--m->guard->busy == 0 && m->guard->free_pending) free((void *)(uintptr_t)m);
+    return rc;
+}
+
 size_t dose_model_size(void)
 {
     size_t ode_bytes = dose_ode_size(DOSE_MODEL_MAX_STATES);
@@ -58,6 +77,7 @@ dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
     m->ops = ops;
     m->own_params = dose_drive_params_offset(drive);
     m->error = &m->error_storage;
+    m->guard = &m->guard_storage;
     dose_params_set_defaults(m);
     dose_model_derive(m);
     void *ode_mem = (char *)mem + ALIGN_UP(sizeof(dose_model_t));
@@ -88,7 +108,11 @@ dose_model_t *dose_model_new(int drive)
 
 void dose_model_free(dose_model_t *m)
 {
-    if (m != NULL && m->owns_memory) free(m);
+    if (m == NULL || !m->owns_memory) return;
+    if (m->guard->busy > 0)
+        m->guard->free_pending = 1; /* from inside a hook: when the running call returns */
+    else
+        free(m);
 }
 
 int dose_model_drive(const dose_model_t *m) { return m == NULL ? DOSE_EINVAL : m->drive; }
@@ -111,20 +135,24 @@ static int lookup(const dose_model_t *m, const char *name)
 int dose_set(dose_model_t *m, const char *name, double value)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     int index = lookup(m, name);
     if (index < 0) return index;
     int rc = dose_params_check_value(index, value, m->error->text, sizeof m->error->text);
     if (rc != DOSE_OK) return m->error->code = rc;
     *dose_params_slot(m, index) = value;
     dose_model_derive(m);
-    if (m->follows_defaults) m->ops->initial_state(m);
     clear_error(m);
-    return DOSE_OK;
+    if (!m->follows_defaults) return DOSE_OK;
+    dose_model_enter(m); /* the cam drive's initial state evaluates a cam hook */
+    m->ops->initial_state(m);
+    return dose_model_leave(m, DOSE_OK);
 }
 
 int dose_set_string(dose_model_t *m, const char *name, const char *text)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     int index = lookup(m, name);
     if (index < 0) return index;
     if (text == NULL) return dose_model_fail(m, DOSE_EINVAL, "%s: value is NULL", name);
@@ -172,6 +200,7 @@ int dose_validate(dose_model_t *m)
 int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     m->motor_hook = f;
     m->motor_user = f ? user : NULL;
     clear_error(m);
@@ -181,6 +210,7 @@ int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user)
 int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     m->cam_hook = f;
     m->cam_user = f ? user : NULL;
     clear_error(m);
@@ -190,6 +220,7 @@ int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user)
 int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double interval)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     if (!(interval >= 0.0) || !isfinite(interval))
         return dose_model_fail(m, DOSE_EINVAL, "observer interval = %g: must be a finite number >= 0", interval);
     m->observer = f;
@@ -204,12 +235,14 @@ int dose_set_observer(dose_model_t *m, dose_observer_fn f, void *user, double in
 int dose_reset(dose_model_t *m)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
+    dose_model_enter(m);
     m->t = 0.0;
     m->u = 0.0;
     m->follows_defaults = 1;
     m->ops->initial_state(m);
     clear_error(m);
-    return DOSE_OK;
+    return dose_model_leave(m, DOSE_OK);
 }
 
 int dose_get_state(const dose_model_t *m, dose_state_t *s)
@@ -251,9 +284,18 @@ static int check_state(const dose_model_t *m, const dose_state_t *s)
     return m->ops->check_state(m, s);
 }
 
+static int set_state(dose_model_t *m, const dose_state_t *s);
+
 int dose_set_state(dose_model_t *m, const dose_state_t *s)
 {
     if (m == NULL || s == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
+    dose_model_enter(m); /* the cam drive's rules evaluate a cam hook */
+    return dose_model_leave(m, set_state(m, s));
+}
+
+static int set_state(dose_model_t *m, const dose_state_t *s)
+{
     /* every field of version 1.0 is needed; fields a newer caller adds beyond ours are ignored */
     if (s->size < STATE_SIZE_V1_0)
         return dose_model_fail(m, DOSE_EINVAL, "dose_set_state: state.size = %u: must be at least %u (sizeof(dose_state_t))",
@@ -282,8 +324,9 @@ int dose_get_sample(const dose_model_t *m, dose_sample_t *s)
     double y[DOSE_MODEL_MAX_STATES];
     dose_sample_t full;
     m->ops->pack(m, y);
+    dose_model_enter(m); /* the sample evaluates the hooks */
     m->ops->sample(m, y, &full);
-    return dose_struct_copy_out(s, &full, sizeof full);
+    return dose_model_leave(m, dose_struct_copy_out(s, &full, sizeof full));
 }
 
 int dose_get_stats(const dose_model_t *m, dose_ode_stats_t *stats)

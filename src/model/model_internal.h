@@ -6,6 +6,7 @@
 #include "model/drive.h"
 #include "model/params.h"
 #include "struct_copy.h"
+#include "model/interrupt.h"
 
 #define DOSE_MODEL_MAX_STATES 9
 #define DOSE_MODEL_ERROR_SIZE 512
@@ -35,6 +36,14 @@ typedef struct model_error {
     int code;                        /* its DOSE_E* code, 0 after a success that clears it */
     char text[DOSE_MODEL_ERROR_SIZE];
 } model_error_t;
+
+/* The busy guard (docs/api.md, "The error contract"): how many calls that may call the model's
+ * hooks or observer are in progress on it, and whether dose_model_free was called from inside
+ * one (the model is freed when the outermost of them returns). */
+typedef struct model_guard {
+    int busy;
+    int free_pending;
+} model_guard_t;
 
 /* What the built-in cycle controller of a run is doing. */
 typedef enum { CONTROL_HELD = 0, CONTROL_CYCLE = 1 } control_kind_t;
@@ -100,6 +109,18 @@ struct dose_model {
     model_error_t *error;
     model_error_t error_storage;
     dose_ode_t *ode;             /* lives in the same block, after the struct */
+    /* The busy guard, reached through this pointer to guard_storage so that a call on a const
+     * model that runs a hook (dose_get_sample) counts as well. */
+    model_guard_t *guard;
+    model_guard_t guard_storage;
+    /* dose_interrupt's request: written from any thread or a signal handler, read at every step
+     * boundary of a run (interrupt.c). */
+    dose_interrupt_flag_t interrupt;
+    /* the progress callback (dose_set_progress): every progress_every accepted steps and at
+     * every event */
+    dose_progress_fn progress;
+    void *progress_user;
+    uint64_t progress_every;
 };
 
 /* The drive's own parameter struct and data struct of a model. */
@@ -142,5 +163,13 @@ int dose_plunger_check_state(const dose_model_t *m, const dose_state_t *s);
 /* Q1 (delivery valve, to the consumer) and Q2 (supply valve, from the tank) at p_disp. */
 void dose_dispenser_valve_flows(const dose_model_t *m, double p_disp, double *q_out, double *q_in);
 int dose_model_validate(dose_model_t *m);
+/* The busy guard: a call that changes or runs the model refuses (DOSE_EMISUSE) while the model
+ * is busy; a call that may run a hook enters before and leaves after (leave frees the model
+ * when dose_model_free was deferred: the caller must not touch it then, and returns rc). */
+int dose_model_refuse_busy(const dose_model_t *m);
+void dose_model_enter(const dose_model_t *m);
+int dose_model_leave(const dose_model_t *m, int rc);
+/* The motor torque was not finite: the failure, naming the hook or the Kloss law's parameters. */
+int dose_motor_torque_failed(const dose_model_t *m, double omega_m);
 
 #endif

@@ -64,8 +64,14 @@ static const dose_param_entry_t shared[] = {
      "default)",
      AT(solver_method), 3.0, 0, 3, ENUM, method_labels, 4},
     {"solver.rtol", "1", "relative tolerance of the integrator", AT(solver_rtol), 1e-6, 1e-12, 0.1, REAL, NULL, 0},
-    {"solver.max_steps", "1", "most integration steps one dose_step or dose_run_cycle may take", AT(solver_max_steps),
+    {"solver.max_steps", "1", "most integration steps one dose_run_cycle may take", AT(solver_max_steps),
      1e7, 1, 1e12, INT, NULL, 0},
+    /* CVODE's mxstep is 500 per call, for BDF steps that span much of a transient; an explicit
+     * method's steps here are held near 1e-5 s by stability, so 500 would end a 10 ms tick. 1e5
+     * (dose_ode_set_max_steps' default) lets such a method cover about a second of model time in
+     * one call and ends a runaway call (dt = 1e300) within a fraction of a second (docs/model.md). */
+    {"solver.max_steps_per_tick", "1", "most integration steps one dose_step may take",
+     AT(solver_max_steps_per_tick), 1e5, 1, 1e12, INT, NULL, 0},
     {"solver.fixed_step", "s", "step size of the fixed-step method (rk4)", AT(solver_fixed_step), 1e-6, 0, 1, REAL | GT,
      NULL, 0},
 };

@@ -32,6 +32,7 @@ typedef struct model_params {
     double vapor_pressure;
     double cycle_t_max;
     double solver_method, solver_rtol, solver_max_steps, solver_fixed_step;
+    double solver_max_steps_per_tick; /* dose_step's own step budget (solver_max_steps: a cycle's) */
 } model_params_t;
 
 /* One parameter: the offset is into model_params_t for a shared one, into the drive's own

@@ -12,6 +12,18 @@ double dose_motor_torque(const dose_model_t *m, double omega_m)
     return dose_motor_kloss(omega_m, p->motor_sync_speed, p->motor_breakdown_torque, p->motor_critical_slip);
 }
 
+int dose_motor_torque_failed(const dose_model_t *m, double omega_m)
+{
+    const model_params_t *p = &m->params;
+    if (m->motor_hook != NULL)
+        return dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
+    /* the built-in law: only parameters out of scale make it so (s^2 + s_k^2 underflowing to 0) */
+    return dose_model_fail(m, DOSE_ENONFINITE,
+                           "the motor's Kloss torque is not finite at motor speed %g rad/s: motor.critical_slip = %g, "
+                           "motor.breakdown_torque = %g, motor.sync_speed = %g are out of scale",
+                           omega_m, p->motor_critical_slip, p->motor_breakdown_torque, p->motor_sync_speed);
+}
+
 /* F_fric(0): the force the plunger must exceed to break away from rest. */
 double dose_plunger_breakaway(const dose_model_t *m, double p_pow, double p_disp)
 {

@@ -75,7 +75,16 @@ static int configure_solver(dose_model_t *m)
     drive->state_scales(m, scale);
     for (size_t i = 0; i < drive->n_states; i++) atol[i] = p->solver_rtol * scale[i];
     if (rc == DOSE_OK) rc = dose_ode_set_method(m->ode, (int)p->solver_method);
-    if (rc == DOSE_OK) rc = dose_ode_set_tolerances_v(m->ode, p->solver_rtol, atol);
+    if (rc != DOSE_OK)
+        return dose_model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
+    for (size_t i = 0; i < drive->n_states; i++)
+        if (!(atol[i] > 0.0) || !isfinite(atol[i]))
+            return dose_model_fail(m, DOSE_EINVAL,
+                                   "the typical magnitude of state %zu of the %s drive is %g, so its absolute tolerance "
+                                   "(solver.rtol times it) is not a finite positive number: a parameter is out of scale "
+                                   "(the shaft speed's is motor.sync_speed / gear.ratio = %g / %g rad/s)",
+                                   i, drive->name, scale[i], p->motor_sync_speed, p->gear_ratio);
+    rc = dose_ode_set_tolerances_v(m->ode, p->solver_rtol, atol);
     if (rc == DOSE_OK) rc = dose_ode_set_initial_step(m->ode, caps.fixed_step ? p->solver_fixed_step : 0.0);
     if (rc == DOSE_OK) rc = dose_ode_set_max_steps(m->ode, 0);
     /* A method that uses a Jacobian gets the drive's analytic one (docs/stiff.md), which needs to
@@ -93,8 +102,7 @@ static int configure_solver(dose_model_t *m)
      * delivery stroke takes three): one sample at mid-step splits those, for 8% of a cycle's
      * cost (docs/stiff.md). */
     if (rc == DOSE_OK) rc = dose_ode_set_root_samples(m->ode, caps.long_steps ? 1u : 0u);
-    if (rc != DOSE_OK)
-        return dose_model_fail(m, rc, "solver.method = %g: not available in this build", p->solver_method);
+    if (rc != DOSE_OK) return dose_model_fail(m, rc, "cannot configure the integrator: %s", dose_strerror(rc));
     m->fixed_step = caps.fixed_step;
     return dose_ode_reset_stats(m->ode);
 }
@@ -137,6 +145,42 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
     return DOSE_OK;
 }
 
+static int plant_is_finite(const plant_state_t *s)
+{
+    return isfinite(s->phi) && isfinite(s->omega) && isfinite(s->x) && isfinite(s->v) && isfinite(s->p_pow) &&
+           isfinite(s->p_disp) && isfinite(s->v_out) && isfinite(s->v_in) && isfinite(s->e_motor);
+}
+
+/* At a step boundary: has the caller asked the run to stop (dose_interrupt, from anywhere), or
+ * does the progress callback, called every progress_every steps and at every event? The state
+ * is that of the boundary, consistent: a later call goes on from it. */
+static int stop_requested(dose_model_t *m, uint64_t steps, int at_event, uint64_t *next_progress)
+{
+    if (dose_interrupt_flag_load(&m->interrupt)) {
+        dose_interrupt_flag_store(&m->interrupt, 0);
+        return dose_model_fail(m, DOSE_EINTERRUPTED, "interrupted (dose_interrupt) at t = %.9g s after %llu steps",
+                               m->t, (unsigned long long)steps);
+    }
+    if (m->progress == NULL || (!at_event && steps < *next_progress)) return DOSE_OK;
+    while (*next_progress <= steps) *next_progress += m->progress_every;
+    if (m->progress(m->t, steps, m->progress_user) != 0)
+        return dose_model_fail(m, DOSE_EINTERRUPTED, "the progress callback stopped the run at t = %.9g s after %llu steps",
+                               m->t, (unsigned long long)steps);
+    return DOSE_OK;
+}
+
+/* The step budget of the call: a cycle's (solver.max_steps) or a dose_step's
+ * (solver.max_steps_per_tick), named in the message of the call that uses it up. */
+static int budget_used_up(dose_model_t *m, control_kind_t control, double t_end)
+{
+    if (control == CONTROL_CYCLE)
+        return dose_model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s; the cycle's "
+                               "figures so far are filled in", m->params.solver_max_steps, m->t);
+    return dose_model_fail(m, DOSE_EMAXSTEPS, "dose_step: solver.max_steps_per_tick = %.0f reached at t = %.9g s, "
+                           "before t = %.9g s; the state is consistent: another dose_step goes on from it",
+                           m->params.solver_max_steps_per_tick, m->t, t_end);
+}
+
 static int restart_integrator(dose_model_t *m)
 {
     double y[DOSE_MODEL_MAX_STATES];
@@ -161,8 +205,31 @@ static int restart_after_event(dose_model_t *m)
 
 static int integration_failed(dose_model_t *m, int rc, double t)
 {
-    if (rc == DOSE_ECALLBACK && m->error->code == DOSE_ECALLBACK) return rc; /* the hook said what failed */
+    /* a hook, or the right-hand side on its behalf (the motor's law), said what failed */
+    if (rc == DOSE_ECALLBACK && m->error->code < 0) return m->error->code;
     return dose_model_fail(m, rc, "integration failed at t = %.9g s: %s", t, dose_strerror(rc));
+}
+
+/* A run starts from a finite state. One that is not comes from the parameters (the default
+ * initial state: the shaft starts at motor.sync_speed / gear.ratio) or from an earlier run that
+ * overflowed; the message names the member and the way out. */
+static int check_start_state(dose_model_t *m)
+{
+    const plant_state_t *s = &m->plant;
+    const double values[] = {m->t, s->phi, s->omega, s->x, s->v, s->p_pow, s->p_disp, s->v_out, s->v_in, s->e_motor};
+    static const char *const names[] = {"t", "phi", "omega", "x", "v", "p_pow", "p_disp", "v_out", "v_in", "e_motor"};
+    for (size_t i = 0; i < sizeof values / sizeof values[0]; i++) {
+        if (isfinite(values[i])) continue;
+        if (m->follows_defaults)
+            return dose_model_fail(m, DOSE_EINVAL,
+                                   "the default initial state has %s = %g, not finite: a parameter is out of scale (the "
+                                   "shaft starts at motor.sync_speed / gear.ratio = %g / %g rad/s)",
+                                   names[i], values[i], m->params.motor_sync_speed, m->params.gear_ratio);
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "the model's state has %s = %g, not finite (left by an earlier run that overflowed): "
+                               "dose_reset or dose_set_state gives it a usable one", names[i], values[i]);
+    }
+    return DOSE_OK;
 }
 
 /* Everything that can refuse a run, before anything of the model changes: a refused run leaves
@@ -170,6 +237,9 @@ static int integration_failed(dose_model_t *m, int rc, double t)
 static int prepare_run(dose_model_t *m)
 {
     int rc = dose_model_validate(m);
+    if (rc == DOSE_OK) {
+        rc = check_start_state(m);
+    }
     if (rc == DOSE_OK) rc = configure_solver(m);
     return rc;
 }
@@ -200,6 +270,7 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
     m->follows_defaults = 0;
     m->error->code = DOSE_OK;
     m->error->text[0] = '\0';
+    dose_interrupt_flag_store(&m->interrupt, 0); /* a request made between runs is dropped */
     m->u = u;
     memset(&m->run, 0, sizeof m->run);
     m->run.control = control;
@@ -224,20 +295,30 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
     if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
     if (m->observer_interval > 0.0 && next_grid <= m->t) next_grid += m->observer_interval;
 
-    uint64_t max_steps = (uint64_t)m->params.solver_max_steps;
+    uint64_t max_steps = (uint64_t)(control == CONTROL_CYCLE ? m->params.solver_max_steps
+                                                             : m->params.solver_max_steps_per_tick);
+    uint64_t next_progress = m->progress_every;
     double y[DOSE_MODEL_MAX_STATES];
+    plant_state_t last_good = m->plant;
+    double last_good_t = m->t;
+    int last_good_mode = m->mode;
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
         int step_rc = dose_ode_step(m->ode, t_end, &t, y);
         if (step_rc < 0) {
-            m->t = t;
-            m->ops->unpack(m, y, &m->plant);
+            /* y is the last good point, which the model holds already (unpacking it again would
+             * evaluate a cam hook that may fail there now, writing NaN into x) */
+            if (t != m->t) {
+                m->t = t;
+                m->ops->unpack(m, y, &m->plant);
+            }
             rc = integration_failed(m, step_rc, t);
             break;
         }
         if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
         m->t = t;
         m->ops->unpack(m, y, &m->plant);
+        if (plant_is_finite(&m->plant)) last_good = m->plant, last_good_t = t, last_good_mode = m->mode;
         dose_tracker_step(m, &tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
@@ -259,11 +340,16 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
         dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &st);
         if (st.nsteps >= max_steps) {
-            rc = dose_model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s",
-                            m->params.solver_max_steps, m->t);
+            rc = budget_used_up(m, control, t_end);
             break;
         }
+        if (!run->cycle_done && m->t < t_end &&
+            (rc = stop_requested(m, st.naccept, step_rc == DOSE_ROOT, &next_progress)) != DOSE_OK)
+            break;
     }
+    /* A hook that fails where it once gave the state (the cam's x and v, unpacked again when a
+     * segment begins) must not leave NaN in it: the model keeps the last good point. */
+    if (rc < 0 && !plant_is_finite(&m->plant)) m->plant = last_good, m->t = last_good_t, m->mode = last_good_mode;
 done:
     if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
         run->flags |= DOSE_FLAG_STALLED;
@@ -281,19 +367,28 @@ done:
 int dose_step(dose_model_t *m, double dt, double u)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     double t_end = m->t + dt;
     if (!(t_end > m->t)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
+    dose_model_enter(m);
     int rc = prepare_run(m);
-    return rc != DOSE_OK ? rc : integrate(m, t_end, CONTROL_HELD, u, NULL);
+    return dose_model_leave(m, rc != DOSE_OK ? rc : integrate(m, t_end, CONTROL_HELD, u, NULL));
 }
 
 int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
 {
     if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     if (out != NULL && out->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
+    double t_end = m->t + m->params.cycle_t_max;
+    if (!(t_end > m->t))
+        return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: cycle.t_max = %g s is below the time resolution at "
+                               "t = %g s: a cycle cannot begin there (dose_reset or dose_set_state sets an earlier t)",
+                               m->params.cycle_t_max, m->t);
+    dose_model_enter(m);
     int rc = prepare_run(m);
-    return rc != DOSE_OK ? rc : integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
+    return dose_model_leave(m, rc != DOSE_OK ? rc : integrate(m, t_end, CONTROL_CYCLE, 1.0, out));
 }

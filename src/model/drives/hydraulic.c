@@ -79,7 +79,7 @@ static int hydraulic_rhs(double t, const double *y, double *dydt, void *user)
     double omega_m = p->gear_ratio * omega;
     double motor = m->u * dose_motor_torque(m, omega_m);
     if (!isfinite(motor)) {
-        dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
+        dose_motor_torque_failed(m, omega_m);
         return -1;
     }
     double drive_torque = motor * p->gear_ratio * p->gear_efficiency;
