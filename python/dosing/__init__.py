@@ -19,8 +19,8 @@ docs/python.md has the whole story.
 from . import errors
 from ._lib import EXPECTED_VERSION, load_library
 from .errors import (CallbackError, DoseError, InconsistentParametersError, IntegrationError,
-                     InvalidArgumentError, InvalidParameterError, LibraryError, OutOfMemoryError,
-                     OutOfRangeError,
+                     InterruptedRunError, InvalidArgumentError, InvalidParameterError, LibraryError,
+                     MisuseError, OutOfMemoryError, OutOfRangeError,
                      StallError, StateError, UnknownParameterError)
 from .model import (COLUMNS, DRIVES, Cycle, CycleTable, Mode, Model, Parameter, ParamInfo, Sample, State,
                     Trajectory, kloss, library_path, param_info, parameters, strerror, version,
@@ -41,6 +41,7 @@ __all__ = [
     "strerror", "kloss", "plot", "sweep", "load_library", "EXPECTED_VERSION", "errors",
     "DoseError", "InvalidArgumentError", "InvalidParameterError", "UnknownParameterError",
     "InconsistentParametersError", "StallError", "IntegrationError", "CallbackError",
-    "StateError", "OutOfMemoryError", "OutOfRangeError", "LibraryError",
+    "StateError", "OutOfMemoryError", "OutOfRangeError", "LibraryError", "MisuseError",
+    "InterruptedRunError",
     "optimize", "sensitivity", "OptimizeResult", "expr",
 ]

@@ -236,6 +236,7 @@ JAC_FN = CFUNCTYPE(c_int, c_double, POINTER(c_double), POINTER(c_double), POINTE
 MOTOR_FN = CFUNCTYPE(c_double, c_double, c_void_p)
 CAM_FN = CFUNCTYPE(c_int, c_double, POINTER(c_double), c_void_p)
 OBSERVER_FN = CFUNCTYPE(c_int, c_void_p, c_void_p)  # (const dose_sample_t *, void *)
+PROGRESS_FN = CFUNCTYPE(c_int, c_double, c_uint64, c_void_p)
 
 # ---- the one table of functions: name -> (restype, argtypes) ---------------------------------
 
@@ -299,6 +300,8 @@ FUNCTIONS = {
     "dose_drive_info": (c_int, [c_int, POINTER(DriveInfo)]),
     "dose_drive_find": (c_int, [c_char_p]),
     "dose_param_default": (c_int, [c_int, c_int, _pdouble]),
+    "dose_interrupt": (None, [_model]),
+    "dose_set_progress": (c_int, [_model, PROGRESS_FN, c_void_p, c_uint64]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

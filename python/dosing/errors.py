@@ -24,6 +24,8 @@ EINCONSISTENT = -9
 ESTALL = -10
 ESTATE = -11
 ESINGULAR = -12
+EMISUSE = -13
+EINTERRUPTED = -14
 
 CODE_NAMES = {
     OK: "DOSE_OK",
@@ -40,6 +42,8 @@ CODE_NAMES = {
     ESTALL: "DOSE_ESTALL",
     ESTATE: "DOSE_ESTATE",
     ESINGULAR: "DOSE_ESINGULAR",
+    EMISUSE: "DOSE_EMISUSE",
+    EINTERRUPTED: "DOSE_EINTERRUPTED",
 }
 
 
@@ -126,6 +130,18 @@ class OutOfMemoryError(DoseError, MemoryError):
     """DOSE_ENOMEM."""
 
 
+class MisuseError(DoseError, RuntimeError):
+    """DOSE_EMISUSE: a call that changes or runs a model made from inside one of its own hooks or
+    observer (reset(), a parameter, step(), run_cycle(), a hook setter...). Nothing was changed;
+    the running call goes on. (close() inside is not an error: it is done when the call returns.)"""
+
+
+class InterruptedRunError(DoseError):
+    """DOSE_EINTERRUPTED: Model.interrupt() (from another thread) or a progress callback stopped a
+    run at a step boundary; the model holds that point and goes on from it. Ctrl-C raises
+    KeyboardInterrupt instead, the model just as usable."""
+
+
 _BY_CODE = {
     EINVAL: InvalidArgumentError,
     ENOMEM: OutOfMemoryError,
@@ -139,6 +155,8 @@ _BY_CODE = {
     ESTALL: StallError,
     ESTATE: StateError,
     ESINGULAR: IntegrationError,
+    EMISUSE: MisuseError,
+    EINTERRUPTED: InterruptedRunError,
 }
 
 

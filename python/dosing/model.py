@@ -14,8 +14,9 @@ import threading
 from collections.abc import Mapping
 
 from . import _lib
-from .errors import (EINVAL, ERANGE, ESTALL, EUNKNOWN, DoseError,
-                     InvalidParameterError, StallError, UnknownParameterError, error_class)
+from . import _interrupt
+from .errors import (EINTERRUPTED, EINVAL, EMISUSE, ERANGE, ESTALL, EUNKNOWN, DoseError, InvalidParameterError,
+                     MisuseError, StallError, UnknownParameterError, error_class)
 
 __all__ = ["Model", "Mode", "ParamInfo", "Parameter", "Cycle", "State", "Sample", "Trajectory",
            "parameters", "param_info", "version", "version_number", "library_path", "strerror",
@@ -569,11 +570,31 @@ def _recorder(callbacks, first=8192):
 class _Callbacks:
     """What the C callbacks share with the model: the Python exception a hook raised, kept for
     re-raising once the C call has returned. (Held by the model and the hooks' closures; the
-    closures never refer to the model itself, so no reference cycle keeps it alive.)"""
-    __slots__ = ("pending",)
+    closures never refer to the model itself, so no reference cycle keeps it alive.)
+
+    ``busy`` counts the C calls in progress on the model that may call its hooks (the busy guard:
+    inside them, a call that changes or runs the model raises MisuseError), ``running`` names the
+    outermost, and ``close_pending`` says that close() was called inside one: the model is freed
+    when it returns."""
+    __slots__ = ("pending", "busy", "running", "close_pending")
 
     def __init__(self):
         self.pending = None
+        self.busy = 0
+        self.running = None
+        self.close_pending = False
+
+
+#: How often (in steps) a run calls back into Python, where a Ctrl-C is noticed (_interrupt.py):
+#: 1000 steps are 10-50 ms of a long call, and the callback costs about 1 us of them.
+PROGRESS_STEPS = 1000
+
+
+def _progress(t, steps, user):
+    return 0  # (the interpreter runs a pending SIGINT handler on the way in)
+
+
+_PROGRESS = _lib.PROGRESS_FN(_progress)
 
 
 class Model:
@@ -602,6 +623,10 @@ class Model:
             raise MemoryError("dose_model_new(%d) failed" % self._drive)
         self._h = h
         self._free = self._cdll.dose_model_free  # reachable from __del__ at interpreter exit
+        # Python code every PROGRESS_STEPS steps of a run, so that a Ctrl-C is seen during a long
+        # call without Python hooks too (_interrupt.py)
+        self._progress_fn = _PROGRESS
+        self._check(self._cdll.dose_set_progress(h, self._progress_fn, None, PROGRESS_STEPS), "dose_set_progress")
         if params:
             self.update(params)
         if kwargs:
@@ -610,10 +635,54 @@ class Model:
     # -- lifetime --
 
     def close(self):
-        """Free the C model now (also done when the object is collected)."""
+        """Free the C model now (also done when the object is collected). Called from inside a
+        hook or observer of this model, it frees the model when the running call returns."""
+        if self._cb.busy:
+            self._cb.close_pending = True
+            return
         h, self._h = self._h, None
         if h:
             self._free(h)
+
+    def interrupt(self):
+        """Stop the run in progress on this model (step, run_cycle, simulate) at its next step
+        boundary; it raises InterruptedRunError, the model usable. Safe from any thread."""
+        if self._h:
+            self._cdll.dose_interrupt(self._h)
+
+    def _refuse_inside(self, what):
+        """The busy guard: inside a hook or observer of this model, a call that changes or runs it
+        would pull the state from under the running integrator."""
+        if self._cb.busy:
+            raise MisuseError("%s called from inside a hook or observer of this model (during %s); "
+                              "the model is left as it was" % (what, self._cb.running), EMISUSE, what)
+
+    def _native(self, function, *args, long_call=False):
+        """A C call that may run the hooks (the busy guard around it, a close() inside it done
+        after it); a long one (stepping, a cycle) maps Ctrl-C to dose_interrupt for its
+        duration and raises KeyboardInterrupt after it."""
+        callbacks = self._cb
+        handle = self._handle
+        if callbacks.busy == 0:
+            callbacks.running = function
+        callbacks.busy += 1
+        try:
+            if not long_call:
+                return getattr(self._cdll, function)(handle, *args)
+            seen = _interrupt.begin(self._cdll, handle)
+            try:
+                rc = getattr(self._cdll, function)(handle, *args)
+            finally:
+                sigint = _interrupt.end(seen)
+            if sigint:
+                callbacks.pending = None  # whatever a hook raised meanwhile: Ctrl-C wins
+                raise KeyboardInterrupt
+            return rc
+        finally:
+            callbacks.busy -= 1
+            if callbacks.busy == 0 and callbacks.close_pending:
+                callbacks.close_pending = False
+                self.close()
 
     def __del__(self):
         if getattr(self, "_h", None):
@@ -678,16 +747,17 @@ class Model:
 
     def __setitem__(self, name, value):
         cname = _c_string(name, "a parameter name")
+        self._refuse_inside("setting %s" % name)
         if isinstance(value, str):
             function = "dose_set_string"
-            rc = self._cdll.dose_set_string(self._handle, cname, _c_string(value, "%s: the value" % name))
+            rc = self._native(function, cname, _c_string(value, "%s: the value" % name))
         else:
             function = "dose_set"
             try:
                 number = float(value)
             except (TypeError, ValueError):
                 raise TypeError("%s: value %r is neither a number nor a label" % (name, value)) from None
-            rc = self._cdll.dose_set(self._handle, cname, number)
+            rc = self._native(function, cname, number)
         if self._cb.pending is not None:
             self._raise_pending(rc, "%s(%s)" % (function, name))
         if rc < 0:
@@ -742,7 +812,8 @@ class Model:
 
     def reset(self):
         """Back to the default initial state (t = 0, integrals 0); parameters and hooks kept."""
-        self._check(self._cdll.dose_reset(self._handle), "dose_reset")
+        self._refuse_inside("reset()")
+        self._check(self._native("dose_reset"), "dose_reset")
 
     @property
     def state(self):
@@ -755,12 +826,13 @@ class Model:
     @state.setter
     def state(self, s):
         c = s._to_c() if isinstance(s, State) else State(**dict(s))._to_c()
-        self._check(self._cdll.dose_set_state(self._handle, ctypes.byref(c)), "dose_set_state")
+        self._refuse_inside("setting the state")
+        self._check(self._native("dose_set_state", ctypes.byref(c)), "dose_set_state")
 
     def get_sample(self):
         """The instantaneous :class:`Sample` (state, flows, torques) of the current state."""
         c = _lib.new(_lib.Sample)
-        self._check(self._cdll.dose_get_sample(self._handle, ctypes.byref(c)), "dose_get_sample")
+        self._check(self._native("dose_get_sample", ctypes.byref(c)), "dose_get_sample")
         return Sample._from_c(c)
 
     @property
@@ -775,7 +847,8 @@ class Model:
     def step(self, dt, u=1.0):
         """Advance exactly dt seconds with the control input u in [0, 1] held (through any
         events); returns the new :class:`State`. For controller loops."""
-        self._check(self._cdll.dose_step(self._handle, float(dt), float(u)), "dose_step")
+        self._refuse_inside("step()")
+        self._check(self._native("dose_step", float(dt), float(u), long_call=True), "dose_step")
         return self.state
 
     def run_cycle(self):
@@ -784,7 +857,8 @@ class Model:
         Raises StallError (with ``.cycle``: the figures so far) if the cycle does not end within
         cycle.t_max; the model stays usable."""
         c = _lib.new(_lib.Cycle)
-        rc = self._cdll.dose_run_cycle(self._handle, ctypes.byref(c))
+        self._refuse_inside("run_cycle()")
+        rc = self._native("dose_run_cycle", ctypes.byref(c), long_call=True)
         if self._cb.pending is not None:
             self._raise_pending(rc, "dose_run_cycle")
         if rc < 0:
@@ -819,6 +893,7 @@ class Model:
         A stall raises StallError with ``.trajectory`` (what was recorded), ``.cycle`` and
         ``.cycles``. A Python observer set with set_observer is suspended meanwhile.
         """
+        self._refuse_inside("simulate()")
         interval = 0.0 if sample is None else float(sample)
         observer, finish = _recorder(self._cb)
         self._install_observer(observer, interval)
@@ -843,6 +918,7 @@ class Model:
 
         An exception raised inside f stops the run and is re-raised from the call that ran the
         model (run_cycle, step, ...). A non-finite result stops it with CallbackError."""
+        self._refuse_inside("set_motor()")
         if f is None:
             self._check(self._cdll.dose_set_motor(self._handle, _lib.MOTOR_FN(), None), "dose_set_motor")
             self._motor = self._motor_fn = None
@@ -873,6 +949,7 @@ class Model:
         Exceptions inside f are re-raised as for set_motor."""
         if not DRIVES.reports(self._drive) & _lib.REPORTS_CAM:
             raise ValueError("set_cam: a cam hook needs drive='cam' (this model is %s)" % self.drive)
+        self._refuse_inside("set_cam()")
         if f is None:
             self._check(self._cdll.dose_set_cam(self._handle, _lib.CAM_FN(), None), "dose_set_cam")
             self._cam = self._cam_fn = None
@@ -916,6 +993,7 @@ class Model:
         every accepted step), at every event and at the start of every run. A true return value
         stops the run (CallbackError); an exception stops it and is re-raised. None removes it.
         For recording, :meth:`simulate` is much faster."""
+        self._refuse_inside("set_observer()")
         if f is None:
             self._observer = self._observer_fn = None
             self._observer_interval = 0.0
