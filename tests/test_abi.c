@@ -31,7 +31,8 @@ static void test_error_strings_are_distinct(void **state)
     (void)state;
     const int codes[] = {DOSE_OK, DOSE_ROOT, DOSE_EINVAL, DOSE_ENOMEM, DOSE_ESTEP, DOSE_EMAXSTEPS,
                          DOSE_ECALLBACK, DOSE_ENONFINITE, DOSE_EUNKNOWN, DOSE_ERANGE,
-                         DOSE_EINCONSISTENT, DOSE_ESTALL, DOSE_ESTATE, DOSE_ESINGULAR};
+                         DOSE_EINCONSISTENT, DOSE_ESTALL, DOSE_ESTATE, DOSE_ESINGULAR, DOSE_EMISUSE,
+                         DOSE_EINTERRUPTED};
     const size_t n = sizeof codes / sizeof codes[0];
     const char *unknown = dose_strerror(-1000);
     assert_non_null(unknown);

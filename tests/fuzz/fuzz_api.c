@@ -210,6 +210,9 @@ static void cap_budget(dose_model_t *m)
 {
     double steps = 0.0;
     if (dose_get(m, "solver.max_steps", &steps) == DOSE_OK && steps > 2000.0) dose_set(m, "solver.max_steps", 2000.0);
+    /* (a dose_step's own budget, since 1.3) */
+    if (dose_get(m, "solver.max_steps_per_tick", &steps) == DOSE_OK && steps > 2000.0)
+        dose_set(m, "solver.max_steps_per_tick", 2000.0);
 }
 
 static void op_run_cycle(dose_model_t *m, hooks_t *h)
