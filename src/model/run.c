@@ -237,9 +237,7 @@ static int check_start_state(dose_model_t *m)
 static int prepare_run(dose_model_t *m)
 {
     int rc = dose_model_validate(m);
-    if (rc == DOSE_OK) {
-        rc = check_start_state(m);
-    }
+    if (rc == DOSE_OK) rc = check_start_state(m);
     if (rc == DOSE_OK) rc = configure_solver(m);
     return rc;
 }
