@@ -166,7 +166,7 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tes
 # tests/test_cli_expr compiles the command line's expression reader into itself.
 $(BUILD)/tests/test_cli_expr: cli/expr.c cli/expr.h tests/expr_cases.txt
 # tests/test_cli_verdict links the command line's objects it tests.
-VERDICT_OBJS := $(addprefix $(BUILD)/cli/,criterion.o diag.o escape.o evaluate.o expr.o figures.o requirements.o \
+VERDICT_OBJS := $(addprefix $(BUILD)/cli/,criterion.o diag.o drive.o escape.o evaluate.o expr.o figures.o requirements.o \
                   settings.o study_log.o study_verdict.o)
 $(BUILD)/tests/test_cli_verdict: tests/test_cli_verdict.c $(VERDICT_OBJS) $(TEST_SUPPORT) $(STATIC)
 	@mkdir -p $(dir $@)
@@ -324,7 +324,7 @@ check-tsan:
 ABI_BASELINE := abi/$(SONAME).abi
 abi-check: $(SHARED)
 	@command -v abidiff >/dev/null || { echo "abi-check needs abidiff (apt-get install abigail-tools)"; exit 1; }
-	abidiff --headers-dir2 include --no-added-syms $(ABI_BASELINE) $(SHARED) || \
+	abidiff --headers-dir2 include --no-added-syms --suppressions abi/size_versioned.suppr $(ABI_BASELINE) $(SHARED) || \
 	    { rc=$$?; if [ $$((rc & 12)) -ne 0 ]; then echo "ABI differs from $(ABI_BASELINE)"; exit 1; fi; }
 	@echo "ABI compatible with $(ABI_BASELINE)"
 

@@ -91,5 +91,6 @@ void figure_flags_words(int flags, int failed, char *out, size_t size)
     if (flags & DOSE_FLAG_STALLED) append_word(out, size, "stalled");
     if (flags & DOSE_FLAG_CAVITATION) append_word(out, size, "cavitation");
     if (flags & DOSE_FLAG_STIFF) append_word(out, size, "stiff");
+    if (flags & DOSE_FLAG_RELIEF) append_word(out, size, "relief");
     if (failed && !(flags & DOSE_FLAG_STALLED)) append_word(out, size, "failed");
 }

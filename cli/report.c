@@ -150,7 +150,7 @@ static void warnings_section(FILE *f, const report_t *r)
     for (size_t d = 0; d < r->n; d++) total += r->warnings[d].count;
     fputs("<h2 id=\"warnings\">Warnings</h2>\n", f);
     if (total == 0) {
-        fputs("<p class=\"ok\">No warnings: no stall, no cavitation, no stiffness, no pressure angle over 30\xc2\xb0.</p>\n", f);
+        fputs("<p class=\"ok\">No warnings: no stall, no cavitation, no stiffness, no relief valve opening, no pressure angle over 30\xc2\xb0.</p>\n", f);
         return;
     }
     fputs("<ul class=\"warnings\">\n", f);

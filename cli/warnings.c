@@ -150,6 +150,23 @@ int warnings_collect(const design_t *d, const run_result_t *r, warnings_t *w)
         w->count++;
     }
 
+    double p_pow_max = 0.0;
+    warning_t *relief = start(w, w->storage + w->count * n, "relief");
+    for (size_t i = 0; i < n; i++)
+        if (r->cycles[i].flags & DOSE_FLAG_RELIEF) {
+            relief->cycles[relief->ncycles++] = i + 1;
+            if (r->cycles[i].p_pow_max > p_pow_max) p_pow_max = r->cycles[i].p_pow_max;
+        }
+    if (relief->ncycles > 0) {
+        double p_relief = 0.0;
+        dose_get(d->model, "power.relief_pressure", &p_relief);
+        describe_cycles(relief, cycles, sizeof cycles);
+        snprintf(relief->message, sizeof relief->message, "Relief valve open in %s: the power-chamber pressure "
+                 "reached %.4g MPa, above power.relief_pressure (%.4g MPa); the delivery was limited by the relief, "
+                 "not by the drive.", cycles, p_pow_max * 1e-6, p_relief * 1e-6);
+        w->count++;
+    }
+
     warning_t *angle = start(w, w->storage + w->count * n, "pressure_angle");
     for (size_t i = 0; (drive_reports(d->drive) & DOSE_REPORTS_CAM) && i < n; i++) {
         double deg = r->cycles[i].pressure_angle_max * 180.0 / PI;

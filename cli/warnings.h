@@ -19,12 +19,13 @@ typedef enum {
     WARNING_SIPHON,            /* delivery pressure at or below the supply pressure */
     WARNING_EFFICIENCY,        /* more delivered than the plunger swept */
     WARNING_NEGATIVE_PRESSURE, /* an absolute pressure below zero */
+    WARNING_RELIEF,            /* the hydraulic drive's relief valve opened */
     WARNING_KINDS
 } warning_kind_t;
 
 typedef struct warning {
     const char *key;      /* "stalled", "failed", "cavitation", "stiff", "pressure_angle", "siphon",
-                             "efficiency", "negative_pressure" */
+                             "efficiency", "negative_pressure", "relief" */
     int suspicious;       /* a result no real pump gives: an error under --strict */
     char message[900];    /* one sentence, UTF-8 */
     size_t ncycles;       /* cycles concerned */

@@ -206,7 +206,9 @@ enum {
 enum {
     DOSE_FLAG_STALLED = 1,    /* cycle.t_max reached before the cycle ended */
     DOSE_FLAG_CAVITATION = 2, /* p_disp fell below liquid.vapor_pressure */
-    DOSE_FLAG_STIFF = 4       /* DOPRI5's stiffness test fired */
+    DOSE_FLAG_STIFF = 4,      /* DOPRI5's stiffness test fired */
+    DOSE_FLAG_RELIEF = 8      /* the hydraulic drive's relief valve was open (power.relief_pressure
+                                 exceeded): the delivery was limited by the relief, not the drive */
 };
 
 /** Parameter kinds and bound flags (dose_param_info_t.flags) */
@@ -266,6 +268,8 @@ typedef struct dose_sample {
     double drive_torque;  /* u * M_m(i*omega) * i * eta_gear on the driven shaft, N*m */
     double load_torque;   /* pump g1*(p_pow - p0) or cam F_follower*s' on the driven shaft, N*m */
     double pressure_angle;/* cam pressure angle alpha, rad (0 for the hydraulic drive) */
+    double q_relief;      /* power chamber through the relief valve to the pump inlet, m^3/s
+                             (hydraulic; the last field: present when size covers it) */
 } dose_sample_t;
 
 /** The figures of one cycle (docs/model.md, "Cycle figures"). */

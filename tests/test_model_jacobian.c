@@ -116,6 +116,28 @@ static void test_hydraulic_jacobian_matches_differences(void **state)
     dose_model_free(m);
 }
 
+/* The relief valve open (p_pow = 9e6 above a 5e6 relief pressure, 2.5e6 just above a 2.4e6 one)
+ * and closed (the other pressures): its entry in the p_pow row, in every mode and for any u. */
+static void test_hydraulic_jacobian_with_the_relief_valve_open(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    assert_non_null(m);
+    set_or_fail(m, "power.relief_pressure", 5e6);
+    set_or_fail(m, "power.relief_conductance", 3e-8);
+    double y[HYD_N_STATES] = {0, 100.0, 0.02, 0, 9e6, 1.2e5, 0, 0, 0}, f[HYD_N_STATES];
+    m->mode = DOSE_MODE_AT_TOP, m->u = 1.0;
+    assert_int_equal(m->ops->rhs(0.0, y, f, m), 0);
+    /* the relief flow is in the pressure's derivative: G sqrt(4e6) = 6e-5 against g2 omega */
+    double g2 = 0.010 * 0.0015 * 0.0015 * 10 * 0.9, cap = m->derived.A1 * 0.02 + 2e-5;
+    double k1 = (1.0 + 0.040 * 1.5e9 / (0.006 * 2.0e11)) / 1.5e9;
+    assert_close(f[HYD_P_POW], (g2 * 100.0 - 3e-8 * 2e3) / (k1 * cap), 1e-12);
+    hydraulic_states(m, "hydraulic, relief valve at 5 MPa");
+    set_or_fail(m, "power.relief_pressure", 2.4e6);
+    hydraulic_states(m, "hydraulic, relief valve at 2.4 MPa");
+    dose_model_free(m);
+}
+
 /* A user motor characteristic, differentiated by central differences inside the Jacobian. */
 static double cubic_motor(double omega_m, void *user)
 {
@@ -327,6 +349,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hydraulic_jacobian_matches_differences),
+        cmocka_unit_test(test_hydraulic_jacobian_with_the_relief_valve_open),
         cmocka_unit_test(test_hydraulic_jacobian_with_motor_hook),
         cmocka_unit_test(test_cam_jacobian_matches_differences),
         cmocka_unit_test(test_cam_jacobian_with_hooks),

@@ -45,6 +45,7 @@ MODE_AT_TOP = 4
 FLAG_STALLED = 1
 FLAG_CAVITATION = 2
 FLAG_STIFF = 4
+FLAG_RELIEF = 8
 
 PARAM_REAL = 0
 PARAM_INTEGER = 1
@@ -150,6 +151,7 @@ class Sample(Structure):
         ("drive_torque", c_double),
         ("load_torque", c_double),
         ("pressure_angle", c_double),
+        ("q_relief", c_double),
     ]
 
 

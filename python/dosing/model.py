@@ -304,6 +304,11 @@ class Cycle:
     def stiff(self):
         return bool(self.flags & _lib.FLAG_STIFF)
 
+    @property
+    def relief(self):
+        """The hydraulic drive's relief valve was open in this cycle (DOSE_FLAG_RELIEF)."""
+        return bool(self.flags & _lib.FLAG_RELIEF)
+
     @classmethod
     def _from_c(cls, c):
         return cls(**{name: getattr(c, name) for name in _CYCLE_FIELDS})
@@ -396,6 +401,7 @@ class Sample:
     drive_torque: float  # N*m on the driven shaft
     load_torque: float   # N*m on the driven shaft
     pressure_angle: float  # rad
+    q_relief: float      # power chamber through the relief valve to the pump inlet, m^3/s
 
     @classmethod
     def _from_c(cls, c):

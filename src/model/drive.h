@@ -35,7 +35,8 @@ enum {
     DOSE_SENSOR_TOP = 2,        /* the plunger reached the end of its delivery stroke */
     DOSE_SENSOR_BOTTOM = 4,     /* the plunger came back to the start of its stroke */
     DOSE_SENSOR_REVOLUTION = 8, /* the driven shaft completed the revolution of the cycle */
-    DOSE_SENSOR_CAVITATION = 16 /* the dispenser pressure fell below the vapour pressure */
+    DOSE_SENSOR_CAVITATION = 16, /* the dispenser pressure fell below the vapour pressure */
+    DOSE_SENSOR_RELIEF = 32      /* a relief valve opened or closed (the run is flagged) */
 };
 
 /* A default a drive gives to a shared parameter (by name: the shared table's order may change). */

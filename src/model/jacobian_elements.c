@@ -63,9 +63,9 @@ static double valve_law_inverse(double conductance, double q, double transition_
 /* The Jacobian's dQ/d(dp) for a valve of conductance G at pressure drop dp, of which the chamber
  * balance asks the flow q_eq; line: the pressure on the valve's far side, which sets how finely dp
  * is resolved at all (below an ulp of it dp is taken as that ulp: the slope stays finite). */
-static double valve_jacobian_slope(const dose_model_t *m, double conductance, double dp, double line, double q_eq)
+static double valve_jacobian_slope(const dose_model_t *m, double conductance, double dp, double line, double q_eq,
+                                   double delta)
 {
-    const double delta = m->params.transition_pressure;
     const double floor = DBL_EPSILON * dose_larger(fabs(line), 1.0), tol = m->thresholds.pressure;
     double tangent = dp > 0.0 ? valve_law_slope(conductance, dose_larger(dp, floor), delta) : 0.0;
     if (!(fabs(dp) < KINK_BAND * tol)) return tangent; /* the kink is resolved */
@@ -89,8 +89,15 @@ void dose_jac_valve_slopes(const dose_model_t *m, double p_disp, double a2v, dou
     double dp_out = p_disp - p->delivery_pressure, dp_in = p->supply_pressure - p_disp;
     double q1 = dose_valve_flow(p->delivery_conductance, dp_out, delta);
     double q2 = dose_valve_flow(p->supply_conductance, dp_in, delta);
-    *q1_slope = valve_jacobian_slope(m, p->delivery_conductance, dp_out, p->delivery_pressure, a2v + q2);
-    *q2_slope = -valve_jacobian_slope(m, p->supply_conductance, dp_in, p->supply_pressure, q1 - a2v);
+    *q1_slope = valve_jacobian_slope(m, p->delivery_conductance, dp_out, p->delivery_pressure, a2v + q2, delta);
+    *q2_slope = -valve_jacobian_slope(m, p->supply_conductance, dp_in, p->supply_pressure, q1 - a2v, delta);
+}
+
+/* dQ/dp of a relief valve (the plain law G sqrt(dp), no transition pressure) at dp = p - p_relief,
+ * of which the chamber balance asks the flow q_eq: the check valves' rule at the kink. */
+double dose_jac_relief_slope(const dose_model_t *m, double conductance, double dp, double relief_pressure, double q_eq)
+{
+    return valve_jacobian_slope(m, conductance, dp, relief_pressure, q_eq, 0.0);
 }
 
 /* d dose_orifice_flow / d dp = G / (2 sqrt|dp|) both ways (|dp| below an ulp of the line pressure is

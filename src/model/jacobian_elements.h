@@ -9,6 +9,9 @@
 /* dQ1/dp_disp and dQ2/dp_disp of the delivery and the supply valve at p_disp; a2v = A2 v is the
  * plunger's displacement flow. */
 void dose_jac_valve_slopes(const dose_model_t *m, double p_disp, double a2v, double *q1_slope, double *q2_slope);
+/* dQ/dp of a relief valve Q = G sqrt(p - p_relief) (0 while closed) at dp = p - p_relief; q_eq:
+ * the flow the chamber's balance asks of it (the valves' rule where the kink is not resolved). */
+double dose_jac_relief_slope(const dose_model_t *m, double conductance, double dp, double relief_pressure, double q_eq);
 /* d orifice_flow / d dp = G / (2 sqrt|dp|) both ways (|dp| below an ulp of the line pressure is
  * that ulp). */
 double dose_jac_orifice_slope(double conductance, double dp, double line);

@@ -182,6 +182,7 @@ static int act_on_sensors(dose_model_t *m, int sensed)
 {
     run_context_t *run = &m->run;
     if (sensed & DOSE_SENSOR_CAVITATION) run->flags |= DOSE_FLAG_CAVITATION;
+    if (sensed & DOSE_SENSOR_RELIEF) run->flags |= DOSE_FLAG_RELIEF;
     if (run->control != CONTROL_CYCLE) return sensed;
     if ((sensed & DOSE_SENSOR_TOP) && !run->reached_top) {
         run->reached_top = 1;

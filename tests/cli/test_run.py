@@ -153,6 +153,29 @@ class RunOptions(TempDirTestCase):
             direct, _ = run_cycles_directly(drive, 1)
             assert_cycle_equal(self, doc["cycles"][0], direct[0], f"examples/{name}.ini")
 
+    def test_relief_valve_opening_is_flagged_and_warned(self):
+        # 1.85 MPa: just below the default cycle's peak power-chamber pressure (docs/model.md section 4)
+        r = self.dosesim("run", "--set", "power.relief_pressure=1.85e6", "--cycles", "1", "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        doc = json.loads(r.stdout)
+        self.assertEqual(doc["cycles"][0]["flags"], ["relief"])
+        self.assertEqual(doc["cycles"][0]["flag_bits"], 8)
+        kinds = {w["kind"]: w for w in doc["warnings"]}
+        self.assertIn("relief", kinds)
+        self.assertEqual(kinds["relief"]["cycles"], [1])
+        self.assertIn("power.relief_pressure (1.85 MPa)", kinds["relief"]["message"])
+        table = self.dosesim("run", "--set", "power.relief_pressure=1.85e6", "--cycles", "1")
+        self.assertIn("warning: Relief valve open in cycle 1", table.stdout + table.stderr)
+        report = self.path("relief.html")
+        self.assertEqual(self.dosesim("run", "--set", "power.relief_pressure=1.85e6", "--cycles", "1",
+                                      "--report", report).returncode, 0)
+        with open(report, encoding="utf-8") as f:
+            self.assertIn("Relief valve open in cycle 1", f.read())
+        # the default design never reaches 25 MPa
+        default = json.loads(self.dosesim("run", "--cycles", "1", "--json").stdout)
+        self.assertEqual(default["cycles"][0]["flags"], [])
+        self.assertNotIn("relief", [w["kind"] for w in default["warnings"]])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -48,7 +48,7 @@ static void layout(void)
     MEMBER(dose_sample_t, v_in); MEMBER(dose_sample_t, e_motor); MEMBER(dose_sample_t, u);
     MEMBER(dose_sample_t, q_delivery); MEMBER(dose_sample_t, q_supply); MEMBER(dose_sample_t, q_unload);
     MEMBER(dose_sample_t, motor_torque); MEMBER(dose_sample_t, drive_torque);
-    MEMBER(dose_sample_t, load_torque); MEMBER(dose_sample_t, pressure_angle);
+    MEMBER(dose_sample_t, load_torque); MEMBER(dose_sample_t, pressure_angle); MEMBER(dose_sample_t, q_relief);
 
     SIZE(dose_cycle_t);
     MEMBER(dose_cycle_t, size); MEMBER(dose_cycle_t, flags); MEMBER(dose_cycle_t, t_start);

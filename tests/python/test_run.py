@@ -297,6 +297,20 @@ class StepAndStateTest(unittest.TestCase):
                                                       m["motor.critical_slip"]))
         self.assertGreater(s.q_delivery, 0.0)
 
+    def test_relief_valve(self):
+        m = dosing.Model("hydraulic", params={"power.relief_pressure": 1.85e6})
+        c = m.run_cycle()
+        self.assertTrue(c.relief)
+        self.assertFalse(dosing.Model("hydraulic").run_cycle().relief)
+        # the failed limit switch: held u = 1 on the top stop, the valve passes the pump's delivery
+        m = dosing.Model("hydraulic", params={"power.relief_pressure": 10e6})
+        m.state = dataclasses.replace(m.state, x=m["plunger.stroke"], mode=dosing.Mode.AT_TOP)
+        m.step(1.0, 1.0)
+        s = m.get_sample()
+        g2 = m["pump.gear_width"] * m["pump.gear_module"] ** 2 * m["pump.gear_teeth"] * m["pump.efficiency"]
+        self.assertAlmostEqual(s.q_relief / (g2 * s.omega), 1.0, delta=1e-3)
+        self.assertGreater(s.p_pow, 10e6)
+
     def test_step_budget_is_an_integration_error(self):
         m = dosing.Model("hydraulic", solver__max_steps=50)
         with self.assertRaises(dosing.IntegrationError) as cm:

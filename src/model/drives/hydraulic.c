@@ -34,10 +34,11 @@ enum {
     HR_HALT_BWD,   /* SLIDE_BWD: v rises to 0 */
     HR_BREAK_FWD,  /* at rest (stuck or bottom): P - F_fric(0) rises through 0 */
     HR_BREAK_BWD,  /* at rest (stuck or top): -P - F_fric(0) rises through 0 */
+    HR_RELIEF,     /* p_pow - p_relief: the relief valve opens or closes */
     HR_N_ROOTS
 };
 
-static const int hydraulic_root_directions[HR_N_ROOTS] = {0, 0, 0, -1, +1, -1, -1, +1, +1, +1};
+static const int hydraulic_root_directions[HR_N_ROOTS] = {0, 0, 0, -1, +1, -1, -1, +1, +1, +1, 0};
 
 static int hydraulic_is_sliding(int mode) { return mode == DOSE_MODE_SLIDE_FWD || mode == DOSE_MODE_SLIDE_BWD; }
 
@@ -58,12 +59,20 @@ static void hydraulic_unpack(const dose_model_t *m, const double *y, plant_state
     s->v_out = o->v_out + y[HY_V_OUT], s->v_in = o->v_in + y[HY_V_IN], s->e_motor = o->e_motor + y[HY_E_MOTOR];
 }
 
-/* Flows of a state: delivery valve, supply valve, unloading path. */
-static void hydraulic_flows(const dose_model_t *m, const double *y, double *q_out, double *q_in, double *q_unload)
+double dose_hydraulic_relief_flow(const hydraulic_params_t *hp, double p_pow)
+{
+    /* the plain square-root law: valve.transition_pressure regularizes the check valves only */
+    return hydraulic_has_relief(hp) ? dose_valve_flow(hp->relief_conductance, p_pow - hp->relief_pressure, 0.0) : 0.0;
+}
+
+/* Flows of a state: delivery valve, supply valve, unloading path, relief valve. */
+static void hydraulic_flows(const dose_model_t *m, const double *y, double *q_out, double *q_in, double *q_unload,
+                            double *q_relief)
 {
     const hydraulic_params_t *hp = hydraulic_params(m);
     dose_dispenser_valve_flows(m, y[HY_P_DISP], q_out, q_in);
     *q_unload = (1.0 - m->u) * dose_orifice_flow(hp->pump_unload_conductance, y[HY_P_POW] - hp->pump_inlet_pressure);
+    *q_relief = dose_hydraulic_relief_flow(hp, y[HY_P_POW]);
 }
 
 static int hydraulic_rhs(double t, const double *y, double *dydt, void *user)
@@ -96,9 +105,9 @@ static int hydraulic_rhs(double t, const double *y, double *dydt, void *user)
         dydt[HY_X] = 0.0;
         dydt[HY_V] = 0.0;
     }
-    double q_out, q_in, q_unload;
-    hydraulic_flows(m, y, &q_out, &q_in, &q_unload);
-    dydt[HY_P_POW] = (hd->g2 * omega - q_unload - d->A1 * v) / (hd->K1 * (hp->power.dead_volume + d->A1 * x));
+    double q_out, q_in, q_unload, q_relief;
+    hydraulic_flows(m, y, &q_out, &q_in, &q_unload, &q_relief);
+    dydt[HY_P_POW] = (hd->g2 * omega - q_unload - q_relief - d->A1 * v) / (hd->K1 * (hp->power.dead_volume + d->A1 * x));
     dydt[HY_P_DISP] =
         (d->A2 * v - q_out + q_in) / (d->K2 * (p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x)));
     dydt[HY_V_OUT] = q_out;
@@ -135,6 +144,8 @@ static int hydraulic_roots(double t, const double *y, double *g, void *user)
     g[HR_HALT_BWD] = mode == DOSE_MODE_SLIDE_BWD ? y[HY_V] - m->thresholds.speed : -1.0;
     g[HR_BREAK_FWD] = mode == DOSE_MODE_STUCK || mode == DOSE_MODE_AT_BOTTOM ? force - breakaway : -1.0;
     g[HR_BREAK_BWD] = mode == DOSE_MODE_STUCK || mode == DOSE_MODE_AT_TOP ? -force - breakaway : -1.0;
+    /* the relief valve, in every mode and for any u (without one: closed for good) */
+    g[HR_RELIEF] = hydraulic_has_relief(hp) ? dose_quiet_or_live(m, HR_RELIEF, y[HY_P_POW] - hp->relief_pressure) : -1.0;
     return 0;
 }
 
@@ -164,9 +175,10 @@ static int hydraulic_on_roots(dose_model_t *m, const int *which)
      * continuous there. Each reports its first crossing in a segment only: the explicit method's
      * chatter around a closing valve is not a switch (docs/model.md section 6, "Events"). */
     int restart = 0, sensed = 0;
-    static const int quiet_after_firing[] = {HR_VALVE_OUT, HR_VALVE_IN, HR_UNLOAD, HR_CAVITATION};
+    static const int quiet_after_firing[] = {HR_VALVE_OUT, HR_VALVE_IN, HR_UNLOAD, HR_CAVITATION, HR_RELIEF};
     dose_silence_fired(m, which, quiet_after_firing, sizeof quiet_after_firing / sizeof quiet_after_firing[0]);
     if (which[HR_CAVITATION]) sensed |= DOSE_SENSOR_CAVITATION;
+    if (which[HR_RELIEF]) sensed |= DOSE_SENSOR_RELIEF; /* it opened (or, open, closed) */
 
     if (which[HR_TOP] && m->mode == DOSE_MODE_SLIDE_FWD) {
         /* plastic impact on the top stop */
@@ -209,7 +221,7 @@ static void hydraulic_sample(const dose_model_t *m, const double *y, dose_sample
     s->p7 = hp->power_overflow_pressure, s->p8 = p->dispenser_overflow_pressure;
     s->v_out = o->v_out + y[HY_V_OUT], s->v_in = o->v_in + y[HY_V_IN], s->e_motor = o->e_motor + y[HY_E_MOTOR];
     s->u = m->u;
-    hydraulic_flows(m, y, &s->q_delivery, &s->q_supply, &s->q_unload);
+    hydraulic_flows(m, y, &s->q_delivery, &s->q_supply, &s->q_unload, &s->q_relief);
     s->motor_torque = m->u * dose_motor_torque(m, p->gear_ratio * y[HY_OMEGA]);
     s->drive_torque = s->motor_torque * p->gear_ratio * p->gear_efficiency;
     s->load_torque = hydraulic_data(m)->g1 * (y[HY_P_POW] - hp->pump_inlet_pressure);
@@ -273,9 +285,14 @@ static void hydraulic_derive(dose_model_t *m)
 
 static void hydraulic_validate(const dose_model_t *m, dose_rule_report_t *r)
 {
-    const cylinder_params_t *c = &hydraulic_params(m)->power;
+    const hydraulic_params_t *hp = hydraulic_params(m);
+    const cylinder_params_t *c = &hp->power;
     if (!(c->rod < c->bore))
         dose_rule_broken(r, "power.rod = %g: must be smaller than power.bore (%g)", c->rod, c->bore);
+    /* a relief valve that cracks at or below the pressure it relieves to would be open at rest */
+    if (hp->relief_pressure > 0.0 && !(hp->relief_pressure > hp->pump_inlet_pressure))
+        dose_rule_broken(r, "power.relief_pressure = %g: must be above pump.inlet_pressure (%g), or 0 for no relief valve",
+                         hp->relief_pressure, hp->pump_inlet_pressure);
 }
 
 static int hydraulic_check_state(const dose_model_t *m, const dose_state_t *s)
@@ -291,7 +308,12 @@ static void hydraulic_apply_state(dose_model_t *m, const dose_state_t *s)
     m->mode = s->mode;
 }
 
-static void hydraulic_begin_run(dose_model_t *m, int cycle) { (void)m, (void)cycle; }
+/* A run that starts with the relief valve open sees no opening event: it is flagged here. */
+static void hydraulic_begin_run(dose_model_t *m, int cycle)
+{
+    (void)cycle;
+    if (dose_hydraulic_relief_flow(hydraulic_params(m), m->plant.p_pow) > 0.0) m->run.flags |= DOSE_FLAG_RELIEF;
+}
 
 #define AT(field) offsetof(hydraulic_params_t, field)
 #define INF DOSE_PARAM_INF
@@ -316,6 +338,12 @@ static const dose_param_entry_t power_and_pump[] = {
     {"pump.unload_conductance", "m^4/(s*N^0.5)",
      "conductance of the path that relieves the power chamber while the motor is off", AT(pump_unload_conductance),
      2e-7, 0, INF, DOSE_PARAM_REAL, NULL, 0},
+    {"power.relief_pressure", "Pa",
+     "cracking pressure p_relief of the power chamber's relief valve to the pump inlet (absolute; 0: no valve)",
+     AT(relief_pressure), 25e6, 0, INF, DOSE_PARAM_REAL, NULL, 0},
+    {"power.relief_conductance", "m^4/(s*N^0.5)",
+     "conductance G_relief of the relief valve: Q = G sqrt(p_pow - p_relief) while open (0: no valve)",
+     AT(relief_conductance), 2e-7, 0, INF, DOSE_PARAM_REAL, NULL, 0},
 };
 
 static const dose_param_entry_t power_overflow[] = {

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "model/drives/hydraulic.h"
+#include "model/elements.h"
 #include "model/jacobian_elements.h"
 
 int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
@@ -40,15 +41,21 @@ int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double 
         J[HYD_V][HYD_P_POW] = (d->A1 - d->B5 * dose_jac_abs_slope(p_pow, 1.0) * dir) / mass;
         J[HYD_V][HYD_P_DISP] = (-d->A2 - d->B6 * dose_jac_abs_slope(p_disp, 1.0) * dir) / mass;
     }
-    /* p_pow' = (g2 omega - Q_unload - A1 v) / (K1 (dV1 + A1 x)) */
+    /* p_pow' = (g2 omega - Q_unload - Q_relief - A1 v) / (K1 (dV1 + A1 x)) */
     double vol_pow = hp->power.dead_volume + d->A1 * x;
     double cap_pow = hd->K1 * vol_pow;
+    double q_unload = (1.0 - u) * dose_orifice_flow(hp->pump_unload_conductance, p_pow - hp->pump_inlet_pressure);
     double unload_slope = (1.0 - u) * dose_jac_orifice_slope(hp->pump_unload_conductance,
                                                              p_pow - hp->pump_inlet_pressure, hp->pump_inlet_pressure);
+    /* the relief valve passes what the pump delivers beyond the unloading path and the piston */
+    double relief_slope = hydraulic_has_relief(hp)
+                              ? dose_jac_relief_slope(m, hp->relief_conductance, p_pow - hp->relief_pressure,
+                                                      hp->relief_pressure, hd->g2 * omega - q_unload - d->A1 * v)
+                              : 0.0;
     J[HYD_P_POW][HYD_OMEGA] = hd->g2 / cap_pow;
     J[HYD_P_POW][HYD_X] = -fy[HYD_P_POW] * d->A1 / vol_pow;
     J[HYD_P_POW][HYD_V] = -d->A1 / cap_pow;
-    J[HYD_P_POW][HYD_P_POW] = -unload_slope / cap_pow;
+    J[HYD_P_POW][HYD_P_POW] = -(unload_slope + relief_slope) / cap_pow;
     /* p_disp' = (A2 v - Q1 + Q2) / (K2 (dV2 + A2 (L - x))); V_out' = Q1, V_in' = Q2 */
     double vol_disp = p->dispenser.dead_volume + d->A2 * (p->plunger_stroke - x);
     double cap_disp = d->K2 * vol_disp;
