@@ -6,6 +6,7 @@
 #include "constants.h"
 #include "model/elements.h"
 #include "model/model_internal.h"
+#include "model/plausible.h"
 
 void dose_model_derive(dose_model_t *m)
 {
@@ -29,4 +30,5 @@ void dose_model_derive(dose_model_t *m)
      * (A3 = B7 = p7 = 0 without a power piston) */
     d->breakaway_fixed = p->friction_static + d->B7 * fabs(d->p7) + d->B8 * fabs(p->dispenser_overflow_pressure);
     d->force_fixed = -d->A3 * d->p7 + d->A4 * p->dispenser_overflow_pressure - p->spring_rate * p->spring_preload;
+    d->pressure_scale = dose_design_pressure_scale(m);
 }

@@ -28,6 +28,7 @@ typedef struct model_derived {
     double breakaway_fixed;         /* F0 + B7|p7| + B8|p8|: the part of F_fric(0) no state moves */
     double force_fixed;             /* -A3 p7 + A4 p8 - c x0: the part of P no state moves */
     double v_geometric;             /* A2*L */
+    double pressure_scale;          /* the design's largest pressure or liquid modulus (plausible.c) */
 } model_derived_t;
 
 /* The last failure of a call on a model (dose_last_error). */

@@ -3,6 +3,7 @@
  * place (dose_set, the command line, Python, the docs) reads this table. */
 #include "model/params.h"
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -21,44 +22,48 @@ static const char *const method_labels[] = {"dopri5", "rk4", "rodas4", "rodas5p"
 
 /* The defaults are the hydraulic drive's; the cam drive gives its own where they differ. */
 static const dose_param_entry_t shared[] = {
-    {"motor.sync_speed", "rad/s", "synchronous speed w0 of the motor", AT(motor_sync_speed), 157.08, 0, INF, REAL | GT,
+    {"motor.sync_speed", "rad/s", "synchronous speed w0 of the motor (0.1..1e5 rad/s: 1 rpm to 1e6 rpm, beyond any motor)", AT(motor_sync_speed), 157.08, 0.1, 1e5, REAL,
      NULL, 0},
-    {"motor.breakdown_torque", "N*m", "breakdown (maximum) torque M_k of the Kloss characteristic",
-     AT(motor_breakdown_torque), 5.7, 0, INF, REAL | GT, NULL, 0},
-    {"motor.critical_slip", "1", "slip s_k at the breakdown torque", AT(motor_critical_slip), 0.36, 0, 10, REAL | GT,
+    {"motor.breakdown_torque", "N*m", "breakdown (maximum) torque M_k of the Kloss characteristic (1e-6..1e7 N*m: micromotors to mill drives)",
+     AT(motor_breakdown_torque), 5.7, 1e-6, 1e7, REAL, NULL, 0},
+    {"motor.critical_slip", "1", "slip s_k at the breakdown torque (1e-3..10: no induction motor breaks down nearer synchronism)", AT(motor_critical_slip), 0.36, 1e-3, 10, REAL,
      NULL, 0},
-    {"motor.inertia", "kg*m^2", "moment of inertia of the motor rotor", AT(motor_inertia), 8e-4, 0, INF, REAL, NULL, 0},
-    {"gear.ratio", "1", "gear ratio i = motor speed / driven-shaft speed", AT(gear_ratio), 1.0, 0, INF, REAL | GT, NULL,
+    {"motor.inertia", "kg*m^2", "moment of inertia of the motor rotor (at most 1e12 kg*m^2: an idealized flywheel that holds its speed)",
+     AT(motor_inertia), 8e-4, 0, 1e12, REAL, NULL, 0},
+    {"gear.ratio", "1", "gear ratio i = motor speed / driven-shaft speed (1e-3..1e5: the range of real gear trains)", AT(gear_ratio), 1.0, 1e-3, 1e5, REAL, NULL,
      0},
-    {"gear.efficiency", "1", "efficiency of the gearbox", AT(gear_efficiency), 1.0, 0, 1, REAL | GT, NULL, 0},
-    {"shaft.inertia", "kg*m^2", "moment of inertia of the driven shaft (pump or cam) and its load", AT(shaft_inertia),
-     2e-4, 0, INF, REAL, NULL, 0},
-    {"shaft.viscous_friction", "N*m*s/rad", "viscous friction b of the driven shaft", AT(shaft_viscous_friction), 1e-4,
-     0, INF, REAL, NULL, 0},
-    {"plunger.stroke", "m", "stroke L of the plunger", AT(plunger_stroke), 0.020, 0, INF, REAL | GT, NULL, 0},
-    {"plunger.mass", "kg", "reduced mass m of the moving parts", AT(plunger_mass), 1.5, 0, INF, REAL | GT, NULL, 0},
-    {"spring.rate", "N/m", "rate c of the return spring", AT(spring_rate), 5000.0, 0, INF, REAL, NULL, 0},
-    {"spring.preload", "m", "pre-compression x0 of the return spring at x = 0", AT(spring_preload), 0.020, 0, INF, REAL,
+    {"gear.efficiency", "1", "efficiency of the gearbox (0.01..1: a drive that loses more is no drive)", AT(gear_efficiency), 1.0, 0.01, 1, REAL, NULL, 0},
+    {"shaft.inertia", "kg*m^2", "moment of inertia of the driven shaft (pump or cam) and its load (at most 1e12 kg*m^2: an idealized "
+     "flywheel)", AT(shaft_inertia), 2e-4, 0, 1e12, REAL, NULL, 0},
+    {"shaft.viscous_friction", "N*m*s/rad", "viscous friction b of the driven shaft (at most 1e4 N*m*s/rad)", AT(shaft_viscous_friction),
+     1e-4, 0, 1e4, REAL, NULL, 0},
+    {"plunger.stroke", "m", "stroke L of the plunger (1e-5..10 m: 10 um micro-dosers to 10 m rams)", AT(plunger_stroke), 0.020, 1e-5, 10, REAL, NULL, 0},
+    {"plunger.mass", "kg", "reduced mass m of the moving parts (1e-6..1e5 kg)", AT(plunger_mass), 1.5, 1e-6, 1e5, REAL, NULL, 0},
+    {"spring.rate", "N/m", "rate c of the return spring (at most 1e10 N/m, a steel block's)", AT(spring_rate), 5000.0, 0, 1e10, REAL, NULL, 0},
+    {"spring.preload", "m", "pre-compression x0 of the return spring at x = 0 (at most 10 m)", AT(spring_preload), 0.020, 0, 10,
+     REAL,
      NULL, 0},
-    {"friction.static", "N", "static friction force F0 of the moving parts", AT(friction_static), 20.0, 0, INF, REAL,
+    {"friction.static", "N", "static friction force F0 of the moving parts (at most 1e8 N)", AT(friction_static), 20.0, 0, 1e8,
+     REAL,
      NULL, 0},
     DOSE_CYLINDER_PARAMS("dispenser", dispenser, AT(dispenser), 0.020, 2e-6, 0.005, 2.2e9),
-    {"line.supply_pressure", "Pa", "pressure in the supply tank (absolute)", AT(supply_pressure), 1.5e5, 0, INF, REAL,
+    {"line.supply_pressure", "Pa", "pressure in the supply tank (absolute; at most 1e10 Pa, 10 times the highest-pressure pumps')", AT(supply_pressure),
+     1.5e5, 0, 1e10, REAL,
      NULL, 0},
-    {"line.delivery_pressure", "Pa", "pressure of the consumer (absolute)", AT(delivery_pressure), 6.0e6, 0, INF, REAL,
+    {"line.delivery_pressure", "Pa", "pressure of the consumer (absolute; at most 1e10 Pa)", AT(delivery_pressure), 6.0e6, 0, 1e10, REAL,
      NULL, 0},
     {"line.dispenser_overflow_pressure", "Pa", "constant pressure p8 in the dispenser's rod chamber",
-     AT(dispenser_overflow_pressure), 1e5, 0, INF, REAL, NULL, 0},
-    {"valve.supply_conductance", "m^4/(s*N^0.5)", "conductance G_supply of the supply check valve",
-     AT(supply_conductance), 2e-7, 0, INF, REAL, NULL, 0},
-    {"valve.delivery_conductance", "m^4/(s*N^0.5)", "conductance G_press of the delivery check valve",
-     AT(delivery_conductance), 6e-8, 0, INF, REAL, NULL, 0},
+     AT(dispenser_overflow_pressure), 1e5, 0, 1e10, REAL, NULL, 0},
+    {"valve.supply_conductance", "m^4/(s*N^0.5)", "conductance G_supply of the supply check valve (at most 1e-2: a 1 m pipe)",
+     AT(supply_conductance), 2e-7, 0, 1e-2, REAL, NULL, 0},
+    {"valve.delivery_conductance", "m^4/(s*N^0.5)", "conductance G_press of the delivery check valve (at most 1e-2)",
+     AT(delivery_conductance), 6e-8, 0, 1e-2, REAL, NULL, 0},
     {"valve.transition_pressure", "Pa", "regularization pressure of the valves' square-root law (0: the exact law)",
-     AT(transition_pressure), 0.0, 0, INF, REAL, NULL, 0},
+     AT(transition_pressure), 0.0, 0, 1e10, REAL, NULL, 0},
     {"liquid.vapor_pressure", "Pa", "vapour pressure of the liquid (cavitation below it)", AT(vapor_pressure), 2.3e3, 0,
-     INF, REAL, NULL, 0},
-    {"cycle.t_max", "s", "longest a cycle may last before it is reported as stalled", AT(cycle_t_max), 10.0, 0, INF,
-     REAL | GT, NULL, 0},
+     1e10, REAL, NULL, 0},
+    {"cycle.t_max", "s", "longest a cycle may last before it is reported as stalled (1e-6..1e9 s)", AT(cycle_t_max), 10.0,
+     1e-6, 1e9, REAL, NULL, 0},
     {"solver.method", "",
      "integration method: 0 dopri5, 1 rk4 (fixed step), 2 rodas4 (stiff, order 4), 3 rodas5p (stiff, order 5; the "
      "default)",
@@ -66,7 +71,7 @@ static const dose_param_entry_t shared[] = {
     {"solver.rtol", "1", "relative tolerance of the integrator", AT(solver_rtol), 1e-6, 1e-12, 0.1, REAL, NULL, 0},
     {"solver.max_steps", "1", "most integration steps one dose_step or dose_run_cycle may take", AT(solver_max_steps),
      1e7, 1, 1e12, INT, NULL, 0},
-    {"solver.fixed_step", "s", "step size of the fixed-step method (rk4)", AT(solver_fixed_step), 1e-6, 0, 1, REAL | GT,
+    {"solver.fixed_step", "s", "step size of the fixed-step method (rk4; 1e-12..1 s)", AT(solver_fixed_step), 1e-6, 1e-12, 1, REAL,
      NULL, 0},
 };
 #undef AT
@@ -196,6 +201,13 @@ int dose_params_check_value(int index, double value, char *msg, size_t msg_size)
     if (!isfinite(value)) {
         snprintf(msg, msg_size, "%s = %g: must be a finite number", e->name, value);
         return DOSE_EINVAL;
+    }
+    /* a subnormal value is no design's (it is 0 or a slip of the exponent) and its reciprocals
+     * overflow: refused for every parameter */
+    if (fpclassify(value) == FP_SUBNORMAL) {
+        snprintf(msg, msg_size, "%s = %g: a subnormal number (below %g): use 0 or a physical value", e->name, value,
+                 DBL_MIN);
+        return DOSE_ERANGE;
     }
     if (kind == ENUM && (value != floor(value) || value < e->min || value > e->max)) {
         int n = snprintf(msg, msg_size, "%s = %g: must be one of", e->name, value);

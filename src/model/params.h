@@ -52,28 +52,28 @@ typedef struct dose_param_entry {
  * hydraulic drive), `base` the offset of its cylinder_params_t. */
 /* clang-format off */
 #define DOSE_CYLINDER_PARAMS(prefix, member, base, bore_m, dead_volume_m3, wall_m, liquid_pa)                     \
-    {prefix ".bore", "m", "bore (inner diameter) of the " #member " cylinder", (base) + offsetof(cylinder_params_t, bore), \
-     bore_m, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},                                    \
+    {prefix ".bore", "m", "bore (inner diameter) of the " #member " cylinder (1e-4..10 m)", (base) + offsetof(cylinder_params_t, bore), \
+     bore_m, 1e-4, 10, DOSE_PARAM_REAL, NULL, 0},                                    \
     {prefix ".rod", "m", "diameter of the rod joining power piston and plunger",                                    \
-     (base) + offsetof(cylinder_params_t, rod), 0.012, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL, NULL, 0},               \
-    {prefix ".dead_volume", "m^3", "liquid volume of the chamber that the piston never sweeps",                     \
-     (base) + offsetof(cylinder_params_t, dead_volume), dead_volume_m3, 0, DOSE_PARAM_INF,                          \
-     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},                                                               \
-    {prefix ".wall_thickness", "m", "wall thickness S of the cylinder barrel",                                      \
-     (base) + offsetof(cylinder_params_t, wall_thickness), wall_m, 0, DOSE_PARAM_INF,                               \
-     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},                                                               \
-    {prefix ".wall_modulus", "Pa", "Young's modulus of the cylinder wall",                                          \
-     (base) + offsetof(cylinder_params_t, wall_modulus), 2.0e11, 0, DOSE_PARAM_INF,                                 \
-     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},                                                               \
-    {prefix ".liquid_modulus", "Pa", "bulk modulus of the liquid in the chamber",                                   \
-     (base) + offsetof(cylinder_params_t, liquid_modulus), liquid_pa, 0, DOSE_PARAM_INF,                            \
-     DOSE_PARAM_REAL | DOSE_PARAM_MIN_OPEN, NULL, 0},                                                               \
+     (base) + offsetof(cylinder_params_t, rod), 0.012, 0, 10, DOSE_PARAM_REAL, NULL, 0},               \
+    {prefix ".dead_volume", "m^3", "liquid volume of the chamber that the piston never sweeps (1e-12..100 m^3: a 0.1 mm cube to a tank)", \
+     (base) + offsetof(cylinder_params_t, dead_volume), dead_volume_m3, 1e-12, 100,                              \
+     DOSE_PARAM_REAL, NULL, 0},                                                               \
+    {prefix ".wall_thickness", "m", "wall thickness S of the cylinder barrel (1e-5..10 m)",                          \
+     (base) + offsetof(cylinder_params_t, wall_thickness), wall_m, 1e-5, 10,                                       \
+     DOSE_PARAM_REAL, NULL, 0},                                                               \
+    {prefix ".wall_modulus", "Pa", "Young's modulus of the cylinder wall (1e6..1e15 Pa: rubber hose to an idealized rigid wall)", \
+     (base) + offsetof(cylinder_params_t, wall_modulus), 2.0e11, 1e6, 1e15,                                         \
+     DOSE_PARAM_REAL, NULL, 0},                                                               \
+    {prefix ".liquid_modulus", "Pa", "bulk modulus of the liquid in the chamber (1e5..1e11 Pa: a frothy liquid to mercury)", \
+     (base) + offsetof(cylinder_params_t, liquid_modulus), liquid_pa, 1e5, 1e11,                                    \
+     DOSE_PARAM_REAL, NULL, 0},                                                               \
     {prefix ".seal_friction", "1", "friction coefficient f of the seal (cuff)",                                     \
-     (base) + offsetof(cylinder_params_t, seal_friction), 0.05, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL, NULL, 0},      \
+     (base) + offsetof(cylinder_params_t, seal_friction), 0.05, 0, 10, DOSE_PARAM_REAL, NULL, 0},      \
     {prefix ".seal_height", "m", "height H of the seal (cuff)", (base) + offsetof(cylinder_params_t, seal_height), \
-     0.008, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL, NULL, 0},                                                           \
+     0.008, 0, 10, DOSE_PARAM_REAL, NULL, 0},                                                           \
     {prefix ".viscous", "N*s/m", "viscous friction coefficient h of the piston",                                    \
-     (base) + offsetof(cylinder_params_t, viscous), 50.0, 0, DOSE_PARAM_INF, DOSE_PARAM_REAL, NULL, 0}
+     (base) + offsetof(cylinder_params_t, viscous), 50.0, 0, 1e8, DOSE_PARAM_REAL, NULL, 0}
 /* clang-format on */
 
 /* Every parameter of every drive at its default for the model's drive. */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "model/plausible.h"
 #include "model/run.h"
 #include "model/tracker.h"
 #include "struct_copy.h"
@@ -195,6 +196,13 @@ static int act_on_sensors(dose_model_t *m, int sensed)
     return sensed;
 }
 
+/* A success carries a physical result (plausible.c): else the run fails, naming what broke the
+ * rule; a run that failed already keeps its own cause. */
+static int result_checked(dose_model_t *m, const cycle_tracker_t *tracker, int rc)
+{
+    return rc == DOSE_OK ? dose_check_result(m, tracker) : rc;
+}
+
 void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
 {
     if (m->follows_defaults) m->ops->initial_state(m);
@@ -276,7 +284,7 @@ done:
     dose_ode_get_stats(m->ode, &st);
     accumulate_stats(m, &st);
     fill_cycle(m, &tracker, &st, out);
-    return rc;
+    return result_checked(m, &tracker, rc);
 }
 
 int dose_step(dose_model_t *m, double dt, double u)

@@ -46,7 +46,7 @@ class Params(unittest.TestCase):
             self.assertEqual(entry["default"]["cam"], p.default_cam)
             self.assertEqual(entry["description"], p.doc.decode())
         self.assertEqual(listed["cam.law"]["labels"], ["poly7", "poly5", "cycloidal", "harmonic", "user"])
-        self.assertIsNone(listed["dispenser.bore"]["max"])  # unbounded
+        self.assertEqual((listed["dispenser.bore"]["min"], listed["dispenser.bore"]["max"]), (1e-4, 10))  # bounded
 
     def test_drive_selects_its_parameters(self):
         r = run_dosesim("params", "--drive", "cam")

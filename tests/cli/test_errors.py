@@ -39,7 +39,7 @@ class ConfigErrors(TempDirTestCase):
             "pump.ini:4: cam.eccentricity = 0.05: its magnitude must be smaller than cam.base_radius (0.04)"])
 
     def test_value_errors(self):
-        self.assert_refused(self.config("[dispenser]\nbore = -0.02\n"), "pump.ini:2: dispenser.bore = -0.02: must be > 0")
+        self.assert_refused(self.config("[dispenser]\nbore = -0.02\n"), "pump.ini:2: dispenser.bore = -0.02: must be in [0.0001, 10]")
         self.assert_refused(self.config("[dispenser]\nbore = abc\n"), "pump.ini:2: dispenser.bore = 'abc': not a number")
         self.assert_refused(self.config("drive = cam\n[cam]\nlaw = square\n"),
                             "pump.ini:3: cam.law = 'square': unknown label; expected poly7, poly5, cycloidal, "
@@ -90,7 +90,7 @@ class CommandLineErrors(TempDirTestCase):
     def test_set_errors(self):
         self.assert_usage_error(["run", "--set", "dispenser.bore"],
                                 "dosesim: --set 'dispenser.bore': expected NAME=VALUE (e.g. --set dispenser.bore=0.025)")
-        self.assert_usage_error(["run", "--set", "dispenser.bore=0"], "dosesim: --set: dispenser.bore = 0: must be > 0")
+        self.assert_usage_error(["run", "--set", "dispenser.bore=0"], "dosesim: --set: dispenser.bore = 0: must be in [0.0001, 10]")
         self.assert_usage_error(["run", "--set", "dispenser.rod=0.03"],
                                 "dosesim: --set: dispenser.rod = 0.03: must be smaller than dispenser.bore (0.02)")
         self.assert_usage_error(["run", "--rtol", "1"], "dosesim: --rtol: solver.rtol = 1: must be in [1e-12, 0.1]")

@@ -139,8 +139,8 @@ class ParamsViewTest(unittest.TestCase):
         bore = view["dispenser.bore"]
         self.assertEqual((bore.value, bore.default, bore.unit, bore.kind), (0.02, 0.02, "m", "real"))
         self.assertTrue(bore.doc)
-        self.assertEqual((bore.min, bore.min_open, bore.max), (0.0, True, math.inf))
-        self.assertEqual(bore.bounds, "(0, inf)")
+        self.assertEqual((bore.min, bore.min_open, bore.max), (1e-4, False, 10.0))
+        self.assertEqual(bore.bounds, "[0.0001, 10]")
         m["dispenser.bore"] = 0.03
         self.assertEqual(view["dispenser.bore"].value, 0.03)  # a live view
         self.assertEqual(view["dispenser.bore"].default, 0.02)
@@ -177,7 +177,8 @@ class RefusalTest(unittest.TestCase):
     def test_out_of_bounds(self):
         message = self.assert_refused("hydraulic", "dispenser.bore", -1.0, dosing.InvalidParameterError,
                                       errors.ERANGE)
-        self.assertIn("must be > 0", message)
+        self.assertIn("must be in [0.0001, 10]", message)
+        self.assert_refused("hydraulic", "gear.ratio", 1e-310, dosing.InvalidParameterError, errors.ERANGE)
         self.assert_refused("cam", "cam.friction", 1.0, dosing.InvalidParameterError, errors.ERANGE)
         self.assert_refused("hydraulic", "solver.rtol", 0.5, ValueError, errors.ERANGE)
 
