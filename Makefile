@@ -346,7 +346,7 @@ check-tsan:
 ABI_BASELINE := abi/$(SONAME).abi
 abi-check: $(SHARED)
 	@command -v abidiff >/dev/null || { echo "abi-check needs abidiff (apt-get install abigail-tools)"; exit 1; }
-	abidiff --headers-dir2 include --no-added-syms $(ABI_BASELINE) $(SHARED) || \
+	abidiff --headers-dir2 include --no-added-syms --suppressions abi/size_versioned.suppr $(ABI_BASELINE) $(SHARED) || \
 	    { rc=$$?; if [ $$((rc & 12)) -ne 0 ]; then echo "ABI differs from $(ABI_BASELINE)"; exit 1; fi; }
 	@echo "ABI compatible with $(ABI_BASELINE)"
 

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "model/plausible.h"
 #include "model/run.h"
 #include "model/tracker.h"
 #include "struct_copy.h"
@@ -252,6 +253,7 @@ static int act_on_sensors(dose_model_t *m, int sensed)
 {
     run_context_t *run = &m->run;
     if (sensed & DOSE_SENSOR_CAVITATION) run->flags |= DOSE_FLAG_CAVITATION;
+    if (sensed & DOSE_SENSOR_RELIEF) run->flags |= DOSE_FLAG_RELIEF;
     if (run->control != CONTROL_CYCLE) return sensed;
     if ((sensed & DOSE_SENSOR_TOP) && !run->reached_top) {
         run->reached_top = 1;
@@ -262,6 +264,13 @@ static int act_on_sensors(dose_model_t *m, int sensed)
     if (((sensed & DOSE_SENSOR_BOTTOM) && run->reached_top) || (sensed & DOSE_SENSOR_REVOLUTION))
         run->cycle_done = 1;
     return sensed;
+}
+
+/* A success carries a physical result (plausible.c): else the run fails, naming what broke the
+ * rule; a run that failed already keeps its own cause. */
+static int result_checked(dose_model_t *m, const cycle_tracker_t *tracker, int rc)
+{
+    return rc == DOSE_OK ? dose_check_result(m, tracker) : rc;
 }
 
 void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
@@ -362,7 +371,7 @@ done:
     dose_ode_get_stats(m->ode, &st);
     accumulate_stats(m, &st);
     fill_cycle(m, &tracker, &st, out);
-    return rc;
+    return result_checked(m, &tracker, rc);
 }
 
 int dose_step(dose_model_t *m, double dt, double u)
