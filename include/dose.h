@@ -73,8 +73,8 @@ DOSE_API const char *dose_version_string(void);
     X(DOSE_ESTALL, -10, "cycle stalled: cycle.t_max reached") /* a cycle did not end in time */    \
     X(DOSE_ESTATE, -11, "call out of order") /* e.g. advance before init */                        \
     X(DOSE_ESINGULAR, -12, "singular iteration matrix") /* the stiff method's, stayed singular */ \
-    X(DOSE_EMISUSE, -13, "called from inside a hook or observer of the same model") /* 1.3 */    \
-    X(DOSE_EINTERRUPTED, -14, "interrupted") /* dose_interrupt or the progress callback; 1.3 */
+    X(DOSE_EMISUSE, -13, "called from inside a hook or observer of the same model") /* 1.2 */    \
+    X(DOSE_EINTERRUPTED, -14, "interrupted") /* dose_interrupt or the progress callback; 1.2 */
 
 #define DOSE_STATUS_ENUMERATOR_(name, value, text) name = (value),
 enum { DOSE_STATUS_CODES(DOSE_STATUS_ENUMERATOR_) };
@@ -392,7 +392,7 @@ DOSE_API int dose_drive_find(const char *name);
  *  dose_param_info_t fields default_cam and default_hydraulic stay for callers of 1.0/1.1). */
 DOSE_API int dose_param_default(int index, int drive, double *value);
 
-/* ---- interrupting a run, its progress (since 1.3) ----------------------------------------- */
+/* ---- interrupting a run, its progress (since 1.2) ----------------------------------------- */
 
 /** Stop the run in progress on m (dose_step, dose_run_cycle) at its next step boundary: it
  *  returns DOSE_EINTERRUPTED with the state of that boundary, consistent and resumable (the
