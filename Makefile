@@ -43,6 +43,10 @@ MAP := src/libdose.map
 
 LIB_SRCS := $(sort $(wildcard src/*.c src/*/*.c src/*/*/*.c))
 LIB_OBJS := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRCS))
+# A build of the library from the one-file form (check-amalgamation): its one object instead.
+ifneq ($(AMALGAMATION_SRC),)
+LIB_OBJS := $(BUILD)/obj/dose.o
+endif
 LIB_HDRS := include/dose.h $(wildcard src/*.h src/*/*.h src/*/*/*.h)
 
 # A test build with one more drive, defined outside src/ (docs/drives.md):
@@ -83,7 +87,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
+        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file amalgamation check-amalgamation print-python-sitedir docs-check docs-update
 
 all: lib cli
 
@@ -103,6 +107,7 @@ help:
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
 	@echo "make check-sil     the controller example of examples/sil against the model (CSV in $(BUILD)/sil_response.csv)"
+	@echo "make amalgamation  the one-file form: $(BUILD)/dose.c beside include/dose.h (tools/amalgamate.py)"
 	@echo "make firmware      Cortex-M7 and M4F images (firmware/); check-firmware, bench-firmware run them in QEMU"
 	@echo "make install / uninstall   PREFIX=$(PREFIX) DESTDIR= LIBDIR= INCLUDEDIR= PKGCONFIGDIR= PYTHON_SITEDIR="
 
@@ -231,6 +236,7 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-firmware
 	@$(MAKE) --no-print-directory check-drive
 	@$(MAKE) --no-print-directory check-one-unit
+	@$(MAKE) --no-print-directory check-amalgamation
 
 # Every internal name is unique across the library's sources: all of them compile as one
 # translation unit (what a single-file form for firmware needs), the test drive included.
@@ -240,6 +246,33 @@ check-one-unit:
 	$(CC) $(STD) $(WARNINGS) -Werror -Iinclude -Isrc -I. -DDOSE_EXTRA_DRIVE=dose_drive_linear_actuator \
 	    -c $(BUILD)/one_unit.c -o $(BUILD)/one_unit.o
 	@echo "check-one-unit: the library builds as one translation unit"
+
+# The one-file form (docs/firmware.md): $(BUILD)/dose.c, generated from LIB_SRCS in their order.
+AMALGAMATION := $(BUILD)/dose.c
+amalgamation: $(AMALGAMATION)
+
+$(AMALGAMATION): tools/amalgamate.py $(LIB_SRCS) $(LIB_HDRS)
+	@mkdir -p $(dir $@)
+	$(PYTHON) tools/amalgamate.py $@ $(LIB_SRCS)
+
+# In the build of check-amalgamation: the library's one object, compiled without -Isrc (the
+# file needs no header but include/dose.h).
+ifneq ($(AMALGAMATION_SRC),)
+$(BUILD)/obj/dose.o: $(AMALGAMATION_SRC) include/dose.h Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -fPIC -fvisibility=hidden -c $< -o $@
+endif
+
+# The C test suite built and run against the amalgamation's object (libdose.a and libdose.so of
+# that one object; tests of internals still take their declarations from src/), and every global
+# symbol of that object dose_-prefixed.
+AMALG_BUILD := $(BUILD)/amalgamation
+check-amalgamation: $(AMALGAMATION)
+	@$(MAKE) --no-print-directory BUILD=$(AMALG_BUILD) AMALGAMATION_SRC=$(AMALGAMATION) check-c
+	@bad=$$(nm -g --defined-only $(AMALG_BUILD)/obj/dose.o | awk '$$3 !~ /^dose_/ {print $$3}'); \
+	if [ -n "$$bad" ]; then echo "check-amalgamation: global symbols without the dose_ prefix:" $$bad; exit 1; fi
+	@echo "check-amalgamation: the test suite passed against $(AMALGAMATION); its $$(nm -g --defined-only \
+	    $(AMALG_BUILD)/obj/dose.o | wc -l) global symbols are dose_-prefixed"
 
 # The drive interface proved by a third drive kept in tests/drives/ (docs/drives.md): a test
 # build of the library, dosesim and the Python binding with it, run through dose_run_cycle,
