@@ -87,7 +87,7 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file amalgamation check-amalgamation print-python-sitedir docs-check docs-update
+        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file amalgamation check-amalgamation check-no-malloc print-python-sitedir docs-check docs-update
 
 all: lib cli
 
@@ -238,6 +238,7 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-drive
 	@$(MAKE) --no-print-directory check-one-unit
 	@$(MAKE) --no-print-directory check-amalgamation
+	@$(MAKE) --no-print-directory check-no-malloc
 
 # Every internal name is unique across the library's sources: all of them compile as one
 # translation unit (what a single-file form for firmware needs), the test drive included.
@@ -274,6 +275,34 @@ check-amalgamation: $(AMALGAMATION)
 	if [ -n "$$bad" ]; then echo "check-amalgamation: global symbols without the dose_ prefix:" $$bad; exit 1; fi
 	@echo "check-amalgamation: the test suite passed against $(AMALGAMATION); its $$(nm -g --defined-only \
 	    $(AMALG_BUILD)/obj/dose.o | wc -l) global symbols are dose_-prefixed"
+
+# DOSE_NO_MALLOC (docs/firmware.md): the whole library (the amalgamation) built with it has no
+# reference to an allocator, the printf family, strtod or file I/O (its undefined symbols, nm);
+# tests/no_malloc/messages.c prints a table of error messages and numbers read as text, built
+# against the default library and against that object: the two outputs must be identical.
+NO_MALLOC_DIR := $(BUILD)/no-malloc
+NO_MALLOC_FORBIDDEN := ^(malloc|calloc|realloc|free|aligned_alloc|posix_memalign|memalign|valloc|.*printf.*|strto[dfl].*|ato[fil]|f?open|f?close|fdopen|freopen|fread|fwrite|fputs|fputc|puts|putc|putchar|fgetc|fgets|getc|getchar|ungetc|fflush|fseek|ftell|rewind|perror|remove|rename|tmpfile|setvbuf|read|write|stdin|stdout|stderr|_IO_.*)$$
+$(NO_MALLOC_DIR)/dose.o: $(AMALGAMATION) include/dose.h Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -DDOSE_NO_MALLOC -c $< -o $@
+
+$(NO_MALLOC_DIR)/messages: tests/no_malloc/messages.c $(NO_MALLOC_DIR)/dose.o include/dose.h
+	$(CC) $(ALL_CFLAGS) -DDOSE_NO_MALLOC $(LDFLAGS) -o $@ $< $(NO_MALLOC_DIR)/dose.o -lm
+
+$(NO_MALLOC_DIR)/messages_default: tests/no_malloc/messages.c $(STATIC) include/dose.h
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) -lm
+
+check-no-malloc: $(NO_MALLOC_DIR)/dose.o $(NO_MALLOC_DIR)/messages $(NO_MALLOC_DIR)/messages_default
+	@undefined=$$(nm -u $(NO_MALLOC_DIR)/dose.o | awk '{print $$NF}' | sort -u); \
+	echo "check-no-malloc: the DOSE_NO_MALLOC library references only:" $$undefined; \
+	bad=$$(echo "$$undefined" | grep -E '$(NO_MALLOC_FORBIDDEN)'); \
+	if [ -n "$$bad" ]; then echo "check-no-malloc: DOSE_NO_MALLOC build references" $$bad; exit 1; fi
+	@$(NO_MALLOC_DIR)/messages_default > $(NO_MALLOC_DIR)/messages_default.txt
+	@$(NO_MALLOC_DIR)/messages > $(NO_MALLOC_DIR)/messages.txt
+	@diff $(NO_MALLOC_DIR)/messages_default.txt $(NO_MALLOC_DIR)/messages.txt || \
+	    { echo "check-no-malloc: the DOSE_NO_MALLOC build's messages differ from the default build's"; exit 1; }
+	@echo "check-no-malloc: $$(wc -l < $(NO_MALLOC_DIR)/messages.txt) messages and numbers identical to the default build's"
 
 # The drive interface proved by a third drive kept in tests/drives/ (docs/drives.md): a test
 # build of the library, dosesim and the Python binding with it, run through dose_run_cycle,

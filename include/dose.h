@@ -118,7 +118,8 @@ typedef struct dose_ode_stats {
     uint64_t ndecomp;   /* LU factorizations (stiff method) */
 } dose_ode_stats_t;
 
-/** A new integrator for n equations; NULL on bad arguments (n == 0, f == NULL) or no memory. */
+/** A new integrator for n equations; NULL on bad arguments (n == 0, f == NULL) or no memory.
+ *  A library built with DOSE_NO_MALLOC has no allocator: NULL always; use dose_ode_init_in. */
 DOSE_API dose_ode_t *dose_ode_new(size_t n, dose_rhs_fn f, void *user);
 DOSE_API void dose_ode_free(dose_ode_t *ode);
 /** Bytes dose_ode_init_in needs for n equations (0 if n is 0 or absurdly large). */
@@ -300,7 +301,8 @@ typedef int (*dose_cam_fn)(double phi, double s[3], void *user);
 typedef int (*dose_observer_fn)(const dose_sample_t *sample, void *user);
 
 /** A new model of the given drive with every parameter at its default and the default initial
- *  state; NULL on a bad drive or no memory. */
+ *  state; NULL on a bad drive or no memory. A library built with DOSE_NO_MALLOC (docs/firmware.md)
+ *  has no allocator: NULL always; place the model in caller memory with dose_model_init_in. */
 DOSE_API dose_model_t *dose_model_new(int drive);
 DOSE_API void dose_model_free(dose_model_t *m);
 /** Bytes a model needs (for dose_model_init_in). */
@@ -313,7 +315,8 @@ DOSE_API int dose_model_drive(const dose_model_t *m);
 /** Set a parameter by dotted name. Checks the value alone (finite, bounds, integral, label
  *  index); rules across parameters are checked by dose_validate and when a run starts. */
 DOSE_API int dose_set(dose_model_t *m, const char *name, double value);
-/** As dose_set, the value given as text: a number, or an enumeration label ("gear", "poly7"). */
+/** As dose_set, the value given as text: a number, or an enumeration label ("gear", "poly7").
+ *  Built with DOSE_NO_MALLOC the library reads the number itself: decimal, not hexadecimal. */
 DOSE_API int dose_set_string(dose_model_t *m, const char *name, const char *text);
 DOSE_API int dose_get(const dose_model_t *m, const char *name, double *value);
 /** What the last failed call on m was about; "" if none. Owned by m. */

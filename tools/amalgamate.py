@@ -37,7 +37,9 @@ HEADER = """\
  *                       strtod or file I/O (docs/firmware.md): dose_model_new and
  *                       dose_ode_new return NULL, models live in caller memory through
  *                       dose_model_init_in; error messages are formatted by the library's
- *                       own formatter and dose_set_string reads numbers with its own reader.
+ *                       own formatter (the same text as printf's) and dose_set_string reads
+ *                       numbers with its own reader (correctly rounded; decimal only, no
+ *                       hexadecimal floats).
  *   DOSE_EXTRA_DRIVE=dose_drive_NAME
  *                       a further drive after the built-in ones (docs/drives.md); its table
  *                       is compiled separately against the library's internal headers (src/).

@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "text/format.h"
+#include "text/number.h"
 
 #define ALIGN_UP(n) (((n) + 15u) & ~(size_t)15u)
 /* The size of dose_state_t in version 1.0: its last member is u. A later version may add fields
@@ -16,7 +18,7 @@ int dose_model_fail(const dose_model_t *m, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(m->error->text, sizeof m->error->text, fmt, ap);
+    DOSE_VSNPRINTF(m->error->text, sizeof m->error->text, fmt, ap);
     m->error->code = code;
     va_end(ap);
     return code;
@@ -73,6 +75,10 @@ dose_model_t *dose_model_init_in(void *mem, size_t size, int drive)
 
 dose_model_t *dose_model_new(int drive)
 {
+#ifdef DOSE_NO_MALLOC
+    (void)drive;
+    return NULL; /* no allocator in this build: dose_model_init_in places a model in caller memory */
+#else
     if (usable_drive(drive) == NULL) return NULL;
     size_t size = dose_model_size();
     void *mem = malloc(size);
@@ -84,11 +90,16 @@ dose_model_t *dose_model_new(int drive)
     }
     m->owns_memory = 1;
     return m;
+#endif
 }
 
 void dose_model_free(dose_model_t *m)
 {
+#ifdef DOSE_NO_MALLOC
+    (void)m; /* nothing was allocated */
+#else
     if (m != NULL && m->owns_memory) free(m);
+#endif
 }
 
 int dose_model_drive(const dose_model_t *m) { return m == NULL ? DOSE_EINVAL : m->drive; }
@@ -131,16 +142,16 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
     double value;
     if (dose_params_label_value(index, text, &value) == DOSE_OK) return dose_set(m, name, value);
     char *end;
-    value = strtod(text, &end);
+    value = DOSE_STRTOD(text, &end);
     while (end != text && (*end == ' ' || *end == '\t')) end++;
     if (end == text || *end != '\0') {
         dose_param_info_t info = {sizeof info, 0, 0, 0, NULL, NULL, NULL, NULL, 0, 0, 0, 0};
         dose_param_info(index, &info);
         if (info.nlabels > 0) {
             char *msg = m->error->text;
-            int n = snprintf(msg, DOSE_MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
+            int n = DOSE_SNPRINTF(msg, DOSE_MODEL_ERROR_SIZE, "%s = '%s': unknown label; expected", name, text);
             for (int k = 0; k < info.nlabels && n > 0 && n < DOSE_MODEL_ERROR_SIZE; k++)
-                n += snprintf(msg + n, DOSE_MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
+                n += DOSE_SNPRINTF(msg + n, DOSE_MODEL_ERROR_SIZE - (size_t)n, "%s %s", k ? "," : "",
                               info.labels[k]);
             return m->error->code = DOSE_EUNKNOWN;
         }

@@ -2,6 +2,7 @@
  * composed into one list: a drive's sections follow the shared parameter they name. Every other
  * place (dose_set, the command line, Python, the docs) reads this table. */
 #include "model/params.h"
+#include "text/format.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -194,26 +195,26 @@ int dose_params_check_value(int index, double value, char *msg, size_t msg_size)
     const dose_param_entry_t *e = locate_entry(index).entry;
     int kind = e->flags & DOSE_PARAM_KIND_MASK;
     if (!isfinite(value)) {
-        snprintf(msg, msg_size, "%s = %g: must be a finite number", e->name, value);
+        DOSE_SNPRINTF(msg, msg_size, "%s = %g: must be a finite number", e->name, value);
         return DOSE_EINVAL;
     }
     if (kind == ENUM && (value != floor(value) || value < e->min || value > e->max)) {
-        int n = snprintf(msg, msg_size, "%s = %g: must be one of", e->name, value);
+        int n = DOSE_SNPRINTF(msg, msg_size, "%s = %g: must be one of", e->name, value);
         for (int k = 0; k < e->nlabels && n > 0 && (size_t)n < msg_size; k++)
-            n += snprintf(msg + n, msg_size - (size_t)n, "%s %d (%s)", k ? "," : "", k, e->labels[k]);
+            n += DOSE_SNPRINTF(msg + n, msg_size - (size_t)n, "%s %d (%s)", k ? "," : "", k, e->labels[k]);
         return DOSE_ERANGE;
     }
     if (kind == INT && value != floor(value)) {
-        snprintf(msg, msg_size, "%s = %g: must be a whole number", e->name, value);
+        DOSE_SNPRINTF(msg, msg_size, "%s = %g: must be a whole number", e->name, value);
         return DOSE_ERANGE;
     }
     int below = (e->flags & GT) ? !(value > e->min) : !(value >= e->min);
     int above = (e->flags & LT) ? !(value < e->max) : !(value <= e->max);
     if (below || above) {
         if (e->max == INF)
-            snprintf(msg, msg_size, "%s = %g: must be %s %g", e->name, value, (e->flags & GT) ? ">" : ">=", e->min);
+            DOSE_SNPRINTF(msg, msg_size, "%s = %g: must be %s %g", e->name, value, (e->flags & GT) ? ">" : ">=", e->min);
         else
-            snprintf(msg, msg_size, "%s = %g: must be in %s%g, %g%s", e->name, value, (e->flags & GT) ? "(" : "[",
+            DOSE_SNPRINTF(msg, msg_size, "%s = %g: must be in %s%g, %g%s", e->name, value, (e->flags & GT) ? "(" : "[",
                      e->min, e->max, (e->flags & LT) ? ")" : "]");
         return DOSE_ERANGE;
     }

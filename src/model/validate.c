@@ -6,14 +6,15 @@
 
 #include "model/model_internal.h"
 #include "model/rules.h"
+#include "text/format.h"
 
 void dose_rule_broken(dose_rule_report_t *r, const char *fmt, ...)
 {
     if (r->used + 2 < r->size) {
-        if (r->broken) r->used += (size_t)snprintf(r->buf + r->used, r->size - r->used, "; ");
+        if (r->broken) r->used += (size_t)DOSE_SNPRINTF(r->buf + r->used, r->size - r->used, "; ");
         va_list ap;
         va_start(ap, fmt);
-        int n = vsnprintf(r->buf + r->used, r->size - r->used, fmt, ap);
+        int n = DOSE_VSNPRINTF(r->buf + r->used, r->size - r->used, fmt, ap);
         va_end(ap);
         if (n > 0) r->used += (size_t)n;
         if (r->used >= r->size) r->used = r->size - 1;

@@ -113,6 +113,12 @@ dose_ode_t *dose_ode_new(size_t n, dose_rhs_fn f, void *user)
     dose_ode_t *ode;
     if (size == 0 || f == NULL)
         return NULL;
+#ifdef DOSE_NO_MALLOC
+    (void)mem;
+    (void)ode;
+    (void)user;
+    return NULL; /* no allocator in this build: dose_ode_init_in places it in caller memory */
+#else
     mem = malloc(size);
     if (mem == NULL)
         return NULL;
@@ -123,13 +129,18 @@ dose_ode_t *dose_ode_new(size_t n, dose_rhs_fn f, void *user)
     }
     ode->owned = 1;
     return ode;
+#endif
 }
 
 void dose_ode_free(dose_ode_t *ode)
 {
     /* caller memory (dose_ode_init_in) is the caller's to release */
+#ifdef DOSE_NO_MALLOC
+    (void)ode; /* nothing was allocated */
+#else
     if (ode != NULL && ode->owned)
         free(ode);
+#endif
 }
 
 /* Forget the step history and restart at (t0, ode->y): the FSAL stage is stale (y may have

@@ -1,0 +1,103 @@
+/* The library's error messages and numbers read as text, printed one a line: built against the
+ * default library and against the DOSE_NO_MALLOC one (Makefile, check-no-malloc), whose outputs
+ * must be identical: the no-malloc build's formatter and number reader give what snprintf and
+ * strtod give. Under DOSE_NO_MALLOC it checks too that dose_model_new and dose_ode_new refuse.
+ * The model lives in static memory in both builds. */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "dose.h"
+
+static union {
+    double align;
+    unsigned char bytes[16384];
+} memory;
+
+static int failures;
+
+static void print_outcome(dose_model_t *m, const char *call, int rc)
+{
+    printf("%s -> %d (%s): %s\n", call, rc, dose_strerror(rc), dose_last_error(m));
+}
+
+static void set_number(dose_model_t *m, const char *name, double v)
+{
+    char call[160];
+    snprintf(call, sizeof call, "dose_set(%s, %a)", name, v);
+    print_outcome(m, call, dose_set(m, name, v));
+}
+
+static void set_text(dose_model_t *m, const char *name, const char *text)
+{
+    char call[160];
+    snprintf(call, sizeof call, "dose_set_string(%s, \"%s\")", name, text);
+    int rc = dose_set_string(m, name, text);
+    double v = 0.0;
+    dose_get(m, name, &v);
+    printf("%s = %a, ", name, v);
+    print_outcome(m, call, rc);
+}
+
+static int rhs(double t, const double *y, double *dydt, void *user)
+{
+    (void)t;
+    (void)user;
+    dydt[0] = -y[0];
+    return 0;
+}
+
+int main(void)
+{
+    if (dose_model_size() > sizeof memory.bytes) {
+        printf("dose_model_size() %zu > %zu\n", dose_model_size(), sizeof memory.bytes);
+        return 1;
+    }
+#ifdef DOSE_NO_MALLOC
+    if (dose_model_new(DOSE_DRIVE_CAM) != NULL || dose_ode_new(1, rhs, NULL) != NULL) {
+        fprintf(stderr, "DOSE_NO_MALLOC: dose_model_new or dose_ode_new returned memory\n");
+        failures++;
+    }
+#else
+    dose_ode_free(dose_ode_new(1, rhs, NULL));
+#endif
+    for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++) {
+        dose_model_t *m = dose_model_init_in(memory.bytes, sizeof memory.bytes, drive);
+        if (m == NULL) {
+            fprintf(stderr, "dose_model_init_in refused drive %d\n", drive);
+            return 1;
+        }
+        printf("== drive %d\n", drive);
+        set_number(m, "solver.rtol", -0.5);
+        set_number(m, "solver.rtol", 1.0 / 3.0);
+        set_number(m, "solver.method", 7.0);
+        set_number(m, "solver.method", 1.5);
+        set_number(m, "solver.max_steps", 0.0);
+        set_number(m, "plunger.stroke", -1.0e-300);
+        set_number(m, "plunger.stroke", 1.0 / 0.0);
+        set_number(m, "no.such", 1.0);
+        set_text(m, "solver.method", "rodas4");
+        set_text(m, "solver.method", "bogus");
+        set_text(m, "solver.rtol", "1e-7");
+        set_text(m, "solver.rtol", "  2.5e-9 ");
+        set_text(m, "solver.rtol", "0.000123456789012345678901234567");
+        set_text(m, "plunger.stroke", "0.0123x");
+        set_text(m, "plunger.stroke", "");
+        set_text(m, "dispenser.bore", "3.00000000000000044e-2");
+        set_text(m, "dispenser.bore", "inf");
+        set_text(m, "dispenser.bore", "1e400");
+        set_number(m, "dispenser.rod", 0.5);
+        print_outcome(m, "dose_validate", dose_validate(m));
+        set_number(m, "dispenser.rod", 0.002);
+        set_number(m, "dispenser.bore", 0.03);
+        set_number(m, "solver.max_steps", 20.0);
+        dose_cycle_t cycle;
+        memset(&cycle, 0, sizeof cycle);
+        cycle.size = sizeof cycle;
+        print_outcome(m, "dose_run_cycle with solver.max_steps 20", dose_run_cycle(m, &cycle));
+        set_number(m, "solver.max_steps", 100000.0);
+        int rc = dose_run_cycle(m, &cycle);
+        printf("dose_run_cycle -> %d, v_delivered %a, duration %a\n", rc, cycle.v_delivered, cycle.duration);
+    }
+    return failures;
+}
