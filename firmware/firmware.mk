@@ -15,13 +15,18 @@ QEMU_ARM ?= qemu-system-arm
 # Every instruction advances QEMU's virtual clock by 2^shift ns (firmware/insn_counter.h).
 ICOUNT_SHIFT := 7
 
-FW_TARGETS := m7 m4
+FW_TARGETS := m7 m4 m7nm
 FW_CPU_m7 := -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard
 FW_MACHINE_m7 := mps2-an500
 FW_NAME_m7 := Cortex-M7 FPv5-D16 (double in hardware), QEMU mps2-an500
 FW_CPU_m4 := -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 FW_MACHINE_m4 := mps2-an386
 FW_NAME_m4 := Cortex-M4F FPv4-SP-D16 (double in software), QEMU mps2-an386
+# The M7 again with the library built with DOSE_NO_MALLOC: what the image no longer links.
+FW_CPU_m7nm := $(FW_CPU_m7)
+FW_MACHINE_m7nm := $(FW_MACHINE_m7)
+FW_NAME_m7nm := Cortex-M7 FPv5-D16, library built with DOSE_NO_MALLOC, QEMU mps2-an500
+FW_LIB_DEFS_m7nm := -DDOSE_NO_MALLOC
 
 FW_DIR := $(BUILD)/firmware
 HAVE_ARM_CC := $(shell command -v $(ARM_CC) >/dev/null 2>&1 && echo 1)
@@ -57,7 +62,7 @@ $(FW_DIR)/reference.h: $(FW_DIR)/host_reference
 define fw_target
 $(FW_DIR)/$(1)/lib/%.o: src/%.c $(LIB_HDRS) Makefile firmware/firmware.mk
 	@mkdir -p $$(dir $$@)
-	$(ARM_CC) $(FW_CPU_$(1)) $(FW_CFLAGS) -Isrc -c $$< -o $$@
+	$(ARM_CC) $(FW_CPU_$(1)) $(FW_CFLAGS) $(FW_LIB_DEFS_$(1)) -Isrc -c $$< -o $$@
 
 $(FW_DIR)/$(1)/libdose.a: $(patsubst src/%.c,$(FW_DIR)/$(1)/lib/%.o,$(LIB_SRCS))
 	@rm -f $$@
