@@ -47,7 +47,7 @@ extern "C" {
  * ------------------------------------------------------------------------------------------- */
 
 #define DOSE_VERSION_MAJOR 1
-#define DOSE_VERSION_MINOR 2
+#define DOSE_VERSION_MINOR 3
 #define DOSE_VERSION_PATCH 0
 #define DOSE_VERSION_NUMBER (DOSE_VERSION_MAJOR * 10000 + DOSE_VERSION_MINOR * 100 + DOSE_VERSION_PATCH)
 
@@ -379,6 +379,28 @@ DOSE_API int dose_drive_find(const char *name);
 /** The default of parameter `index` for a drive (any drive of dose_drive_count; the
  *  dose_param_info_t fields default_cam and default_hydraulic stay for callers of 1.0/1.1). */
 DOSE_API int dose_param_default(int index, int drive, double *value);
+
+/* ---- the built-in controller on the caller's clock (since 1.3) ---------------------------- */
+
+/** The built-in controller's memory between dose_run_for calls: the cycle under way, its
+ *  controller and its figures so far. Plain data the caller holds: zero it and set size to begin;
+ *  copy it, together with dose_get_state, to save a run and to go on from the copy exactly.
+ *  The contents of `kept` are the library's own. */
+typedef struct dose_cycle_run {
+    uint32_t size;   /* caller sets sizeof(dose_cycle_run_t) */
+    double kept[64]; /* library's */
+} dose_cycle_run_t;
+
+/** Advance exactly dt > 0 under the built-in limit-switch controller of dose_run_cycle, going
+ *  on with the cycle *run holds (or beginning one at the present state): a cycle ends where
+ *  dose_run_cycle's would and the next begins at once, as with repeated dose_run_cycle calls; a
+ *  cycle that lasts cycle.t_max ends there with DOSE_FLAG_STALLED. Returns the number of cycles
+ *  that ended within dt (>= 0), the figures of the last of them in *ended (untouched if none),
+ *  and those of the cycle under way, up to now, in *current (either may be NULL; the caller sets
+ *  its size). The integrator restarts at every call, as for dose_step. On failure the model, *run
+ *  and *current hold the last good point. */
+DOSE_API int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t *current,
+                          dose_cycle_t *ended);
 
 #ifdef __cplusplus
 }

@@ -33,7 +33,7 @@ from . import expr
 from .optimization import OptimizeResult, optimize, sensitivity  # scipy and pandas imported when called
 
 
-__version__ = "1.2.0"
+__version__ = "1.3.0"
 
 __all__ = [
     "Model", "Mode", "Cycle", "CycleTable", "State", "Sample", "Trajectory", "Parameter", "ParamInfo",

@@ -28,7 +28,7 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_int, c_
 from .errors import LibraryError
 
 #: The version of include/dose.h this binding was written for (DOSE_VERSION_NUMBER).
-EXPECTED_VERSION = 10200
+EXPECTED_VERSION = 10300
 SONAME = "libdose.so.1"
 
 # ---- enumerations of dose.h ------------------------------------------------------------------
@@ -183,6 +183,14 @@ class Cycle(Structure):
     ]
 
 
+class CycleRun(Structure):
+    """dose_cycle_run_t (since 1.3)"""
+    _fields_ = [
+        ("size", c_uint32),
+        ("kept", c_double * 64),
+    ]
+
+
 #: The structs by their C names (the struct-layout tests walk this).
 class OdeMethodInfo(Structure):
     """dose_ode_method_info_t"""
@@ -216,6 +224,7 @@ STRUCTS = {
     "dose_state_t": State,
     "dose_sample_t": Sample,
     "dose_cycle_t": Cycle,
+    "dose_cycle_run_t": CycleRun,
 }
 
 
@@ -299,6 +308,7 @@ FUNCTIONS = {
     "dose_drive_info": (c_int, [c_int, POINTER(DriveInfo)]),
     "dose_drive_find": (c_int, [c_char_p]),
     "dose_param_default": (c_int, [c_int, c_int, _pdouble]),
+    "dose_run_for": (c_int, [_model, c_double, POINTER(CycleRun), POINTER(Cycle), POINTER(Cycle)]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

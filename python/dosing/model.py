@@ -597,6 +597,7 @@ class Model:
         self._motor = self._cam = self._observer = None           # the Python callables
         self._observer_interval = 0.0
         self._law_before_cam_hook = None
+        self._cycle_run = None  # the built-in controller's memory between run_for calls
         h = self._cdll.dose_model_new(self._drive)
         if not h:
             raise MemoryError("dose_model_new(%d) failed" % self._drive)
@@ -793,6 +794,41 @@ class Model:
                 err.cycle = Cycle._from_c(c)
             raise err
         return Cycle._from_c(c)
+
+    def run_for(self, dt):
+        """Advance exactly dt seconds under the built-in controller of :meth:`run_cycle`, going
+        on with the cycle under way (dose_run_for): cycles end and begin as repeated
+        :meth:`run_cycle` calls would have them; a cycle that outlasts cycle.t_max ends flagged
+        stalled. Returns ``(current, ended)``: the :class:`Cycle` figures so far of the cycle
+        under way, and the list of the cycles that ended within dt (at most the last one's
+        figures are kept: earlier ones in the same call appear as ``None``).
+
+        The controller's memory lives in the model object (:attr:`cycle_run`)."""
+        if self._cycle_run is None:
+            self._cycle_run = _lib.new(_lib.CycleRun)
+        current, last = _lib.new(_lib.Cycle), _lib.new(_lib.Cycle)
+        rc = self._cdll.dose_run_for(self._handle, float(dt), ctypes.byref(self._cycle_run),
+                                     ctypes.byref(current), ctypes.byref(last))
+        self._check(rc, "dose_run_for")
+        ended = [None] * (rc - 1) + [Cycle._from_c(last)] if rc > 0 else []
+        return Cycle._from_c(current), ended
+
+    @property
+    def cycle_run(self):
+        """The built-in controller's memory between :meth:`run_for` calls, as bytes: save it with
+        :attr:`state` and assign both back to go on exactly from there (None: no run_for yet)."""
+        return None if self._cycle_run is None else bytes(self._cycle_run)
+
+    @cycle_run.setter
+    def cycle_run(self, data):
+        if data is None:
+            self._cycle_run = None
+            return
+        data = bytes(data)
+        if len(data) != ctypes.sizeof(_lib.CycleRun):
+            raise ValueError("cycle_run: %d bytes, want %d (from Model.cycle_run)"
+                             % (len(data), ctypes.sizeof(_lib.CycleRun)))
+        self._cycle_run = _lib.CycleRun.from_buffer_copy(data)
 
     def run(self, cycles=1):
         """``cycles`` cycles in a row, each starting where the last ended; a list of

@@ -107,6 +107,11 @@ typedef struct dose_drive {
     double (*pressure_angle)(const struct dose_model *m, const plant_state_t *s);
     /* The delivery stroke's duration in the cycle that began at t_start; NULL: from the top sensor. */
     double (*forward_duration)(const struct dose_model *m, double t_start);
+    /* The part of its data struct that is the run's (what begin_run starts and the run's mode
+     * rules carry on), as bytes from the struct's start: dose_run_for (run_for.c) keeps it with
+     * the controller between its calls. 0, 0 if its run keeps nothing; at most
+     * DOSE_DRIVE_RUN_DATA_BYTES (run_for.c). */
+    size_t run_data_offset, run_data_size;
 } dose_drive_t;
 
 /* The registry (drives.c): the drives this build knows, by their number (the paper's D first). */

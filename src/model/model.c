@@ -268,6 +268,10 @@ int dose_set_state(dose_model_t *m, const dose_state_t *s)
     m->plant.v_out = s->v_out;
     m->plant.v_in = s->v_in;
     m->plant.e_motor = s->e_motor;
+    /* a drive's segment start packs and unpacks through the origin (the cam's phi): from a zero
+     * one the state set is the state given, to the bit, whatever run came before (run.c,
+     * dose_run_begin) */
+    memset(&m->origin, 0, sizeof m->origin);
     m->ops->apply_state(m, s);
     m->follows_defaults = 0;
     clear_error(m);

@@ -9,8 +9,8 @@
 #include "model/tracker.h"
 #include "struct_copy.h"
 
-static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
-                       dose_cycle_t *out)
+void dose_run_fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
+                         dose_cycle_t *out)
 {
     if (out == NULL) return;
     dose_cycle_t full;
@@ -167,7 +167,7 @@ static int integration_failed(dose_model_t *m, int rc, double t)
 
 /* Everything that can refuse a run, before anything of the model changes: a refused run leaves
  * the model exactly as it was. */
-static int prepare_run(dose_model_t *m)
+int dose_run_prepare(dose_model_t *m)
 {
     int rc = dose_model_validate(m);
     if (rc == DOSE_OK) rc = configure_solver(m);
@@ -204,22 +204,42 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
     memset(&m->run, 0, sizeof m->run);
     m->run.control = control;
     m->ops->begin_run(m, control == CONTROL_CYCLE);
+    /* The drive's segment start packs and unpacks the state through the origin; the one a former
+     * run left would round phi and the integrals differently from one history to another, and a
+     * state set from dose_get_state would not go on as the run it came from. */
+    memset(&m->origin, 0, sizeof m->origin);
     m->ops->begin_segment(m);
 }
 
 int dose_run_apply_roots(dose_model_t *m, const int *which) { return act_on_sensors(m, m->ops->on_roots(m, which)); }
 
-/* Integrate from the current state to t_end with the control input u held (or the built-in
- * cycle controller), after prepare_run succeeded. */
-static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+/* A piece that goes on with the run the previous one left (run.h): the controller and the
+ * drive's run as they are, the segment's decisions taken again at the present state. */
+static void run_go_on(dose_model_t *m)
+{
+    if (m->follows_defaults) m->ops->initial_state(m);
+    m->follows_defaults = 0;
+    m->error->code = DOSE_OK;
+    m->error->text[0] = '\0';
+    memset(&m->origin, 0, sizeof m->origin); /* (as dose_run_begin) */
+    m->ops->begin_segment(m);
+}
+
+/* Integrate from the current state to t_end, after dose_run_prepare succeeded (run.h). */
+int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
+                   dose_ode_stats_t *st)
 {
     int rc;
     run_context_t *run = &m->run;
-    dose_run_begin(m, control, u);
-    if ((rc = restart_integrator(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+    if (start != NULL) dose_run_begin(m, start->control, start->u);
+    else run_go_on(m);
+    if (start != NULL) dose_tracker_start(m, tracker);
+    else dose_tracker_point(m, tracker);
+    if ((rc = restart_integrator(m)) != DOSE_OK) {
+        rc = dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+        goto done;
+    }
 
-    cycle_tracker_t tracker;
-    dose_tracker_start(m, &tracker);
     double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(m->t / m->observer_interval) : 0.0;
     if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
     if (m->observer_interval > 0.0 && next_grid <= m->t) next_grid += m->observer_interval;
@@ -238,7 +258,7 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
         if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
         m->t = t;
         m->ops->unpack(m, y, &m->plant);
-        dose_tracker_step(m, &tracker, t_prev, t);
+        dose_tracker_step(m, tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);
@@ -249,32 +269,44 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
                     rc = integration_failed(m, rc, t);
                     break;
                 }
-                dose_tracker_point(m, &tracker);
+                dose_tracker_point(m, tracker);
                 if ((rc = observe_now(m)) != DOSE_OK) break; /* the state after the transition */
             }
         } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
             break;
         }
         rc = DOSE_OK;
-        dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
-        dose_ode_get_stats(m->ode, &st);
-        if (st.nsteps >= max_steps) {
+        dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+        dose_ode_get_stats(m->ode, &now);
+        if (now.nsteps >= max_steps) {
             rc = dose_model_fail(m, DOSE_EMAXSTEPS, "solver.max_steps = %.0f reached at t = %.9g s",
                             m->params.solver_max_steps, m->t);
             break;
         }
     }
 done:
-    if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
-        run->flags |= DOSE_FLAG_STALLED;
+    if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
+    memset(st, 0, sizeof *st);
+    st->size = sizeof *st;
+    dose_ode_get_stats(m->ode, st);
+    accumulate_stats(m, st);
+    return rc;
+}
+
+/* A whole run from the current state to t_end with the control input u held (or one cycle of the
+ * built-in controller), after dose_run_prepare succeeded; its figures in *out. */
+static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+{
+    cycle_tracker_t tracker;
+    dose_ode_stats_t st;
+    const run_start_t start = {control, u};
+    int rc = dose_run_piece(m, t_end, &start, &tracker, &st);
+    if (rc == DOSE_OK && control == CONTROL_CYCLE && !m->run.cycle_done) {
+        m->run.flags |= DOSE_FLAG_STALLED;
         rc = dose_model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
                         m->params.cycle_t_max, mode_name(m->mode), m->plant.x);
     }
-    if (tracker.lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
-    dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
-    dose_ode_get_stats(m->ode, &st);
-    accumulate_stats(m, &st);
-    fill_cycle(m, &tracker, &st, out);
+    dose_run_fill_cycle(m, &tracker, &st, out);
     return rc;
 }
 
@@ -285,7 +317,7 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     double t_end = m->t + dt;
     if (!(t_end > m->t)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g is below the time resolution at t = %g", dt, m->t);
-    int rc = prepare_run(m);
+    int rc = dose_run_prepare(m);
     return rc != DOSE_OK ? rc : integrate(m, t_end, CONTROL_HELD, u, NULL);
 }
 
@@ -294,6 +326,6 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
     if (m == NULL) return DOSE_EINVAL;
     if (out != NULL && out->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
-    int rc = prepare_run(m);
+    int rc = dose_run_prepare(m);
     return rc != DOSE_OK ? rc : integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
 }

@@ -70,6 +70,9 @@ static void layout(void)
     SIZE(dose_drive_info_t);
     MEMBER(dose_drive_info_t, size); MEMBER(dose_drive_info_t, name);
     MEMBER(dose_drive_info_t, description); MEMBER(dose_drive_info_t, reports);
+
+    SIZE(dose_cycle_run_t);
+    MEMBER(dose_cycle_run_t, size); MEMBER(dose_cycle_run_t, kept);
 }
 
 #define F(field) printf(" %s=%.17g", #field, (double)c.field)

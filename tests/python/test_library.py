@@ -227,6 +227,7 @@ class StructLayoutTest(unittest.TestCase):
                 if not declaration:
                     continue
                 # "double t, phi, omega", "const char *const *labels", "double min, max"
+                declaration = re.sub(r"\[\w*\]", "", declaration)  # "double kept[64]"
                 first, *rest = [part.strip() for part in declaration.split(",")]
                 members.append(re.findall(r"\w+", first)[-1])
                 members.extend(re.findall(r"\w+", part)[-1] for part in rest)

@@ -511,6 +511,9 @@ const dose_drive_t dose_drive_cam = {
     .sample = cam_sample,
     .pressure_angle = cam_tracked_pressure_angle,
     .forward_duration = cam_forward_duration,
+    /* the run's members close cam_data_t (cam.h): from whether it is a cycle on */
+    .run_data_offset = offsetof(cam_data_t, cycle),
+    .run_data_size = sizeof(cam_data_t) - offsetof(cam_data_t, cycle),
 };
 
 /* quiet_sign has room for every root function (a C99 compile-time check) */

@@ -21,7 +21,7 @@ typedef struct cam_data {
     int direction;          /* sign of omega */
     int motion_sign;        /* sign of v (friction) */
     int stuck;              /* the shaft held at rest by static friction */
-    /* the run */
+    /* the run (to the end of the struct: dose_drive_cam.run_data_offset) */
     int cycle;            /* the run is a cycle: the end of its revolution is watched */
     double phi_cycle_end; /* the angle that ends the revolution of a cycle */
     int in_rise;          /* the current segment is the rise */
