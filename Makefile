@@ -82,6 +82,7 @@ CMOCKA_LIBS := -lcmocka
 BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
+.PHONY: fmu fmu-packages
 .PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
         check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
 
@@ -102,6 +103,8 @@ help:
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
+	@echo "make fmu           co-simulation FMUs of every drive: FMI 2.0 $(BUILD)/libdose-DRIVE.fmu,"
+	@echo "                   FMI 3.0 $(BUILD)/libdose-DRIVE-fmi3.fmu (docs/fmu.md)"
 	@echo "make check-sil     the controller example of examples/sil against the model (CSV in $(BUILD)/sil_response.csv)"
 	@echo "make firmware      Cortex-M7 and M4F images (firmware/); check-firmware, bench-firmware run them in QEMU"
 	@echo "make install / uninstall   PREFIX=$(PREFIX) DESTDIR= LIBDIR= INCLUDEDIR= PKGCONFIGDIR= PYTHON_SITEDIR="
@@ -345,6 +348,92 @@ $(BUILD)/bench/%: bench/%.c $(STATIC) $(LIB_HDRS) $(wildcard bench/*.h)
 
 bench: $(BENCH_BINS)
 	@for b in $(BENCH_BINS); do echo "== $$b"; ./$$b || exit 1; done
+
+# ---- FMUs (docs/fmu.md) -----------------------------------------------------------------------
+
+# One FMU per drive of the library and FMI version: the FMI layer of fmu/ over the static
+# library, in a shared object that exports only the fmi2 (fmi3) functions (fmu/fmi2.map,
+# fmu/fmi3.map); modelDescription.xml written by fmu/model_description from the parameter table;
+# sources/ to build it elsewhere (cc -I sources; FMI 3.0: sources/buildDescription.xml). The
+# drives are the library's own: `make fmu` asks the generator for them (model_description drives,
+# through dose_drive_count) and builds the FMUs of each in a second make (fmu-packages).
+FMU_DIR := $(BUILD)/fmu
+FMU_TOOL := $(FMU_DIR)/model_description
+FMU_STAMP := $(FMU_DIR)/fmus.stamp
+FMU_DRIVES ?=
+FMUS := $(patsubst %,$(BUILD)/libdose-%.fmu,$(FMU_DRIVES))
+FMUS3 := $(patsubst %,$(BUILD)/libdose-%-fmi3.fmu,$(FMU_DRIVES))
+FMU_HDRS := $(wildcard fmu/*.h)
+FMU_COMMON_OBJS := $(FMU_DIR)/obj/instance.o $(FMU_DIR)/obj/variables.o
+FMU_LIB_SOURCES := $(patsubst src/%,%,$(LIB_SRCS))
+define fmu_for_each_drive
+	+@drives=$$($(FMU_TOOL) drives) || exit 1; \
+	    $(MAKE) --no-print-directory fmu-packages FMU_DRIVES="$$(echo $$drives)"
+endef
+
+fmu: $(FMU_TOOL) $(STATIC)
+	$(fmu_for_each_drive)
+	@touch $(FMU_STAMP)
+
+# what the FMUs' tests need: every FMU up to date
+$(FMU_STAMP): $(FMU_TOOL) $(STATIC) $(wildcard fmu/*) $(LIB_HDRS) LICENSE Makefile
+	$(fmu_for_each_drive)
+	@touch $@
+
+fmu-packages: $(FMUS) $(FMUS3)
+
+$(FMU_DIR)/obj/%.o: fmu/%.c $(FMU_HDRS) include/dose.h Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(LIB_CFLAGS) -c $< -o $@
+
+$(FMU_DIR)/%/fmu_drive.h: Makefile
+	@mkdir -p $(dir $@)
+	printf '/* The drive of this FMU (written by make fmu). */\n#define DOSE_FMU_DRIVE_NAME "%s"\n' "$*" > $@
+
+$(FMU_DIR)/%/fmi2.o: fmu/fmi2.c $(FMU_DIR)/%/fmu_drive.h $(FMU_HDRS) include/dose.h Makefile
+	$(CC) $(LIB_CFLAGS) -I$(FMU_DIR)/$* -c $< -o $@
+
+$(FMU_DIR)/%/fmi3.o: fmu/fmi3.c $(FMU_DIR)/%/fmu_drive.h $(FMU_HDRS) include/dose.h Makefile
+	$(CC) $(LIB_CFLAGS) -I$(FMU_DIR)/$* -c $< -o $@
+
+$(FMU_TOOL): fmu/model_description.c fmu/units.c fmu/variables.c fmu/instance.c $(FMU_HDRS) $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ fmu/model_description.c fmu/units.c fmu/variables.c fmu/instance.c $(STATIC) -lm
+
+# $(call fmu_package,PACKAGE_DIR,DRIVE,FMI_FILE,PLATFORM): the binary, sources/ and documentation/
+define fmu_package
+	@rm -rf $(1) && mkdir -p $(1)/binaries/$(4) $(1)/sources/fmu $(1)/documentation
+	$(CC) $(CFLAGS) $(LDFLAGS) -shared -Wl,--version-script=fmu/$(3).map -Wl,--no-undefined \
+	    -o $(1)/binaries/$(4)/libdose_$(2).so $(FMU_DIR)/$(2)/$(3).o $(FMU_COMMON_OBJS) $(STATIC) -lm
+	@for f in $(LIB_SRCS) $(filter src/%,$(LIB_HDRS)); do \
+	    mkdir -p $(1)/sources/$$(dirname $${f#src/}) && cp $$f $(1)/sources/$${f#src/}; done
+	cp include/dose.h $(1)/sources/dose.h
+	cp fmu/$(3).c fmu/$(3)_api.h fmu/instance.c fmu/instance.h fmu/variables.c fmu/variables.h \
+	    $(FMU_DIR)/$(2)/fmu_drive.h $(1)/sources/fmu/
+	cp LICENSE $(1)/documentation/LICENSE.txt
+endef
+
+# $(call fmu_zip,PACKAGE_DIR,TARGET)
+define fmu_zip
+	@command -v zip >/dev/null || { echo "make fmu needs zip (apt-get install zip)"; exit 1; }
+	rm -f $(2) && cd $(1) && zip -q -r -X $(abspath $(2)) modelDescription.xml binaries sources documentation
+endef
+
+$(BUILD)/libdose-%.fmu: $(FMU_DIR)/%/fmi2.o $(FMU_COMMON_OBJS) $(STATIC) $(FMU_TOOL) fmu/fmi2.map $(LIB_HDRS)
+	$(call fmu_package,$(FMU_DIR)/$*/fmi2,$*,fmi2,linux64)
+	$(FMU_TOOL) fmi2 $* $(FMU_LIB_SOURCES) fmu/fmi2.c fmu/instance.c fmu/variables.c \
+	    > $(FMU_DIR)/$*/fmi2/modelDescription.xml
+	$(call fmu_zip,$(FMU_DIR)/$*/fmi2,$@)
+
+$(BUILD)/libdose-%-fmi3.fmu: $(FMU_DIR)/%/fmi3.o $(FMU_COMMON_OBJS) $(STATIC) $(FMU_TOOL) fmu/fmi3.map $(LIB_HDRS)
+	$(call fmu_package,$(FMU_DIR)/$*/fmi3,$*,fmi3,x86_64-linux)
+	$(FMU_TOOL) fmi3 $* > $(FMU_DIR)/$*/fmi3/modelDescription.xml
+	$(FMU_TOOL) build $* $(FMU_LIB_SOURCES) fmu/fmi3.c fmu/instance.c fmu/variables.c \
+	    > $(FMU_DIR)/$*/fmi3/sources/buildDescription.xml
+	$(call fmu_zip,$(FMU_DIR)/$*/fmi3,$@)
+
+# The project's FMI importers (tests/test_fmu.c, tests/test_fmu3.c) drive the FMUs.
+$(BUILD)/tests/test_fmu $(BUILD)/tests/test_fmu3: $(FMU_STAMP)
 
 # ---- firmware: Cortex-M images under QEMU (firmware/firmware.mk) -------------------------------
 

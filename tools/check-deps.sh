@@ -49,6 +49,10 @@ command -v mpicc >/dev/null 2>&1 || missing="$missing libopenmpi-dev"
 command -v mpirun >/dev/null 2>&1 || missing="$missing openmpi-bin"
 command -v nm >/dev/null 2>&1 || missing="$missing binutils"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
+# make fmu packs the FMUs with zip; their test unzips them and validates them with xmllint
+command -v zip >/dev/null 2>&1 || missing="$missing zip"
+command -v unzip >/dev/null 2>&1 || missing="$missing unzip"
+command -v xmllint >/dev/null 2>&1 || missing="$missing libxml2-utils"
 # dosesim optimize searches with NLopt (dosesim builds without the command where it is absent)
 pkg-config --exists nlopt 2>/dev/null || missing="$missing libnlopt-dev"
 # the command-line tests render the report and the figure in a headless browser
