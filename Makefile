@@ -83,8 +83,8 @@ BENCH_SRCS := $(sort $(wildcard bench/*.c))
 BENCH_BINS := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRCS))
 
 .PHONY: fmu fmu-packages
-.PHONY: all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
-        check-valgrind check-tsan fuzz fuzz-build fuzz-deps abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
+.PHONY: FORCE all lib cli run check check-firmware check-sil check-deps check-c check-scripts check-symbols check-install check-sanitize \
+        check-valgrind check-tsan fuzz fuzz-build fuzz-deps fuzz-ode abi-check abi-baseline bench install uninstall clean help check-drive check-one-unit single-file print-python-sitedir docs-check docs-update
 
 all: lib cli
 
@@ -100,6 +100,7 @@ help:
 	@echo "make check-valgrind  all C tests under valgrind"
 	@echo "make check-tsan    the threaded tests built with ThreadSanitizer"
 	@echo "make fuzz          each libFuzzer target of tests/fuzz for FUZZ_SECONDS=$(FUZZ_SECONDS) (clang)"
+	@echo "make fuzz-ode      the fuzz_ode target alone (dose_ode on random problems with roots)"
 	@echo "make abi-check     compare the shared library's ABI with abi/ (abidiff)"
 	@echo "make abi-baseline  renew the ABI baseline (after an intended ABI change)"
 	@echo "make bench         build and run the benchmarks in bench/"
@@ -138,7 +139,15 @@ $(BUILD)/libdose.so: $(BUILD)/$(SONAME)
 # dosesim sees only the public header (no -Isrc), and links the static library so that it runs
 # from the build tree and once installed without a library search path.
 # dosesim sweep runs designs on threads (cli/study_pool.c): -pthread.
-$(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile
+# The CLI's optional parts (NLopt) change its flags: objects built before `make check` installed
+# NLopt are rebuilt with it, because they depend on a file that holds the flags.
+CLI_FLAGS_FILE := $(BUILD)/cli/flags
+$(CLI_FLAGS_FILE): FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(CLI_CFLAGS) $(CLI_LIBS)' | cmp -s - $@ || echo '$(CLI_CFLAGS) $(CLI_LIBS)' > $@
+FORCE:
+
+$(BUILD)/cli/%.o: cli/%.c include/dose.h $(wildcard cli/*.h) Makefile $(CLI_FLAGS_FILE)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(CLI_CFLAGS) -pthread -c $< -o $@
 
@@ -146,7 +155,7 @@ $(BUILD)/dosesim: $(CLI_OBJS) $(STATIC)
 	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJS) $(STATIC) $(CLI_LIBS) -lm
 
 # The MPI program shares every object of dosesim but its main.
-$(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile
+$(BUILD)/mpi/dosesim_mpi.o: mpi/dosesim_mpi.c include/dose.h $(wildcard cli/*.h) Makefile $(CLI_FLAGS_FILE)
 	@mkdir -p $(dir $@)
 	$(MPICC) $(ALL_CFLAGS) $(CLI_CFLAGS) -Icli -pthread -c $< -o $@
 
@@ -192,8 +201,11 @@ docs-update: all
 	@DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) $(PYTHON) tools/docs_check.py --update
 
 # Each C test program prints cmocka's summary; the loop goes on after a failure and fails at the end.
+# TEST_SKIP: test programs (by name) a wrapper leaves out, e.g. check-valgrind's slowest.
+TEST_SKIP ?=
+TEST_RUN := $(filter-out $(addprefix $(BUILD)/tests/,$(TEST_SKIP)),$(TEST_BINS))
 check-c: $(TEST_BINS)
-	@failed=0; for t in $(TEST_BINS); do \
+	@failed=0; for t in $(TEST_RUN); do \
 	    echo "== $$t"; $(TEST_WRAPPER) ./$$t || failed=$$((failed + 1)); \
 	done; \
 	if [ $$failed -ne 0 ]; then echo "$$failed C test program(s) failed"; exit 1; fi
@@ -230,6 +242,7 @@ check: check-deps
 	@$(MAKE) --no-print-directory check-install
 	@$(MAKE) --no-print-directory check-c
 	@$(MAKE) --no-print-directory check-scripts
+	@$(MAKE) --no-print-directory docs-check
 	@$(MAKE) --no-print-directory check-sil
 	@$(MAKE) --no-print-directory check-firmware
 	@$(MAKE) --no-print-directory check-drive
@@ -262,8 +275,12 @@ check-sanitize: check-deps
 
 check-valgrind:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh valgrind
-	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind CFLAGS="-O1 -g" \
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind CFLAGS="-O1 -g" TEST_SKIP="$(VALGRIND_SKIP)" \
 	    TEST_WRAPPER="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect" check-c
+
+# test_model_stiff takes 50 times its native time under valgrind (5 of CI's minutes) and runs under
+# ASan and UBSan in check-sanitize; `make check-valgrind VALGRIND_SKIP=` runs it too.
+VALGRIND_SKIP ?= test_model_stiff
 
 # ---- fuzzing ---------------------------------------------------------------------------------
 
@@ -309,6 +326,11 @@ fuzz: fuzz-build
 	    if [ $$rc -ne 0 ]; then tail -n 60 $(BUILD)/fuzz/$$t.log; \
 	        echo "fuzz: $$t failed (the input is in $(BUILD)/fuzz/, the log $(BUILD)/fuzz/$$t.log)"; exit 1; fi; \
 	done
+
+# One target alone, as `make fuzz` runs it: dose_ode on random small problems with roots
+# (tests/fuzz/fuzz_ode.c; docs/ode.md, "Fuzzing").
+fuzz-ode: FUZZ_BINS := $(BUILD)/fuzz/fuzz_ode
+fuzz-ode: fuzz
 
 # ---- threads ---------------------------------------------------------------------------------
 

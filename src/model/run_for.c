@@ -3,7 +3,9 @@
  * caller's time steps. The controller's memory (the run context, the drive's run data, the
  * cycle's tracker and work) lives in the caller's dose_cycle_run_t between calls, so that the
  * model stays the plain state dose_get_state reports and a run can be saved and resumed by
- * copying two structs.
+ * copying two structs. A cycle's times are counted from its epoch (clock.c), which the memory
+ * keeps: each cycle begins by moving the model's epoch to its start, as dose_run_cycle does, and
+ * a call that goes on with it puts the model back onto that epoch first.
  */
 #include <math.h>
 #include <string.h>
@@ -21,6 +23,8 @@ typedef struct cycle_memory {
     run_context_t run;
     cycle_tracker_t tracker;
     dose_ode_stats_t work; /* the integrator's work in the cycle's pieces so far */
+    double clock_hi, clock_lo;    /* the epoch the cycle's times count from (clock.c) */
+    double t_last, t_public_last; /* the model's time since it, and the public time, at the last call's end */
     double drive_run[DOSE_DRIVE_RUN_DATA_BYTES / sizeof(double)];
 } cycle_memory_t;
 
@@ -58,9 +62,10 @@ static int check_arguments(dose_model_t *m, double dt, const dose_cycle_run_t *r
     if (mem->drive != m->drive)
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_for: *run holds a cycle of another drive (%d, the model's is %d)",
                                mem->drive, m->drive);
-    if (!(mem->tracker.t_start <= m->t))
+    const double t_began = mem->clock_hi + (mem->clock_lo + mem->tracker.t_start);
+    if (!(t_began <= dose_model_time(m)))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_for: *run's cycle began at t = %.9g s, after the model's t = %.9g s "
-                               "(zero *run to begin a new cycle)", mem->tracker.t_start, m->t);
+                               "(zero *run to begin a new cycle)", t_began, dose_model_time(m));
     return DOSE_OK;
 }
 
@@ -75,6 +80,16 @@ static void keep_drive_run(const dose_model_t *m, cycle_memory_t *mem)
     memcpy(mem->drive_run, (const char *)dose_own_data_const(m) + m->ops->run_data_offset, m->ops->run_data_size);
 }
 
+/* The model onto the epoch of the cycle under way, its public time kept: to the bit where it is
+ * the time the last call ended at (the state saved then and set back, in this or another model). */
+static void put_clock(dose_model_t *m, const cycle_memory_t *mem)
+{
+    if (m->clock_hi == mem->clock_hi && m->clock_lo == mem->clock_lo) return;
+    const double t_public = dose_model_time(m);
+    m->clock_hi = mem->clock_hi, m->clock_lo = mem->clock_lo;
+    m->t = t_public == mem->t_public_last ? mem->t_last : dose_model_time_since_epoch(m, t_public);
+}
+
 /* The figures of the cycle under way; at the instant one ended and none has begun, an empty one. */
 static void fill_current(const dose_model_t *m, const cycle_memory_t *mem, dose_cycle_t *current)
 {
@@ -86,7 +101,7 @@ static void fill_current(const dose_model_t *m, const cycle_memory_t *mem, dose_
     dose_cycle_t empty;
     memset(&empty, 0, sizeof empty);
     empty.size = current->size < sizeof empty ? current->size : (uint32_t)sizeof empty;
-    empty.t_start = m->t;
+    empty.t_start = dose_model_time(m);
     empty.v_geometric = m->derived.v_geometric;
     memcpy(current, &empty, empty.size);
 }
@@ -100,7 +115,8 @@ int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t
     if (rc == DOSE_OK) rc = dose_run_prepare(m);
     if (rc != DOSE_OK) return rc;
 
-    const double t_target = m->t + dt;
+    if (mem.under_way) put_clock(m, &mem);
+    double t_target = m->t + dt;
     int cycles_ended = 0;
     while (m->t < t_target) {
         static const run_start_t new_cycle = {CONTROL_CYCLE, 1.0};
@@ -109,6 +125,10 @@ int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t
             m->run = mem.run;
             put_drive_run(m, &mem);
         } else {
+            /* a cycle counts from its start, as dose_run_cycle's: the target moves with the epoch */
+            t_target -= m->t;
+            dose_model_clock_rebase(m);
+            mem.clock_hi = m->clock_hi, mem.clock_lo = m->clock_lo;
             memset(&mem.work, 0, sizeof mem.work);
             mem.work.size = sizeof mem.work;
         }
@@ -130,6 +150,7 @@ int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t
             mem.under_way = 0;
         }
     }
+    mem.t_last = m->t, mem.t_public_last = dose_model_time(m);
     fill_current(m, &mem, current);
     memcpy(run->kept, &mem, sizeof mem);
     return rc != DOSE_OK ? rc : cycles_ended;
