@@ -185,6 +185,14 @@ class Cycle(Structure):
     ]
 
 
+class CycleRun(Structure):
+    """dose_cycle_run_t (since 1.2)"""
+    _fields_ = [
+        ("size", c_uint32),
+        ("kept", c_double * 64),
+    ]
+
+
 #: The structs by their C names (the struct-layout tests walk this).
 class OdeMethodInfo(Structure):
     """dose_ode_method_info_t"""
@@ -218,6 +226,7 @@ STRUCTS = {
     "dose_state_t": State,
     "dose_sample_t": Sample,
     "dose_cycle_t": Cycle,
+    "dose_cycle_run_t": CycleRun,
 }
 
 
@@ -304,6 +313,7 @@ FUNCTIONS = {
     "dose_param_default": (c_int, [c_int, c_int, _pdouble]),
     "dose_interrupt": (None, [_model]),
     "dose_set_progress": (c_int, [_model, PROGRESS_FN, c_void_p, c_uint64]),
+    "dose_run_for": (c_int, [_model, c_double, POINTER(CycleRun), POINTER(Cycle), POINTER(Cycle)]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

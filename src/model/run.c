@@ -10,8 +10,8 @@
 #include "model/tracker.h"
 #include "struct_copy.h"
 
-static void fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
-                       dose_cycle_t *out)
+void dose_run_fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
+                         dose_cycle_t *out)
 {
     if (out == NULL) return;
     dose_cycle_t full;
@@ -237,7 +237,7 @@ static int check_start_state(dose_model_t *m)
 
 /* Everything that can refuse a run, before anything of the model changes: a refused run leaves
  * the model exactly as it was. */
-static int prepare_run(dose_model_t *m)
+int dose_run_prepare(dose_model_t *m)
 {
     int rc = dose_model_validate(m);
     if (rc == DOSE_OK) rc = check_start_state(m);
@@ -284,29 +284,49 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
     memset(&m->run, 0, sizeof m->run);
     m->run.control = control;
     m->ops->begin_run(m, control == CONTROL_CYCLE);
+    /* The drive's segment start packs and unpacks the state through the origin; the one a former
+     * run left would round phi and the integrals differently from one history to another, and a
+     * state set from dose_get_state would not go on as the run it came from. */
+    memset(&m->origin, 0, sizeof m->origin);
     m->ops->begin_segment(m);
 }
 
 int dose_run_apply_roots(dose_model_t *m, const int *which) { return act_on_sensors(m, m->ops->on_roots(m, which)); }
 
-/* Integrate from the current state to t_end with the control input u held (or the built-in
- * cycle controller), after prepare_run succeeded. */
-static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+/* A piece that goes on with the run the previous one left (run.h): the controller and the
+ * drive's run as they are, the segment's decisions taken again at the present state. */
+static void run_go_on(dose_model_t *m)
+{
+    if (m->follows_defaults) m->ops->initial_state(m);
+    m->follows_defaults = 0;
+    m->error->code = DOSE_OK;
+    m->error->text[0] = '\0';
+    memset(&m->origin, 0, sizeof m->origin); /* (as dose_run_begin) */
+    m->ops->begin_segment(m);
+}
+
+/* Integrate from the current state to t_end, after dose_run_prepare succeeded (run.h). */
+int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
+                   dose_ode_stats_t *st)
 {
     int rc;
     run_context_t *run = &m->run;
-    dose_run_begin(m, control, u);
-    if ((rc = restart_integrator(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+    if (start != NULL) dose_run_begin(m, start->control, start->u);
+    else run_go_on(m);
+    if (start != NULL) dose_tracker_start(m, tracker);
+    else dose_tracker_point(m, tracker);
+    if ((rc = restart_integrator(m)) != DOSE_OK) {
+        rc = dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+        goto done;
+    }
 
-    cycle_tracker_t tracker;
-    dose_tracker_start(m, &tracker);
     const double t_public = dose_model_time(m);
     double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(t_public / m->observer_interval) : 0.0;
     if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
     if (m->observer_interval > 0.0 && next_grid <= t_public) next_grid += m->observer_interval;
 
-    uint64_t max_steps = (uint64_t)(control == CONTROL_CYCLE ? m->params.solver_max_steps
-                                                             : m->params.solver_max_steps_per_tick);
+    uint64_t max_steps = (uint64_t)(run->control == CONTROL_CYCLE ? m->params.solver_max_steps
+                                                                  : m->params.solver_max_steps_per_tick);
     uint64_t next_progress = m->progress_every;
     double y[DOSE_MODEL_MAX_STATES];
     plant_state_t last_good = m->plant;
@@ -329,7 +349,7 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
         m->t = t;
         m->ops->unpack(m, y, &m->plant);
         if (plant_is_finite(&m->plant)) last_good = m->plant, last_good_t = t, last_good_mode = m->mode;
-        dose_tracker_step(m, &tracker, t_prev, t);
+        dose_tracker_step(m, tracker, t_prev, t);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);
@@ -340,37 +360,49 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
                     rc = integration_failed(m, rc, t);
                     break;
                 }
-                dose_tracker_point(m, &tracker);
+                dose_tracker_point(m, tracker);
                 if ((rc = observe_now(m)) != DOSE_OK) break; /* the state after the transition */
             }
         } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
             break;
         }
         rc = DOSE_OK;
-        dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
-        dose_ode_get_stats(m->ode, &st);
-        if (st.nsteps >= max_steps) {
-            rc = budget_used_up(m, control, t_end);
+        dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+        dose_ode_get_stats(m->ode, &now);
+        if (now.nsteps >= max_steps) {
+            rc = budget_used_up(m, run->control, t_end);
             break;
         }
         if (!run->cycle_done && m->t < t_end &&
-            (rc = stop_requested(m, st.naccept, step_rc == DOSE_ROOT, &next_progress)) != DOSE_OK)
+            (rc = stop_requested(m, now.naccept, step_rc == DOSE_ROOT, &next_progress)) != DOSE_OK)
             break;
     }
     /* A hook that fails where it once gave the state (the cam's x and v, unpacked again when a
      * segment begins) must not leave NaN in it: the model keeps the last good point. */
     if (rc < 0 && !plant_is_finite(&m->plant)) m->plant = last_good, m->t = last_good_t, m->mode = last_good_mode;
 done:
-    if (rc == DOSE_OK && control == CONTROL_CYCLE && !run->cycle_done) {
-        run->flags |= DOSE_FLAG_STALLED;
+    if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
+    memset(st, 0, sizeof *st);
+    st->size = sizeof *st;
+    dose_ode_get_stats(m->ode, st);
+    accumulate_stats(m, st);
+    return rc;
+}
+
+/* A whole run from the current state to t_end with the control input u held (or one cycle of the
+ * built-in controller), after dose_run_prepare succeeded; its figures in *out. */
+static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+{
+    cycle_tracker_t tracker;
+    dose_ode_stats_t st;
+    const run_start_t start = {control, u};
+    int rc = dose_run_piece(m, t_end, &start, &tracker, &st);
+    if (rc == DOSE_OK && control == CONTROL_CYCLE && !m->run.cycle_done) {
+        m->run.flags |= DOSE_FLAG_STALLED;
         rc = dose_model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
                         m->params.cycle_t_max, mode_name(m->mode), m->plant.x);
     }
-    if (tracker.lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
-    dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
-    dose_ode_get_stats(m->ode, &st);
-    accumulate_stats(m, &st);
-    fill_cycle(m, &tracker, &st, out);
+    dose_run_fill_cycle(m, &tracker, &st, out);
     return result_checked(m, &tracker, rc);
 }
 
@@ -381,7 +413,7 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     dose_model_enter(m);
-    int rc = prepare_run(m);
+    int rc = dose_run_prepare(m);
     if (rc == DOSE_OK) {
         dose_model_clock_rebase(m); /* m->t = 0: the run integrates exactly dt at any model time */
         rc = integrate(m, m->t + dt, CONTROL_HELD, u, NULL);
@@ -396,7 +428,7 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
     if (out != NULL && out->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
     dose_model_enter(m);
-    int rc = prepare_run(m);
+    int rc = dose_run_prepare(m);
     if (rc == DOSE_OK) {
         dose_model_clock_rebase(m);
         rc = integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
