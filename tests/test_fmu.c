@@ -691,7 +691,7 @@ static void test_bad_sequences_are_refused(void **state)
         ASSERT_REFUSED(u, u->f.Terminate(c), "not allowed");
         assert_int_equal(u->f.Reset(c), fmi2OK);
         /* the model's own message for a bad value, and nothing changed */
-        ASSERT_REFUSED(u, set_real(u, c, "dispenser.bore", -1.0), "dispenser.bore = -1: must be > 0");
+        ASSERT_REFUSED(u, set_real(u, c, "dispenser.bore", -1.0), "dispenser.bore = -1: must be in [0.0001, 10]");
         assert_int_equal(u->f.Reset(c), fmi2OK);
         ASSERT_REFUSED(u, set_real(u, c, "u", 2.0), "u = 2: must be in [0, 1]");
         assert_int_equal(u->f.Reset(c), fmi2OK);

@@ -300,10 +300,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             h.cam_kind = (int)(byte(&in) % 5), h.cam_calls = 0, h.cam_fail_at = byte(&in) * 31u;
             dose_set_cam(m, h.cam_kind == 4 ? NULL : cam, &h);
             break;
-        default:
+        default: {
             h.observer_kind = (int)(byte(&in) % 3), h.samples = 0, h.observer_stop_at = byte(&in) * 13u;
-            dose_set_observer(m, h.observer_kind == 2 ? NULL : observer, &h, value(&in, 1e-3));
+            /* hostile, but not millions of samples a cycle: the library gives every sample asked
+             * for (a 1e-300 s grid over a 10 s stall), and the fuzzer's time limit is not the
+             * finding; 0 (every step), negative and non-finite intervals are passed as they are */
+            double interval = value(&in, 1e-3);
+            if (interval > 0.0 && interval < 1e-5) interval = 1e-5;
+            dose_set_observer(m, h.observer_kind == 2 ? NULL : observer, &h, interval);
             break;
+        }
         }
         if (strlen(dose_last_error(m)) > 4096) abort();
     }
