@@ -374,7 +374,10 @@ class Output(TempDirTestCase):
     def test_progress_on_a_terminal_only(self):
         args = [DOSESIM, "sweep", "--vary", "dispenser.bore=0.016:0.024:12", "--cycles", "1", "--out",
                 os.path.join(self.dir, "o.csv")]
-        master, slave = pty.openpty()
+        try:
+            master, slave = pty.openpty()
+        except OSError as e:  # a chroot or container without /dev/pts: no terminal to test on
+            self.skipTest("no pseudo-terminal here (%s)" % e)
         p = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=slave)
         os.close(slave)
         seen = b""
