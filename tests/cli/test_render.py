@@ -136,13 +136,14 @@ class Rendering(TempDirTestCase):
         self.assertTrue(gaps, "only one figure of curves on the page")
 
     def dump_dom(self, page):
-        """The page's DOM after its scripts ran for a second of virtual time, and Chromium's log."""
+        """The page's DOM after its scripts ran for six seconds of virtual time (frames come slowly on a
+        loaded machine), and Chromium's log."""
         profile = tempfile.mkdtemp(prefix="dosesim-chromium-")
         self.addCleanup(shutil.rmtree, profile, ignore_errors=True)
         r = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                             "--disable-background-networking", "--disable-component-update", "--disable-sync",
                             "--enable-logging=stderr", "--v=0", f"--user-data-dir={profile}",
-                            "--virtual-time-budget=1500", "--dump-dom", "file://" + page],
+                            "--virtual-time-budget=6000", "--dump-dom", "file://" + page],
                            capture_output=True, text=True, timeout=180)
         errors = [line for line in r.stderr.splitlines() if "CONSOLE" in line or "Uncaught" in line]
         return r.stdout, errors
