@@ -12,7 +12,7 @@
 
 typedef struct pool {
     sweep_session_t *ss;
-    size_t next;      /* into ss->todo; under ss->lock */
+    size_t next;      /* into ss->missing; under ss->lock */
     size_t finished;  /* workers that ran out of work */
 } pool_t;
 
@@ -30,8 +30,8 @@ static void *worker(void *arg)
     study_result_t *r = malloc(sizeof *r);
     for (;;) {
         pthread_mutex_lock(&ss->lock);
-        int have = mem != NULL && r != NULL && pool->next < ss->ntodo;
-        size_t position = have ? ss->todo[pool->next++] : 0;
+        int have = mem != NULL && r != NULL && pool->next < ss->nmissing;
+        size_t position = have ? ss->missing[pool->next++] : 0;
         if (!have) {
             if (mem == NULL || r == NULL) ss->out_of_memory = 1;
             pool->finished++;
@@ -58,7 +58,7 @@ static void deadline_in(struct timespec *ts, long ms)
 int study_pool_run(sweep_session_t *ss, long jobs)
 {
     if (jobs <= 0) jobs = study_cores();
-    if ((size_t)jobs > ss->ntodo) jobs = ss->ntodo > 0 ? (long)ss->ntodo : 1;
+    if ((size_t)jobs > ss->nmissing) jobs = ss->nmissing > 0 ? (long)ss->nmissing : 1;
     pool_t pool = {ss, 0, 0};
     pthread_t *threads = calloc((size_t)jobs, sizeof *threads);
     long started = 0;

@@ -6,7 +6,7 @@
 
 #include "study_session.h"
 
-/* Compute every design of ss->todo with `jobs` threads (0: one per core). Returns EXIT_DONE,
+/* Compute every design of ss->missing with `jobs` threads (0: one per core). Returns EXIT_DONE,
  * or EXIT_IO when no thread or no memory could be had (message said; rows done are journaled). */
 int study_pool_run(sweep_session_t *ss, long jobs);
 /* The cores of this machine (at least 1). */

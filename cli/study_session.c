@@ -47,8 +47,8 @@ int session_open(sweep_session_t *ss, const study_t *s, int resume, int quiet)
     pthread_mutex_init(&ss->lock, NULL);
     pthread_cond_init(&ss->changed, NULL);
     ss->rows = calloc(s->npositions, sizeof *ss->rows);
-    ss->todo = malloc(s->npositions * sizeof *ss->todo);
-    if (ss->rows == NULL || ss->todo == NULL) {
+    ss->missing = malloc(s->npositions * sizeof *ss->missing);
+    if (ss->rows == NULL || ss->missing == NULL) {
         diag_error("out of memory for %zu designs", s->npositions);
         return EXIT_IO;
     }
@@ -59,7 +59,7 @@ int session_open(sweep_session_t *ss, const study_t *s, int resume, int quiet)
     int rc = journal_open(&ss->journal, s, resume, take_journal_row, ss);
     if (rc != EXIT_DONE) return rc;
     for (size_t p = 0; p < s->npositions; p++)
-        if (ss->rows[p] == NULL) ss->todo[ss->ntodo++] = p;
+        if (ss->rows[p] == NULL) ss->missing[ss->nmissing++] = p;
     progress_begin(&ss->progress, !quiet, s->npositions, ss->done);
     return EXIT_DONE;
 }
@@ -139,7 +139,7 @@ void session_free(sweep_session_t *ss)
     if (ss->rows != NULL)
         for (size_t p = 0; p < ss->study->npositions; p++) free(ss->rows[p]);
     free(ss->rows);
-    free(ss->todo);
+    free(ss->missing);
     pthread_mutex_destroy(&ss->lock);
     pthread_cond_destroy(&ss->changed);
     memset(ss, 0, sizeof *ss);

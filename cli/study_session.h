@@ -18,8 +18,8 @@ typedef struct sweep_session {
     const study_t *study;
     journal_t journal;
     char **rows;            /* by position in the shard; NULL: not computed yet */
-    size_t *todo;           /* positions still to compute, ascending */
-    size_t ntodo;
+    size_t *missing;           /* positions still to compute, ascending */
+    size_t nmissing;
     size_t done, failed;    /* rows in hand; rows of this run whose status is not "ok" */
     int out_of_memory;
     int complete;           /* --resume found the file of this study in place: nothing to do */

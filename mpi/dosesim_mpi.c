@@ -135,12 +135,12 @@ static void deal(sweep_session_t *ss, int nworkers)
         }
         MPI_Recv(in.data, bytes, MPI_BYTE, st.MPI_SOURCE, TAG_ROWS, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         store_records(ss, in.data, (size_t)bytes);
-        size_t left = ss->ntodo - next;
+        size_t left = ss->nmissing - next;
         size_t n = left / (10 * (size_t)nworkers);
         n = n < 1 ? 1 : n > MAX_CHUNK ? MAX_CHUNK : n;
         if (n > left) n = left;
         uint64_t chunk[MAX_CHUNK];
-        for (size_t k = 0; k < n; k++) chunk[k] = ss->todo[next++];
+        for (size_t k = 0; k < n; k++) chunk[k] = ss->missing[next++];
         MPI_Send(chunk, (int)n, MPI_UINT64_T, st.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
         if (n == 0) active--;
     }
