@@ -7,14 +7,14 @@
 
 double headline_pulsation(double peak, double mean)
 {
-    if (!(mean > 0.0) || !isfinite(peak)) return NAN;
+    if (!(mean > 0.0) || !isfinite(peak)) return (double)NAN;
     return (peak - mean) / mean;
 }
 
 /* (max - min) / mean of the doses of the first n cycles; NaN for fewer than two. */
 static double dose_spread(const dose_cycle_t *cycles, size_t n)
 {
-    if (n < 2) return NAN;
+    if (n < 2) return (double)NAN;
     double lo = cycles[0].v_delivered, hi = lo, sum = 0.0;
     for (size_t i = 0; i < n; i++) {
         double v = cycles[i].v_delivered;

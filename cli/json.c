@@ -65,7 +65,7 @@ static const char *status_word(const run_result_t *r)
  * with its "label"), and "text": the value as written. */
 static void setting_value(FILE *f, const design_t *d, const setting_t *s)
 {
-    double value = NAN;
+    double value = (double)NAN;
     dose_get(d->model, s->name, &value);
     fputs(", \"value\": ", f), number(f, value);
     dose_param_info_t info;

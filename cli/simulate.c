@@ -43,8 +43,8 @@ static void peaks_see(cycle_peaks_t *p, const dose_sample_t *s)
 static cycle_peaks_t peaks_seen(const cycle_peaks_t *p)
 {
     cycle_peaks_t out = *p;
-    if (!(out.q_delivery_max > -HUGE_VAL)) out.q_delivery_max = NAN;
-    if (!(out.q_supply_max > -HUGE_VAL)) out.q_supply_max = NAN;
+    if (!(out.q_delivery_max > -HUGE_VAL)) out.q_delivery_max = (double)NAN;
+    if (!(out.q_supply_max > -HUGE_VAL)) out.q_supply_max = (double)NAN;
     return out;
 }
 

@@ -37,7 +37,7 @@ static double angle_deg(const series_point_t *p)
 
 static double slope(const series_point_t *p) { return p->omega != 0.0 ? p->v / p->omega : (double)NAN; }
 
-/* The value a panel plots at a point, NAN where it has none. */
+/* The value a panel plots at a point, NaN where it has none. */
 static double value(panel_kind_t k, const series_point_t *p, double flat)
 {
     switch (k) {
@@ -47,7 +47,7 @@ static double value(panel_kind_t k, const series_point_t *p, double flat)
         double s1 = slope(p);
         return isfinite(s1) && fabs(s1) >= flat ? p->load_torque / s1 : (double)NAN;
     }
-    default: return NAN;
+    default: return (double)NAN;
     }
 }
 

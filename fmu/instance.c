@@ -66,6 +66,11 @@ static const char *machine_name(fmu_machine_t s)
 }
 
 static void vlog(const fmu_instance_t *in, fmu_status_t status, int category, const char *fmt, va_list ap)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 0)))
+#endif
+    ;
+static void vlog(const fmu_instance_t *in, fmu_status_t status, int category, const char *fmt, va_list ap)
 {
     if (in->host.log == NULL) return;
     /* errors and warnings always reach the importer; the call trace only when asked for */

@@ -31,7 +31,7 @@ static void test_failures_set_it_changes_clear_it_reads_leave_it(void **state)
 static double failing_motor(double omega_motor, void *user)
 {
     (void)omega_motor, (void)user;
-    return NAN;
+    return (double)NAN;
 }
 
 static void test_a_hooks_message_survives_its_run(void **state)

@@ -62,7 +62,7 @@ static void test_a_broken_state_says_so_and_reset_repairs_it(void **state)
         dose_model_t *m = dose_model_new(drive);
         dose_cycle_t c = new_cycle();
         assert_int_equal(dose_run_cycle(m, &c), DOSE_OK);
-        m->plant.e_motor = INFINITY;
+        m->plant.e_motor = (double)INFINITY;
         for (int k = 0; k < 2; k++) {
             assert_int_equal(dose_run_cycle(m, &c), DOSE_EINVAL);
             const char *msg = dose_last_error(m);
@@ -105,7 +105,7 @@ static int cam_failing_later(double phi, double s[3], void *user)
     (void)user;
     double h = 0.01;
     s[0] = 0.5 * h * (1.0 - cos(phi)), s[1] = 0.5 * h * sin(phi), s[2] = 0.5 * h * cos(phi);
-    if (++cam_calls > 300) s[0] = NAN;
+    if (++cam_calls > 300) s[0] = (double)NAN;
     return 0;
 }
 

@@ -81,6 +81,13 @@ static const char *drive_name(int drive)
     return info.name;
 }
 
+/* FMI's logger takes a printf format in message: said so, the compiler checks the calls */
+static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
+                   fmi2String message, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
 static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
                    fmi2String message, ...)
 {
@@ -172,7 +179,7 @@ static unsigned vr_of(const fmu_t *u, const char *name)
 static double get_real(const fmu_t *u, fmi2Component c, const char *name)
 {
     unsigned vr = vr_of(u, name);
-    double x = NAN;
+    double x = (double)NAN;
     assert_int_equal(u->f.GetReal(c, &vr, 1, &x), fmi2OK);
     return x;
 }
@@ -379,7 +386,7 @@ static void test_parameters_are_the_library_table(void **state)
             used++;
             if (v == NULL) fail_msg("%s: no variable %s", md->model_identifier, info.name);
             assert_true(v->has_start);
-            double start = NAN;
+            double start = (double)NAN;
             assert_int_equal(dose_param_default(i, d, &start), DOSE_OK);
             assert_true(v->start == start);
             if ((info.flags & DOSE_PARAM_KIND_MASK) == DOSE_PARAM_REAL && info.unit[0] != '\0')

@@ -350,7 +350,7 @@ static void test_state_round_trip_and_validation(void **state)
     bad.x = 1.0;
     assert_int_equal(dose_set_state(m, &bad), DOSE_ERANGE);
     assert_non_null(strstr(dose_last_error(m), "plunger.stroke"));
-    bad = a, bad.p_disp = NAN;
+    bad = a, bad.p_disp = (double)NAN;
     assert_int_equal(dose_set_state(m, &bad), DOSE_EINVAL);
     assert_non_null(strstr(dose_last_error(m), "p_disp"));
     bad = a, bad.mode = 42;
@@ -363,7 +363,7 @@ static void test_state_round_trip_and_validation(void **state)
     assert_memory_equal(&a, &b, sizeof a);
 
     assert_int_equal(dose_step(m, -1.0, 1.0), DOSE_EINVAL);
-    assert_int_equal(dose_step(m, NAN, 1.0), DOSE_EINVAL);
+    assert_int_equal(dose_step(m, (double)NAN, 1.0), DOSE_EINVAL);
     assert_int_equal(dose_step(m, 1e-3, 1.5), DOSE_ERANGE);
     assert_non_null(strstr(dose_last_error(m), "u = 1.5"));
     assert_int_equal(dose_get_state(m, &b), DOSE_OK);

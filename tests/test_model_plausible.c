@@ -60,11 +60,11 @@ static void test_the_rule_on_states(void **state)
     m->plant.p_disp = -5e4, m->plant.omega = -200.0;
     assert_int_equal(dose_check_result(m, NULL), DOSE_OK);
     m->plant = good;
-    m->plant.phi = INFINITY;
+    m->plant.phi = (double)INFINITY;
     assert_int_equal(dose_check_result(m, NULL), DOSE_ENONFINITE);
     assert_non_null(strstr(dose_last_error(m), "phi = inf"));
     m->plant = good;
-    m->plant.v = NAN;
+    m->plant.v = (double)NAN;
     assert_int_equal(dose_check_result(m, NULL), DOSE_ENONFINITE);
     assert_non_null(strstr(dose_last_error(m), "v = nan"));
     m->plant = good;

@@ -160,7 +160,7 @@ static void test_bad_arguments_are_refused(void **state)
     assert_int_equal(dose_run_for(m, 0.01, NULL, NULL, NULL), DOSE_EINVAL);
     assert_int_equal(dose_run_for(m, 0.0, &run, NULL, NULL), DOSE_EINVAL);
     assert_non_null(strstr(dose_last_error(m), "dt = 0"));
-    assert_int_equal(dose_run_for(m, NAN, &run, NULL, NULL), DOSE_EINVAL);
+    assert_int_equal(dose_run_for(m, (double)NAN, &run, NULL, NULL), DOSE_EINVAL);
     assert_int_equal(dose_run_for(m, 1e-300, &run, NULL, NULL), DOSE_EINVAL);
     assert_non_null(strstr(dose_last_error(m), "time resolution"));
     c.size = 0;

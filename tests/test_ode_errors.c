@@ -44,26 +44,26 @@ static void test_setters_validate_and_change_nothing(void **state)
 {
     (void)state;
     dose_ode_t *ref = dose_ode_new(1, decay, NULL), *ode = dose_ode_new(1, decay, NULL);
-    const double bad_atol[1] = {NAN};
+    const double bad_atol[1] = {(double)NAN};
     const int bad_dir[1] = {2};
     double y = 1.0, t, yr = 1.0, tr;
 
     assert_int_equal(dose_ode_set_tolerances(NULL, 1e-6, 1e-9), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_tolerances(ode, 0.0, 1e-9), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_tolerances(ode, -1e-6, 1e-9), DOSE_EINVAL);
-    assert_int_equal(dose_ode_set_tolerances(ode, NAN, 1e-9), DOSE_EINVAL);
-    assert_int_equal(dose_ode_set_tolerances(ode, INFINITY, 1e-9), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_tolerances(ode, (double)NAN, 1e-9), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_tolerances(ode, (double)INFINITY, 1e-9), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_tolerances(ode, 1e-3, -1.0), DOSE_EINVAL);
-    assert_int_equal(dose_ode_set_tolerances(ode, 1e-3, NAN), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_tolerances(ode, 1e-3, (double)NAN), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_tolerances_v(ode, 1e-3, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_tolerances_v(ode, 1e-3, bad_atol), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_tolerances_v(ode, 0.0, &y), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_max_step_size(ode, 0.0), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_max_step_size(ode, -1.0), DOSE_EINVAL);
-    assert_int_equal(dose_ode_set_max_step_size(ode, NAN), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_max_step_size(ode, (double)NAN), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_initial_step(ode, -1.0), DOSE_EINVAL);
-    assert_int_equal(dose_ode_set_initial_step(ode, NAN), DOSE_EINVAL);
-    assert_int_equal(dose_ode_set_initial_step(ode, INFINITY), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_initial_step(ode, (double)NAN), DOSE_EINVAL);
+    assert_int_equal(dose_ode_set_initial_step(ode, (double)INFINITY), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_roots(ode, DOSE_ODE_MAX_ROOTS + 1, some_root, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_roots(ode, 1, NULL, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_set_roots(ode, 1, some_root, bad_dir), DOSE_EINVAL);
@@ -79,12 +79,12 @@ static void test_setters_validate_and_change_nothing(void **state)
     assert_int_equal(dose_ode_set_root_samples(NULL, 4), DOSE_EINVAL);
     assert_int_equal(dose_ode_init(ode, 0.0, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_init(NULL, 0.0, &y), DOSE_EINVAL);
-    y = NAN;
+    y = (double)NAN;
     assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_EINVAL);
-    y = INFINITY;
+    y = (double)INFINITY;
     assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_EINVAL);
     y = 1.0;
-    assert_int_equal(dose_ode_init(ode, NAN, &y), DOSE_EINVAL);
+    assert_int_equal(dose_ode_init(ode, (double)NAN, &y), DOSE_EINVAL);
     /* a refused init left it uninitialized */
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, &y), DOSE_ESTATE);
 
@@ -117,7 +117,7 @@ static void test_call_order_and_direction(void **state)
     assert_int_equal(dose_ode_root_info(ode, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_root_info(ode, which), DOSE_OK);
     assert_int_equal(dose_ode_init(ode, 0.0, &y), DOSE_OK);
-    assert_int_equal(dose_ode_advance(ode, NAN, &t, &y), DOSE_EINVAL);
+    assert_int_equal(dose_ode_advance(ode, (double)NAN, &t, &y), DOSE_EINVAL);
     assert_int_equal(dose_ode_advance(ode, 1.0, NULL, &y), DOSE_EINVAL);
     assert_int_equal(dose_ode_advance(ode, 1.0, &t, NULL), DOSE_EINVAL);
     assert_int_equal(dose_ode_advance(NULL, 1.0, &t, &y), DOSE_EINVAL);
@@ -173,7 +173,7 @@ static int failing_decay(double t, const double *y, double *f, void *u)
         if (fl->transient == 0 && fl->code != 0)
             return fl->code;
         if (fl->transient == 0) {
-            f[0] = NAN;
+            f[0] = (double)NAN;
             return 0;
         }
     }
@@ -253,7 +253,7 @@ static void test_nan_derivative(void **state)
 static int nan_from_start(double t, const double *y, double *f, void *u)
 {
     (void)t, (void)y, (void)u;
-    f[0] = INFINITY;
+    f[0] = (double)INFINITY;
     return 0;
 }
 
@@ -301,7 +301,7 @@ static int bad_root(double t, const double *y, double *g, void *u)
     (void)y;
     g[0] = t - 0.5;
     if (t > 0.25)
-        return *mode == 0 ? -1 : (g[0] = NAN, 0);
+        return *mode == 0 ? -1 : (g[0] = (double)NAN, 0);
     return 0;
 }
 

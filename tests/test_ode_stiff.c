@@ -445,7 +445,7 @@ static void run_poisoned(const stiff_method_t *method, poisoned_case_t c, double
 
 static void test_non_finite_jacobian(void **state)
 {
-    const double poisons[2] = {NAN, -INFINITY};
+    const double poisons[2] = {(double)NAN, -(double)INFINITY};
     double y_fresh[NSING];
     dose_ode_stats_t fresh;
     run_poisoned(method_of(state), (poisoned_case_t){0.0, 0}, y_fresh, &fresh);

@@ -112,7 +112,7 @@ static void test_every_parameter_refuses_bad_values(void **state)
         for (int i = 0; i < dose_param_count(); i++) {
             dose_param_info_t info = info_of(i);
             int kind = info.flags & DOSE_PARAM_KIND_MASK;
-            expect_refused(m, info.name, NAN, DOSE_EINVAL);
+            expect_refused(m, info.name, (double)NAN, DOSE_EINVAL);
             expect_refused(m, info.name, HUGE_VAL, DOSE_EINVAL);
             if (isfinite(info.min)) {
                 if (info.flags & DOSE_PARAM_MIN_OPEN) expect_refused(m, info.name, info.min, DOSE_ERANGE);

@@ -69,7 +69,7 @@ static void test_doubles_as_printf(void **state)
     expect_same_double("%g", HUGE_VAL);
     expect_same_double("%g", -HUGE_VAL);
     expect_same_double("%E", HUGE_VAL);
-    expect_same_double("%g", NAN);
+    expect_same_double("%g", (double)NAN);
 }
 
 /* Doubles of every exponent, and decimal ties (x.5 at the rounding digit), at random. */

@@ -178,7 +178,7 @@ int dose_ode_init(dose_ode_t *ode, double t0, const double *y0)
             return DOSE_EINVAL;
     memmove(ode->y, y0, ode->n * sizeof *y0);
     ode->epoch = t0;
-    ode->tout_internal = NAN; /* the last run's tout means nothing now */
+    ode->tout_internal = (double)NAN; /* the last run's tout means nothing now */
     restart(ode, 0.0);
     return DOSE_OK;
 }

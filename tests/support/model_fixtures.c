@@ -12,7 +12,7 @@ void set_or_fail(dose_model_t *m, const char *name, double value)
 
 double get_or_fail(const dose_model_t *m, const char *name)
 {
-    double value = NAN;
+    double value = (double)NAN;
     if (dose_get(m, name, &value) != DOSE_OK) fail_msg("dose_get(%s): %s", name, dose_last_error(m));
     return value;
 }
