@@ -95,11 +95,30 @@ def main():
                   "overhead of --jobs 1 over the bare loop: wall %+.1f%%, CPU %+.1f%%" % (
                       drive, w1 / (2 * w2), c1 / c2, 100.0 * (w1 - loop_wall) / loop_wall,
                       100.0 * (c1 - loop_cpu) / loop_cpu))
+            pair_wall = best(lambda: pair_of_loops(drive, nb, np_, cycles, tmp))
+            ceiling = loop_wall / (2 * pair_wall)
+            print("%-10s the machine's own ceiling: two bare loops at once, each on half the designs, %.3f s: "
+                  "efficiency %.2f; the sweep's --jobs 2 reaches %.2f of it" % (
+                      drive, pair_wall, ceiling, (w1 / (2 * w2)) / ceiling))
         if shutil.which("valgrind"):
             instructions(tmp)
         python_threads(nb, np_, cycles)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def pair_of_loops(drive, nb, np_, cycles, cwd):
+    """Wall time of two independent bare loops run at once, each on half the bore axis: what two
+    processes that share nothing get from this machine's two cores (its caches, memory bus and
+    clock under load), the ceiling any runner's scaling is held against."""
+    half = [nb // 2, nb - nb // 2]
+    t0 = time.monotonic()
+    runs = [subprocess.Popen([LOOP, drive, str(h), str(np_), str(cycles)], cwd=cwd,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for h in half]
+    for r in runs:
+        if r.wait() != 0:
+            raise RuntimeError("sweep_loop failed")
+    return time.monotonic() - t0
 
 
 def callgrind_instructions(cmd, cwd):

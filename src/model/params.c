@@ -91,18 +91,20 @@ typedef struct located {
     int owner;
 } located_t;
 
+/* Visits one located entry of the walk; a nonzero return stops it there. */
+typedef int (*entry_visitor_t)(void *ctx, int index, const located_t *at);
+
 /* Walk the composed table: the shared entries, each followed by the sections anchored to it,
- * then the sections anchored to none. Stops at `index` (or counts them all for index < 0). */
-static int walk(int index, located_t *at)
+ * then the sections anchored to none, calling visit on each in order. Returns the index where
+ * visit stopped the walk, or the number of entries when it went to the end. */
+static int each_entry(entry_visitor_t visit, void *ctx)
 {
     int k = 0, ndrives = dose_drive_count();
     for (int i = 0; i <= N_SHARED; i++) {
         const char *anchor = i < N_SHARED ? shared[i].name : NULL;
         if (i < N_SHARED) {
-            if (k == index) {
-                at->entry = &shared[i], at->owner = -1;
-                return k;
-            }
+            located_t at = {&shared[i], -1};
+            if (visit != NULL && visit(ctx, k, &at)) return k;
             k++;
         }
         for (int d = 0; d < ndrives; d++) {
@@ -111,36 +113,56 @@ static int walk(int index, located_t *at)
                 const dose_param_section_t *sec = &drive->param_sections[s];
                 int here = anchor == NULL ? sec->after == NULL : sec->after != NULL && strcmp(sec->after, anchor) == 0;
                 if (!here) continue;
-                if (index >= k && index < k + sec->count) {
-                    at->entry = &sec->entries[index - k], at->owner = d;
-                    return index;
+                for (int e = 0; e < sec->count; e++, k++) {
+                    located_t at = {&sec->entries[e], d};
+                    if (visit != NULL && visit(ctx, k, &at)) return k;
                 }
-                k += sec->count;
             }
         }
     }
-    return index < 0 ? k : DOSE_EUNKNOWN;
+    return k;
 }
 
-int dose_params_count(void) { return walk(-1, NULL); }
+typedef struct index_search {
+    int index;
+    located_t found;
+} index_search_t;
+
+static int is_index(void *ctx, int index, const located_t *at)
+{
+    index_search_t *search = ctx;
+    if (index != search->index) return 0;
+    search->found = *at;
+    return 1;
+}
+
+int dose_params_count(void) { return each_entry(NULL, NULL); }
 
 static located_t locate_entry(int index)
 {
-    located_t at = {NULL, -1};
-    walk(index, &at);
-    return at;
+    index_search_t search = {index, {NULL, -1}};
+    each_entry(is_index, &search);
+    return search.found;
 }
 
 int dose_param_count(void) { return dose_params_count(); }
 
 int dose_param_find(const char *name) { return dose_params_find(name); }
 
+static int has_name(void *ctx, int index, const located_t *at)
+{
+    (void)index;
+    const char *const *name = ctx;
+    return strcmp(at->entry->name, *name) == 0;
+}
+
+/* One walk of the table: dose_set finds its parameter in linear time (a lookup by index in a
+ * loop over the names made every dose_set quadratic in the table's length) */
 int dose_params_find(const char *name)
 {
     if (name == NULL) return DOSE_EUNKNOWN;
-    for (int i = 0, n = dose_params_count(); i < n; i++)
-        if (strcmp(locate_entry(i).entry->name, name) == 0) return i;
-    return DOSE_EUNKNOWN;
+    int n = dose_params_count(), found = each_entry(has_name, &name);
+    return found < n ? found : DOSE_EUNKNOWN;
 }
 
 const char *dose_params_name(int index) { return locate_entry(index).entry->name; }
@@ -191,14 +213,39 @@ static int used_by(const located_t *at)
     return mask;
 }
 
+static int set_default(void *ctx, int index, const located_t *at)
+{
+    (void)index;
+    dose_model_t *m = ctx;
+    *(double *)(void *)((char *)m + value_offset(at)) = default_for(at, m->drive);
+    return 0;
+}
+
 void dose_params_set_defaults(dose_model_t *m)
 {
     memset(&m->params, 0, sizeof m->params);
     memset(m->drive_params, 0, sizeof m->drive_params);
-    for (int i = 0, n = dose_params_count(); i < n; i++) {
-        located_t at = locate_entry(i);
-        *(double *)(void *)((char *)m + value_offset(&at)) = default_for(&at, m->drive);
-    }
+    each_entry(set_default, m);
+}
+
+typedef struct visit_values {
+    const dose_model_t *m;
+    dose_params_visitor_t visit;
+    void *ctx;
+} visit_values_t;
+
+static int visit_value(void *ctx, int index, const located_t *at)
+{
+    const visit_values_t *v = ctx;
+    double value = *(const double *)(const void *)((const char *)v->m + value_offset(at));
+    v->visit(v->ctx, index, at->entry, used_by(at), value);
+    return 0;
+}
+
+void dose_params_each(const dose_model_t *m, dose_params_visitor_t visit, void *ctx)
+{
+    visit_values_t v = {m, visit, ctx};
+    each_entry(visit_value, &v);
 }
 
 int dose_params_check_value(int index, double value, char *msg, size_t msg_size)

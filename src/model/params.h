@@ -81,6 +81,12 @@ typedef struct dose_param_entry {
 void dose_params_set_defaults(struct dose_model *m);
 /* The number of parameters of the composed table. */
 int dose_params_count(void);
+/* Calls visit on every parameter in table order, with its entry, the drives that use it (a
+ * DOSE_USED_BY_* mask) and its value in m: one walk of the table, where a loop over the indices
+ * walks it once per parameter. */
+typedef void (*dose_params_visitor_t)(void *ctx, int index, const dose_param_entry_t *entry, int drives,
+                                      double value);
+void dose_params_each(const struct dose_model *m, dose_params_visitor_t visit, void *ctx);
 /* Index of a name in the table, or DOSE_EUNKNOWN. */
 int dose_params_find(const char *name);
 /* Check a value against the table entry's own rules; on failure write why into msg. */

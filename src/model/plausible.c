@@ -14,22 +14,27 @@
 #include "model/params.h"
 #include "model/plausible.h"
 
+typedef struct pressure_scale {
+    int drive;
+    double scale;
+} pressure_scale_t;
+
+static void widen_scale(void *ctx, int index, const dose_param_entry_t *entry, int drives, double value)
+{
+    (void)index;
+    pressure_scale_t *p = ctx;
+    if (strcmp(entry->unit, "Pa") != 0 || !(drives & (1 << p->drive))) return;
+    /* a wall's Young's modulus only stiffens its chamber: it produces no pressure */
+    const char *dot = strrchr(entry->name, '.');
+    if (dot != NULL && strcmp(dot, ".wall_modulus") == 0) return;
+    if (fabs(value) > p->scale) p->scale = fabs(value);
+}
+
 double dose_design_pressure_scale(const dose_model_t *m)
 {
-    double scale = 1e5;
-    for (int i = 0, n = dose_param_count(); i < n; i++) {
-        dose_param_info_t info;
-        memset(&info, 0, sizeof info);
-        info.size = sizeof info;
-        if (dose_param_info(i, &info) != DOSE_OK || strcmp(info.unit, "Pa") != 0) continue;
-        /* a wall's Young's modulus only stiffens its chamber: it produces no pressure */
-        const char *dot = strrchr(info.name, '.');
-        if (dot != NULL && strcmp(dot, ".wall_modulus") == 0) continue;
-        if (!(info.drives & (1 << m->drive))) continue;
-        double value = dose_params_value(m, i);
-        if (fabs(value) > scale) scale = fabs(value);
-    }
-    return scale;
+    pressure_scale_t p = {m->drive, 1e5};
+    dose_params_each(m, widen_scale, &p);
+    return p.scale;
 }
 
 static int not_finite(const dose_model_t *m, const char *what, double value)
