@@ -181,9 +181,9 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tes
 	$(CC) $(ALL_CFLAGS) -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(TEST_SUPPORT) $(STATIC) $(CMOCKA_LIBS) -lm
 
 # tests/test_cli_expr compiles the command line's expression reader into itself.
-$(BUILD)/tests/test_cli_expr: cli/expr.c cli/expr.h tests/expr_cases.txt
+$(BUILD)/tests/test_cli_expr: cli/expr.c cli/expr.h cli/edit_distance.c tests/expr_cases.txt
 # tests/test_cli_verdict links the command line's objects it tests.
-VERDICT_OBJS := $(addprefix $(BUILD)/cli/,criterion.o diag.o drive.o escape.o evaluate.o expr.o figures.o requirements.o \
+VERDICT_OBJS := $(addprefix $(BUILD)/cli/,criterion.o diag.o drive.o edit_distance.o escape.o evaluate.o expr.o figures.o requirements.o \
                   settings.o study_log.o study_verdict.o)
 $(BUILD)/tests/test_cli_verdict: tests/test_cli_verdict.c $(VERDICT_OBJS) $(TEST_SUPPORT) $(STATIC)
 	@mkdir -p $(dir $@)

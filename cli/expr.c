@@ -10,6 +10,7 @@
  * NUMBER is decimal with an optional fraction and exponent (no inf, nan or hex: a figure is
  * never meant by them). NAME is a letter or _ followed by letters, digits, _ and dots. */
 #include "expr.h"
+#include "edit_distance.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -89,28 +90,6 @@ static int emit(parser_t *p, int code, int arg, double value, size_t pos)
 
 static int is_name_start(char c) { return isalpha((unsigned char)c) || c == '_'; }
 static int is_name_char(char c) { return isalnum((unsigned char)c) || c == '_' || c == '.'; }
-
-/* Edits (insert, delete, substitute) from a to b, for "did you mean": small strings only. */
-static size_t edit_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la >= MAX_NAME || lb >= MAX_NAME) return (size_t)-1;
-    size_t row[MAX_NAME + 1];
-    for (size_t j = 0; j <= lb; j++) row[j] = j;
-    for (size_t i = 1; i <= la; i++) {
-        size_t diagonal = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= lb; j++) {
-            size_t above = row[j];
-            size_t best = diagonal + (a[i - 1] != b[j - 1]);
-            if (above + 1 < best) best = above + 1;
-            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-            row[j] = best;
-            diagonal = above;
-        }
-    }
-    return row[lb];
-}
 
 static void unknown_name(parser_t *p, const char *name, size_t pos)
 {

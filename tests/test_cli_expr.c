@@ -7,6 +7,7 @@
 
 #include "test_util.h"
 
+#include "../cli/edit_distance.c"
 #include "../cli/expr.c"
 
 static const char *const names[] = {"a", "b", "c", "v_delivered", "duration", "p_disp_max", "dose_error",

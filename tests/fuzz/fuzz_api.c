@@ -14,11 +14,10 @@
  *
  * Always checked (abort: a finding): no crash, no sanitizer report, a failed dose_set leaves the
  * parameter as it was, a failed call leaves a message, and dose_last_error is a string.
- * Checked when DOSE_FUZZ_STRICT is set in the environment (or the file is compiled with
- * -DDOSE_FUZZ_STRICT=1): a call that returns success carries a finite state, finite cycle
- * figures and finite samples (issue 14, finding 5: today's library has such successes, so the
- * check is opt-in until it is fixed). DOSE_FUZZ_STRICT=log says each kind of finding once and
- * goes on: a survey rather than a stop. */
+ * Also checked (abort: a finding): a call that returns success carries a finite state, finite
+ * cycle figures and finite samples (issue 14, finding 5). DOSE_FUZZ_STRICT=log in the
+ * environment says each kind of such finding once and goes on, a survey rather than a stop;
+ * DOSE_FUZZ_STRICT=0 leaves this check out. */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -68,7 +67,7 @@ static double value(input_t *in, double scale)
 
 /* ---- what the run produced, for the strict checks ------------------------------------------ */
 
-static int strict; /* 0: off; 1: a finding aborts; 2 (DOSE_FUZZ_STRICT=log): each kind said once */
+static int strict; /* 1: a finding aborts (the default); 2 (DOSE_FUZZ_STRICT=log): each kind said once; 0: off */
 
 static void finding(const char *what, const char *name, double v)
 {
@@ -266,12 +265,8 @@ static void op_set_state(dose_model_t *m, input_t *in)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *env = getenv("DOSE_FUZZ_STRICT");
-#if defined(DOSE_FUZZ_STRICT) && DOSE_FUZZ_STRICT
-    strict = 1;
-#else
-    strict = env != NULL && env[0] != '\0' && env[0] != '0';
-#endif
-    if (strict && env != NULL && strcmp(env, "log") == 0) strict = 2;
+    strict = env == NULL || strcmp(env, "0") != 0;
+    if (env != NULL && strcmp(env, "log") == 0) strict = 2;
     input_t in = {data, size};
     dose_model_t *m = dose_model_new(byte(&in) & 1 ? DOSE_DRIVE_HYDRAULIC : DOSE_DRIVE_CAM);
     if (m == NULL) abort();
