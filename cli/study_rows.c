@@ -89,11 +89,15 @@ static void csv_text(FILE *f, const char *text)
 }
 
 /* Figures with 17 significant digits, as `dosesim run --json` writes them: one snprintf, which
- * reads back as the same double (the shortest form would cost three times as much per row). */
+ * reads back as the same double (the shortest form would cost three times as much per row).
+ * Whole numbers below 1e17 (counts, listed values, zeros), which %.17g writes as the integer,
+ * are written by the integer conversion: the same text at a tenth of the cost. */
 static void number(FILE *f, double v, study_format_t format)
 {
     char text[40];
-    if (isfinite(v))
+    if (fabs(v) < 1e17 && v == floor(v) && !(v == 0.0 && signbit(v)))
+        snprintf(text, sizeof text, "%lld", (long long)v);
+    else if (isfinite(v))
         snprintf(text, sizeof text, "%.17g", v);
     else if (format == STUDY_JSONL)
         snprintf(text, sizeof text, "null");

@@ -147,12 +147,9 @@ static int lookup(const dose_model_t *m, const char *name)
     return index;
 }
 
-int dose_set(dose_model_t *m, const char *name, double value)
+/* dose_set of the parameter at index (found once by the caller: the lookup walks the table). */
+static int set_at(dose_model_t *m, int index, double value)
 {
-    if (m == NULL) return DOSE_EINVAL;
-    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
-    int index = lookup(m, name);
-    if (index < 0) return index;
     int rc = dose_params_check_value(index, value, m->error->text, sizeof m->error->text);
     if (rc != DOSE_OK) return m->error->code = rc;
     *dose_params_slot(m, index) = value;
@@ -164,6 +161,15 @@ int dose_set(dose_model_t *m, const char *name, double value)
     return dose_model_leave(m, DOSE_OK);
 }
 
+int dose_set(dose_model_t *m, const char *name, double value)
+{
+    if (m == NULL) return DOSE_EINVAL;
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
+    int index = lookup(m, name);
+    if (index < 0) return index;
+    return set_at(m, index, value);
+}
+
 int dose_set_string(dose_model_t *m, const char *name, const char *text)
 {
     if (m == NULL) return DOSE_EINVAL;
@@ -172,7 +178,7 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
     if (index < 0) return index;
     if (text == NULL) return dose_model_fail(m, DOSE_EINVAL, "%s: value is NULL", name);
     double value;
-    if (dose_params_label_value(index, text, &value) == DOSE_OK) return dose_set(m, name, value);
+    if (dose_params_label_value(index, text, &value) == DOSE_OK) return set_at(m, index, value);
     char *end;
     value = DOSE_STRTOD(text, &end);
     while (end != text && (*end == ' ' || *end == '\t')) end++;
@@ -189,7 +195,7 @@ int dose_set_string(dose_model_t *m, const char *name, const char *text)
         }
         return dose_model_fail(m, DOSE_EINVAL, "%s = '%s': not a number", name, text);
     }
-    return dose_set(m, name, value);
+    return set_at(m, index, value);
 }
 
 int dose_get(const dose_model_t *m, const char *name, double *value)

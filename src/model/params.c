@@ -111,7 +111,9 @@ static int each_entry(entry_visitor_t visit, void *ctx)
             const dose_drive_t *drive = dose_drive_at(d);
             for (int s = 0; s < drive->nsections; s++) {
                 const dose_param_section_t *sec = &drive->param_sections[s];
-                int here = anchor == NULL ? sec->after == NULL : sec->after != NULL && strcmp(sec->after, anchor) == 0;
+                /* the first letters first: this walk is every lookup's, and most anchors differ there */
+                int here = anchor == NULL ? sec->after == NULL
+                                          : sec->after != NULL && sec->after[0] == anchor[0] && strcmp(sec->after, anchor) == 0;
                 if (!here) continue;
                 for (int e = 0; e < sec->count; e++, k++) {
                     located_t at = {&sec->entries[e], d};
@@ -149,11 +151,19 @@ int dose_param_count(void) { return dose_params_count(); }
 
 int dose_param_find(const char *name) { return dose_params_find(name); }
 
+typedef struct name_search {
+    const char *name;
+    int found;
+} name_search_t;
+
 static int has_name(void *ctx, int index, const located_t *at)
 {
     (void)index;
-    const char *const *name = ctx;
-    return strcmp(at->entry->name, *name) == 0;
+    name_search_t *search = ctx;
+    const char *name = at->entry->name;
+    /* the first letters first: most names differ there */
+    search->found = name[0] == search->name[0] && strcmp(name, search->name) == 0;
+    return search->found;
 }
 
 /* One walk of the table: dose_set finds its parameter in linear time (a lookup by index in a
@@ -161,8 +171,9 @@ static int has_name(void *ctx, int index, const located_t *at)
 int dose_params_find(const char *name)
 {
     if (name == NULL) return DOSE_EUNKNOWN;
-    int n = dose_params_count(), found = each_entry(has_name, &name);
-    return found < n ? found : DOSE_EUNKNOWN;
+    name_search_t search = {name, 0};
+    int index = each_entry(has_name, &search);
+    return search.found ? index : DOSE_EUNKNOWN;
 }
 
 const char *dose_params_name(int index) { return locate_entry(index).entry->name; }
