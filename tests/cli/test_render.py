@@ -135,15 +135,14 @@ class Rendering(TempDirTestCase):
         gaps = [b - a for a, b in zip(blue_rows, blue_rows[1:]) if b - a > 60]
         self.assertTrue(gaps, "only one figure of curves on the page")
 
-    def dump_dom(self, page):
-        """The page's DOM after its scripts ran for six seconds of virtual time (frames come slowly on a
-        loaded machine), and Chromium's log."""
+    def dump_dom(self, page, budget_ms=6000):
+        """The page's DOM after its scripts ran for budget_ms of virtual time, and Chromium's log."""
         profile = tempfile.mkdtemp(prefix="dosesim-chromium-")
         self.addCleanup(shutil.rmtree, profile, ignore_errors=True)
         r = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                             "--disable-background-networking", "--disable-component-update", "--disable-sync",
                             "--enable-logging=stderr", "--v=0", f"--user-data-dir={profile}",
-                            "--virtual-time-budget=6000", "--dump-dom", "file://" + page],
+                            f"--virtual-time-budget={budget_ms}", "--dump-dom", "file://" + page],
                            capture_output=True, text=True, timeout=180)
         errors = [line for line in r.stderr.splitlines() if "CONSOLE" in line or "Uncaught" in line]
         return r.stdout, errors
@@ -155,9 +154,15 @@ class Rendering(TempDirTestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             with open(self.path(drive + ".html"), encoding="utf-8") as f:
                 written = f.read()
-            dom, errors = self.dump_dom(self.path(drive + ".html"))
-            self.assertEqual(errors, [], drive)
-            shown = int(re.search(r'data-frames-shown="(\d+)"', dom).group(1))
+            # Chromium draws animation frames as the machine lets it: on a loaded one six seconds of
+            # virtual time have given only the first two frames (both frame 0), so a page that has
+            # not yet advanced is given longer before it is judged
+            for budget_ms in (6000, 30000, 90000):
+                dom, errors = self.dump_dom(self.path(drive + ".html"), budget_ms)
+                self.assertEqual(errors, [], drive)
+                shown = int(re.search(r'data-frames-shown="(\d+)"', dom).group(1))
+                if shown > 2:
+                    break
             self.assertGreater(shown, 2, f"{drive}: the animation did not advance")
             self.assertNotEqual(re.search(r'<g id="plunger"[^>]*>', dom).group(0),
                                 re.search(r'<g id="plunger"[^>]*>', written).group(0), "the plunger did not move")
