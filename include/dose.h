@@ -74,7 +74,8 @@ DOSE_API const char *dose_version_string(void);
     X(DOSE_ESTATE, -11, "call out of order") /* e.g. advance before init */                        \
     X(DOSE_ESINGULAR, -12, "singular iteration matrix") /* the stiff method's, stayed singular */ \
     X(DOSE_EMISUSE, -13, "called from inside a hook or observer of the same model") /* 1.2 */    \
-    X(DOSE_EINTERRUPTED, -14, "interrupted") /* dose_interrupt or the progress callback; 1.2 */
+    X(DOSE_EINTERRUPTED, -14, "interrupted") /* dose_interrupt or the progress callback; 1.2 */ \
+    X(DOSE_FULL, 2, "the recorder's buffer is full: drain it and repeat the call") /* 1.2 */
 
 #define DOSE_STATUS_ENUMERATOR_(name, value, text) name = (value),
 enum { DOSE_STATUS_CODES(DOSE_STATUS_ENUMERATOR_) };
@@ -432,6 +433,39 @@ typedef struct dose_cycle_run {
  *  and *current hold the last good point. */
 DOSE_API int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t *current,
                           dose_cycle_t *ended);
+
+/* ---- recording samples into caller memory (since 1.2) ------------------------------------- */
+
+/** A recorder: the samples of the runs (those an observer with the same interval sees: the start
+ *  of every run, every multiple of `interval` of model time or every accepted step, every event
+ *  and the state after its mode change) written into arrays the caller owns, no call per sample.
+ *  With lo and hi, each sample also carries the envelope of its interval: lo[k] and hi[k] hold
+ *  the smallest and largest value of every member (t and mode too) among all the points the
+ *  integrator gave since sample k - 1, up to and including sample k: every accepted step's end,
+ *  every event, and the samples themselves (docs/api.md, "Recording"). The library keeps a
+ *  pointer to the struct (dose_set_recorder) and updates `count` and `total`; the caller drains
+ *  by reading samples[0 .. count) and setting count to 0, and may change the arrays and the
+ *  capacity between calls. */
+typedef struct dose_recorder {
+    uint32_t size;          /* caller sets sizeof(dose_recorder_t) */
+    uint32_t sample_size;   /* caller sets sizeof(dose_sample_t): the stride of the arrays */
+    double interval;        /* sampling interval, s, finite >= 0; 0: every accepted step */
+    dose_sample_t *samples; /* capacity samples (caller's memory) */
+    dose_sample_t *lo, *hi; /* NULL, or capacity samples each: the envelope (both or neither) */
+    size_t capacity;        /* samples each array holds, >= 2 */
+    size_t count;           /* samples in the arrays now (library: += ; caller: = 0 to drain) */
+    uint64_t total;         /* samples written since dose_set_recorder (library's count) */
+} dose_recorder_t;
+
+/** Record the runs of m into *rec (NULL: stop recording), which must stay valid while it is
+ *  set. When the arrays are full, dose_step and dose_run_cycle return DOSE_FULL (2, a success)
+ *  with the run suspended between two steps: drain or grow the arrays and repeat the same call
+ *  (same arguments) to go on exactly where it stopped, as if the arrays had been large enough;
+ *  nothing is lost or repeated. Any other change to the model (a parameter, the state, another
+ *  kind of run) abandons the suspended run at its last step boundary. A run that begins with
+ *  fewer than 2 free places returns DOSE_FULL at once, having changed nothing. dose_run_for
+ *  refuses to run while a recorder is set (DOSE_ESTATE). */
+DOSE_API int dose_set_recorder(dose_model_t *m, dose_recorder_t *rec);
 
 #ifdef __cplusplus
 }

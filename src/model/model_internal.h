@@ -14,6 +14,8 @@
 /* Room for the parameters of all drives of the registry and for the model's drive's data. */
 #define DOSE_DRIVE_PARAMS_DOUBLES 64
 #define DOSE_DRIVE_DATA_DOUBLES 32
+/* Room for a run the recorder suspended (recorder.h) */
+#define DOSE_SUSPENSION_DOUBLES 320
 
 /* The shared derived constants (docs/model.md section 2, "Derived constants"); a drive keeps its own in
  * its data struct. */
@@ -123,6 +125,14 @@ struct dose_model {
     dose_progress_fn progress;
     void *progress_user;
     uint64_t progress_every;
+    /* the recorder (dose_set_recorder, recorder.c): the caller's struct, the recorder's next grid
+     * time (public time), the envelope of the points since its last sample (empty: !recorder_seen)
+     * and a run it suspended (run_suspension_t of recorder.h) */
+    dose_recorder_t *recorder;
+    double recorder_next_grid;
+    int recorder_seen;
+    dose_sample_t recorder_lo, recorder_hi;
+    double suspended[DOSE_SUSPENSION_DOUBLES];
 };
 
 /* The drive's own parameter struct and data struct of a model. */

@@ -6,6 +6,7 @@
 
 #include "model/model_internal.h"
 #include "model/plausible.h"
+#include "model/recorder.h"
 #include "model/run.h"
 #include "model/tracker.h"
 #include "struct_copy.h"
@@ -108,23 +109,45 @@ static int configure_solver(dose_model_t *m)
     return dose_ode_reset_stats(m->ode);
 }
 
-/* The observer sees every accepted step (interval 0) or the multiples of the interval. */
-static int observe(dose_model_t *m, const double *y)
+/* The sinks of a sample: the observer, the recorder, or both. */
+enum { TO_OBSERVER = 1, TO_RECORDER = 2 };
+
+/* The sample of the state y at the model's time, to the observer (every accepted step at
+ * interval 0, or the multiples of the interval) and to the recorder (recorder.c): both are
+ * given the very same sample. */
+static int observe_to(dose_model_t *m, const double *y, int sinks)
 {
+    if (m->observer == NULL) sinks &= ~TO_OBSERVER;
+    if (m->recorder == NULL) sinks &= ~TO_RECORDER;
+    if (sinks == 0) return DOSE_OK;
     dose_sample_t sample;
     m->ops->sample(m, y, &sample);
-    if (m->observer(&sample, m->observer_user) != 0)
+    if (sinks & TO_RECORDER) dose_recorder_put(m, &sample);
+    if ((sinks & TO_OBSERVER) && m->observer(&sample, m->observer_user) != 0)
         return dose_model_fail(m, DOSE_ECALLBACK, "the observer stopped the run at t = %.9g s", sample.t);
     return DOSE_OK;
 }
 
+static int observe(dose_model_t *m, const double *y) { return observe_to(m, y, TO_OBSERVER | TO_RECORDER); }
+
 static int observe_now(dose_model_t *m)
 {
-    if (m->observer == NULL) return DOSE_OK;
+    if (m->observer == NULL && m->recorder == NULL) return DOSE_OK;
     double y[DOSE_MODEL_MAX_STATES];
     m->ops->pack(m, y);
     return observe(m, y);
 }
+
+/* The first grid time of a sink of the given interval at a run's start (public time): the
+ * multiple at or after it; the start itself is sampled anyway, so one after that. */
+static double first_grid(double interval, double t_public)
+{
+    if (interval <= 0.0) return 0.0;
+    double next = interval * ceil(t_public / interval);
+    return next <= t_public ? next + interval : next;
+}
+
+static double next_grid_after(double grid, double interval) { return interval * (floor(grid / interval + 0.5) + 1.0); }
 
 /* Grid samples inside the step (t_prev, t]; *next_grid (public time: the grid is k * interval
  * of it) advances past them. When the observer stops the run, the model is left at the sample
@@ -137,15 +160,81 @@ static int observe_grid(dose_model_t *m, double t, double *next_grid)
         const double t_grid = dose_model_time_since_epoch(m, *next_grid);
         if (dose_ode_dense(m->ode, t_grid, y) == DOSE_OK) {
             m->t = t_grid;
-            if (observe(m, y) != DOSE_OK) {
+            if (observe_to(m, y, TO_OBSERVER) != DOSE_OK) {
                 m->ops->unpack(m, y, &m->plant);
                 return DOSE_ECALLBACK;
             }
         }
-        *next_grid = m->observer_interval * (floor(*next_grid / m->observer_interval + 0.5) + 1.0);
+        *next_grid = next_grid_after(*next_grid, m->observer_interval);
     }
     m->t = t_model;
     return DOSE_OK;
+}
+
+/* The recorder's grid samples inside the step (t_prev, t], as observe_grid's, while it has
+ * room. Returns 0 when all are written, 1 when grid points are left for after a drain. */
+static int record_grid(dose_model_t *m, double t)
+{
+    const double interval = m->recorder->interval;
+    if (interval <= 0.0) return 0;
+    double y[DOSE_MODEL_MAX_STATES], t_model = m->t;
+    int left = 0;
+    while (dose_model_time_since_epoch(m, m->recorder_next_grid) <= t) {
+        if (dose_recorder_room(m) == 0) {
+            left = 1;
+            break;
+        }
+        const double t_grid = dose_model_time_since_epoch(m, m->recorder_next_grid);
+        if (dose_ode_dense(m->ode, t_grid, y) == DOSE_OK) {
+            m->t = t_grid;
+            observe_to(m, y, TO_RECORDER);
+        }
+        m->recorder_next_grid = next_grid_after(m->recorder_next_grid, interval);
+    }
+    m->t = t_model;
+    return left;
+}
+
+/* The places the samples at the end of an accepted step (t_prev, t] take: an event's two (the
+ * event and the state after its mode change), or the step's own at interval 0. */
+static size_t places_at_step_end(const dose_model_t *m, int step_rc)
+{
+    if (step_rc == DOSE_ROOT) return 2;
+    return m->recorder->interval == 0.0 ? 1 : 0;
+}
+
+/* The recorder's part of an accepted step: its grid inside the step, and room for what its end
+ * writes. 0: done; 1: the arrays are full (the run suspends before it applies the step). */
+static int record_step(dose_model_t *m, double t, int step_rc)
+{
+    if (m->recorder == NULL) return 0;
+    if (record_grid(m, t)) return 1;
+    return dose_recorder_room(m) < places_at_step_end(m, step_rc);
+}
+
+/* The points of an accepted step (t_prev, t] that are no samples still belong to the recorder's
+ * envelope: its end, and for a method whose steps are long its middle on the interpolant (where
+ * the dense output is cheap: one evaluation), as the cycle's extremes are taken (tracker.c),
+ * unless a grid sample lies inside it already; the points join the envelope in time order. The
+ * model is at the step's end. */
+static void record_step_points(dose_model_t *m, double t_prev, const double *y, int step_rc)
+{
+    if (!dose_recorder_wants_points(m) || m->recorder->interval == 0.0) return;
+    dose_sample_t sample;
+    const double interval = m->recorder->interval;
+    const double last_grid = dose_model_time_since_epoch(m, m->recorder_next_grid - interval);
+    if (m->long_steps && !(last_grid > t_prev)) { /* (a grid point inside is a dense point itself) */
+        double y_mid[DOSE_MODEL_MAX_STATES], t = m->t;
+        m->t = 0.5 * (t_prev + t);
+        if (dose_ode_dense(m->ode, m->t, y_mid) == DOSE_OK) {
+            m->ops->sample(m, y_mid, &sample);
+            dose_recorder_see(m, &sample);
+        }
+        m->t = t;
+    }
+    if (step_rc == DOSE_ROOT) return; /* the event is a sample */
+    m->ops->sample(m, y, &sample);
+    dose_recorder_see(m, &sample);
 }
 
 static int plant_is_finite(const plant_state_t *s)
@@ -305,56 +394,61 @@ static void run_go_on(dose_model_t *m)
     m->ops->begin_segment(m);
 }
 
-/* Integrate from the current state to t_end, after dose_run_prepare succeeded (run.h). */
-int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
-                   dose_ode_stats_t *st)
+/* The samples of the end of an accepted step at interval 0: to the sinks of that interval. */
+static int observe_step_end(dose_model_t *m, const double *y)
 {
-    int rc;
+    int sinks = 0;
+    if (m->observer != NULL && m->observer_interval == 0.0) sinks |= TO_OBSERVER;
+    if (m->recorder != NULL && m->recorder->interval == 0.0) sinks |= TO_RECORDER;
+    return observe_to(m, y, sinks);
+}
+
+/* The run loop from the model's state (or the step a suspension left pending) to loop->t_end.
+ * DOSE_FULL: the recorder is full before the step it has taken is applied; *loop holds what
+ * the loop needs to go on with it, the model is at the step's start. */
+static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
+{
+    int rc = DOSE_OK;
     run_context_t *run = &m->run;
-    if (start != NULL) dose_run_begin(m, start->control, start->u);
-    else run_go_on(m);
-    if (start != NULL) dose_tracker_start(m, tracker);
-    else dose_tracker_point(m, tracker);
-    if ((rc = restart_integrator(m)) != DOSE_OK) {
-        rc = dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
-        goto done;
-    }
-
-    const double t_public = dose_model_time(m);
-    double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(t_public / m->observer_interval) : 0.0;
-    if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
-    if (m->observer_interval > 0.0 && next_grid <= t_public) next_grid += m->observer_interval;
-
-    uint64_t max_steps = (uint64_t)(run->control == CONTROL_CYCLE ? m->params.solver_max_steps
-                                                                  : m->params.solver_max_steps_per_tick);
-    uint64_t next_progress = m->progress_every;
+    const double t_end = loop->t_end;
     double y[DOSE_MODEL_MAX_STATES];
-    plant_state_t last_good = m->plant;
-    double last_good_t = m->t;
-    int last_good_mode = m->mode;
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
-        int step_rc = dose_ode_step(m->ode, t_end, &t, y);
-        if (step_rc < 0) {
-            /* y is the last good point, which the model holds already (unpacking it again would
-             * evaluate a cam hook that may fail there now, writing NaN into x) */
-            if (t != m->t) {
-                m->t = t;
-                m->ops->unpack(m, y, &m->plant);
+        int step_rc;
+        if (loop->pending) { /* the step taken before the suspension: its observer grid is done */
+            t = loop->pending_t, step_rc = loop->pending_rc;
+            memcpy(y, loop->pending_y, sizeof y);
+            loop->pending = 0;
+        } else {
+            step_rc = dose_ode_step(m->ode, t_end, &t, y);
+            if (step_rc < 0) {
+                /* y is the last good point, which the model holds already (unpacking it again would
+                 * evaluate a cam hook that may fail there now, writing NaN into x) */
+                if (t != m->t) {
+                    m->t = t;
+                    m->ops->unpack(m, y, &m->plant);
+                }
+                rc = integration_failed(m, step_rc, t);
+                break;
             }
-            rc = integration_failed(m, step_rc, t);
+            if ((rc = observe_grid(m, t, &loop->next_grid)) != DOSE_OK) break;
+        }
+        if (record_step(m, t, step_rc)) {
+            loop->pending = 1, loop->pending_t = t, loop->pending_rc = step_rc;
+            memcpy(loop->pending_y, y, sizeof y);
+            rc = DOSE_FULL;
             break;
         }
-        if ((rc = observe_grid(m, t, &next_grid)) != DOSE_OK) break;
         m->t = t;
         m->ops->unpack(m, y, &m->plant);
-        if (plant_is_finite(&m->plant)) last_good = m->plant, last_good_t = t, last_good_mode = m->mode;
+        if (plant_is_finite(&m->plant)) loop->last_good = m->plant, loop->last_good_t = t, loop->last_good_mode = m->mode;
         dose_tracker_step(m, tracker, t_prev, t);
+        record_step_points(m, t_prev, y, step_rc);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);
             run->nevents++;
-            if (m->observer != NULL && (rc = observe(m, y)) != DOSE_OK) break; /* the event itself */
+            if ((rc = observe(m, y)) != DOSE_OK) break; /* the event itself */
             if (dose_run_apply_roots(m, which) & DOSE_SEGMENT_RESTART) {
                 if ((rc = restart_after_event(m)) != DOSE_OK) {
                     rc = integration_failed(m, rc, t);
@@ -363,47 +457,122 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
                 dose_tracker_point(m, tracker);
                 if ((rc = observe_now(m)) != DOSE_OK) break; /* the state after the transition */
             }
-        } else if (m->observer != NULL && m->observer_interval == 0.0 && (rc = observe(m, y)) != DOSE_OK) {
+        } else if ((rc = observe_step_end(m, y)) != DOSE_OK) {
             break;
         }
         rc = DOSE_OK;
         dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &now);
-        if (now.nsteps >= max_steps) {
+        if (now.nsteps >= loop->max_steps) {
             rc = budget_used_up(m, run->control, t_end);
             break;
         }
         if (!run->cycle_done && m->t < t_end &&
-            (rc = stop_requested(m, now.naccept, step_rc == DOSE_ROOT, &next_progress)) != DOSE_OK)
+            (rc = stop_requested(m, now.naccept, step_rc == DOSE_ROOT, &loop->next_progress)) != DOSE_OK)
             break;
     }
     /* A hook that fails where it once gave the state (the cam's x and v, unpacked again when a
      * segment begins) must not leave NaN in it: the model keeps the last good point. */
-    if (rc < 0 && !plant_is_finite(&m->plant)) m->plant = last_good, m->t = last_good_t, m->mode = last_good_mode;
-done:
-    if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
+    if (rc < 0 && !plant_is_finite(&m->plant))
+        m->plant = loop->last_good, m->t = loop->last_good_t, m->mode = loop->last_good_mode;
+    return rc;
+}
+
+/* The end of a piece (or of a whole run): its flags and the integrator's work. */
+static void piece_done(dose_model_t *m, const cycle_tracker_t *tracker, dose_ode_stats_t *st)
+{
+    if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) m->run.flags |= DOSE_FLAG_CAVITATION;
     memset(st, 0, sizeof *st);
     st->size = sizeof *st;
     dose_ode_get_stats(m->ode, st);
     accumulate_stats(m, st);
+}
+
+/* Begin a piece: the run (or its going on), the figures, the integrator, the first samples. */
+static int piece_begin(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
+                       run_loop_t *loop)
+{
+    int rc;
+    if (start != NULL) dose_run_begin(m, start->control, start->u);
+    else run_go_on(m);
+    if (start != NULL) dose_tracker_start(m, tracker);
+    else dose_tracker_point(m, tracker);
+    if ((rc = restart_integrator(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+
+    memset(loop, 0, sizeof *loop);
+    loop->t_end = t_end;
+    const double t_public = dose_model_time(m);
+    loop->next_grid = first_grid(m->observer_interval, t_public);
+    if (m->recorder != NULL) m->recorder_next_grid = first_grid(m->recorder->interval, t_public);
+    if ((rc = observe_now(m)) != DOSE_OK) return rc;
+    loop->max_steps = (uint64_t)(m->run.control == CONTROL_CYCLE ? m->params.solver_max_steps
+                                                                 : m->params.solver_max_steps_per_tick);
+    loop->next_progress = m->progress_every;
+    loop->last_good = m->plant, loop->last_good_t = m->t, loop->last_good_mode = m->mode;
+    return DOSE_OK;
+}
+
+/* Integrate from the current state to t_end, after dose_run_prepare succeeded (run.h). A piece
+ * of dose_run_for never suspends: that call refuses to run with a recorder. */
+int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
+                   dose_ode_stats_t *st)
+{
+    run_loop_t loop;
+    int rc = piece_begin(m, t_end, start, tracker, &loop);
+    if (rc == DOSE_OK) rc = run_loop(m, &loop, tracker);
+    piece_done(m, tracker, st);
     return rc;
 }
 
-/* A whole run from the current state to t_end with the control input u held (or one cycle of the
- * built-in controller), after dose_run_prepare succeeded; its figures in *out. */
-static int integrate(dose_model_t *m, double t_end, control_kind_t control, double u, dose_cycle_t *out)
+/* The end of a whole run (dose_step, dose_run_cycle): a stall, the figures, the result's check. */
+static int run_ended(dose_model_t *m, const cycle_tracker_t *tracker, dose_ode_stats_t *st, int rc,
+                     dose_cycle_t *out)
 {
-    cycle_tracker_t tracker;
-    dose_ode_stats_t st;
-    const run_start_t start = {control, u};
-    int rc = dose_run_piece(m, t_end, &start, &tracker, &st);
-    if (rc == DOSE_OK && control == CONTROL_CYCLE && !m->run.cycle_done) {
+    piece_done(m, tracker, st);
+    if (rc == DOSE_OK && m->run.control == CONTROL_CYCLE && !m->run.cycle_done) {
         m->run.flags |= DOSE_FLAG_STALLED;
         rc = dose_model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
                         m->params.cycle_t_max, mode_name(m->mode), m->plant.x);
     }
-    dose_run_fill_cycle(m, &tracker, &st, out);
-    return result_checked(m, &tracker, rc);
+    dose_run_fill_cycle(m, tracker, st, out);
+    return result_checked(m, tracker, rc);
+}
+
+/* A run's end or, when the recorder is full (DOSE_FULL), its suspension, with the figures so far
+ * in *out either way; kind and dt say which call goes on with a suspended run. */
+static int run_or_suspend(dose_model_t *m, const run_loop_t *loop, const cycle_tracker_t *tracker, int rc,
+                          dose_cycle_t *out, suspended_kind_t kind, double dt, double u)
+{
+    dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    if (rc != DOSE_FULL) return run_ended(m, tracker, &st, rc, out);
+    dose_ode_get_stats(m->ode, &st); /* (added to the model's totals when the run ends) */
+    dose_run_fill_cycle(m, tracker, &st, out);
+    dose_suspend_run(m, kind, dt, u, loop, tracker);
+    return DOSE_FULL;
+}
+
+/* A whole run of dose_step (kind SUSPENDED_STEP: dt with u held) or dose_run_cycle (one cycle of
+ * the built-in controller, its figures in *out), or the going on of the one the recorder
+ * suspended when this is the call that repeats it. */
+static int run_call(dose_model_t *m, suspended_kind_t kind, double dt, double u, dose_cycle_t *out)
+{
+    cycle_tracker_t tracker;
+    run_loop_t loop;
+    int rc = dose_recorder_check(m);
+    if (rc != DOSE_OK) return rc;
+    if (dose_resume_run(m, kind, dt, u, &loop, &tracker)) {
+        rc = run_loop(m, &loop, &tracker);
+        return run_or_suspend(m, &loop, &tracker, rc, out, kind, dt, u);
+    }
+    if (m->recorder != NULL && dose_recorder_room(m) == 0) return DOSE_FULL; /* nothing changed */
+    if ((rc = dose_run_prepare(m)) != DOSE_OK) return rc;
+    dose_model_clock_rebase(m); /* m->t = 0: the run integrates exactly dt at any model time */
+    const int cycle = kind == SUSPENDED_CYCLE;
+    const double t_end = m->t + (cycle ? m->params.cycle_t_max : dt);
+    const run_start_t start = {cycle ? CONTROL_CYCLE : CONTROL_HELD, cycle ? 1.0 : u};
+    rc = piece_begin(m, t_end, &start, &tracker, &loop);
+    if (rc == DOSE_OK) rc = run_loop(m, &loop, &tracker);
+    return run_or_suspend(m, &loop, &tracker, rc, out, kind, dt, u);
 }
 
 int dose_step(dose_model_t *m, double dt, double u)
@@ -413,11 +582,7 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     dose_model_enter(m);
-    int rc = dose_run_prepare(m);
-    if (rc == DOSE_OK) {
-        dose_model_clock_rebase(m); /* m->t = 0: the run integrates exactly dt at any model time */
-        rc = integrate(m, m->t + dt, CONTROL_HELD, u, NULL);
-    }
+    const int rc = run_call(m, SUSPENDED_STEP, dt, u, NULL);
     return dose_model_leave(m, rc);
 }
 
@@ -428,10 +593,6 @@ int dose_run_cycle(dose_model_t *m, dose_cycle_t *out)
     if (out != NULL && out->size < sizeof(uint32_t))
         return dose_model_fail(m, DOSE_EINVAL, "dose_run_cycle: out->size is not set (use sizeof(dose_cycle_t))");
     dose_model_enter(m);
-    int rc = dose_run_prepare(m);
-    if (rc == DOSE_OK) {
-        dose_model_clock_rebase(m);
-        rc = integrate(m, m->t + m->params.cycle_t_max, CONTROL_CYCLE, 1.0, out);
-    }
+    const int rc = run_call(m, SUSPENDED_CYCLE, 0.0, 1.0, out);
     return dose_model_leave(m, rc);
 }

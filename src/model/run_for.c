@@ -112,6 +112,9 @@ static int run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle
     cycle_memory_t mem;
     memcpy(&mem, run->kept, sizeof mem);
     int rc = check_arguments(m, dt, run, &mem, current, ended);
+    if (rc == DOSE_OK && m->recorder != NULL)
+        return dose_model_fail(m, DOSE_ESTATE, "dose_run_for: a recorder is set (dose_set_recorder): it records "
+                               "dose_step and dose_run_cycle; remove it, or observe with dose_set_observer");
     if (rc == DOSE_OK) rc = dose_run_prepare(m);
     if (rc != DOSE_OK) return rc;
 
