@@ -193,6 +193,21 @@ class CycleRun(Structure):
     ]
 
 
+class Recorder(Structure):
+    """dose_recorder_t (since 1.2): arrays of dose_sample_t the library writes into"""
+    _fields_ = [
+        ("size", c_uint32),
+        ("sample_size", c_uint32),
+        ("interval", c_double),
+        ("samples", c_void_p),
+        ("lo", c_void_p),
+        ("hi", c_void_p),
+        ("capacity", c_size_t),
+        ("count", c_size_t),
+        ("total", c_uint64),
+    ]
+
+
 #: The structs by their C names (the struct-layout tests walk this).
 class OdeMethodInfo(Structure):
     """dose_ode_method_info_t"""
@@ -227,6 +242,7 @@ STRUCTS = {
     "dose_sample_t": Sample,
     "dose_cycle_t": Cycle,
     "dose_cycle_run_t": CycleRun,
+    "dose_recorder_t": Recorder,
 }
 
 
@@ -314,6 +330,7 @@ FUNCTIONS = {
     "dose_interrupt": (None, [_model]),
     "dose_set_progress": (c_int, [_model, PROGRESS_FN, c_void_p, c_uint64]),
     "dose_run_for": (c_int, [_model, c_double, POINTER(CycleRun), POINTER(Cycle), POINTER(Cycle)]),
+    "dose_set_recorder": (c_int, [_model, POINTER(Recorder)]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 
 from . import _lib
 from . import _interrupt
-from .errors import (EINTERRUPTED, EINVAL, EMISUSE, ERANGE, ESTALL, EUNKNOWN, DoseError, InvalidParameterError,
+from .errors import (EINTERRUPTED, EINVAL, EMISUSE, ERANGE, ESTALL, EUNKNOWN, FULL, DoseError, InvalidParameterError,
                      MisuseError, StallError, UnknownParameterError, error_class)
 
 __all__ = ["Model", "Mode", "ParamInfo", "Parameter", "Cycle", "State", "Sample", "Trajectory",
@@ -536,39 +536,34 @@ class Trajectory(Mapping):
                                                                        len(self.cycles))
 
 
-def _recorder(callbacks, first=8192):
-    """An observer that copies each dose_sample_t into growing numpy chunks (one memmove per
-    sample), and the function that joins them."""
-    np = _numpy()
-    dtype = np.dtype(_lib.Sample)
-    size = dtype.itemsize
-    memmove = ctypes.memmove
-    chunks = []
-    buf = np.empty(first, dtype)
-    base = buf.ctypes.data
-    cap = first
-    n = 0
+class _Recording:
+    """A dose_recorder_t over numpy arrays of dose_sample_t: the library writes the samples (no
+    Python call per sample); when the array is full (DOSE_FULL) :meth:`drain` keeps it and puts
+    one twice as large in its place, and the run goes on exactly where it stopped."""
 
-    def observer(address, user):
-        nonlocal buf, base, cap, n
-        try:
-            if n == cap:
-                chunks.append(buf)
-                cap *= 2
-                buf = np.empty(cap, dtype)
-                base = buf.ctypes.data
-                n = 0
-            memmove(base + n * size, address, size)
-            n += 1
-            return 0
-        except BaseException as e:  # noqa: B902 - re-raised by the model after the C call
-            callbacks.pending = e
-            return 1
+    def __init__(self, interval, first=16384):
+        np = _numpy()
+        self._np = np
+        self._dtype = np.dtype(_lib.Sample)
+        self.struct = _lib.new(_lib.Recorder)
+        self.struct.sample_size = ctypes.sizeof(_lib.Sample)
+        self.struct.interval = interval
+        self._chunks = []
+        self._give(first)
 
-    def finish():
-        return np.concatenate(chunks + [buf[:n]])
+    def _give(self, capacity):
+        self._buf = self._np.empty(capacity, self._dtype)
+        self.struct.samples = self._buf.ctypes.data
+        self.struct.capacity = capacity
+        self.struct.count = 0
 
-    return _lib.OBSERVER_FN(observer), finish
+    def drain(self):
+        self._chunks.append(self._buf[:self.struct.count])
+        self._give(2 * self.struct.capacity)
+
+    def samples(self):
+        """Everything recorded so far, in one array."""
+        return self._np.concatenate(self._chunks + [self._buf[:self.struct.count]])
 
 
 # ---- the model -------------------------------------------------------------------------------
@@ -855,17 +850,29 @@ class Model:
         """Advance exactly dt seconds with the control input u in [0, 1] held (through any
         events); returns the new :class:`State`. For controller loops."""
         self._refuse_inside("step()")
-        self._check(self._native("dose_step", float(dt), float(u), long_call=True), "dose_step")
+        self._check(self._native_recorded(None, "dose_step", float(dt), float(u)), "dose_step")
         return self.state
+
+    def _native_recorded(self, recording, function, *args):
+        """A long C call that runs the model, repeated after draining the recorder for as long as
+        it says the recorder is full (DOSE_FULL): the run goes on where it stopped."""
+        while True:
+            rc = self._native(function, *args, long_call=True)
+            if rc != FULL or recording is None or self._cb.pending is not None:
+                return rc
+            recording.drain()
 
     def run_cycle(self):
         """One cycle with the built-in controller; returns its :class:`Cycle` figures.
 
         Raises StallError (with ``.cycle``: the figures so far) if the cycle does not end within
         cycle.t_max; the model stays usable."""
+        return self._run_cycle(None)
+
+    def _run_cycle(self, recording):
         c = _lib.new(_lib.Cycle)
         self._refuse_inside("run_cycle()")
-        rc = self._native("dose_run_cycle", ctypes.byref(c), long_call=True)
+        rc = self._native_recorded(recording, "dose_run_cycle", ctypes.byref(c))
         if self._cb.pending is not None:
             self._raise_pending(rc, "dose_run_cycle")
         if rc < 0:
@@ -914,10 +921,13 @@ class Model:
         """``cycles`` cycles in a row, each starting where the last ended; a list of
         :class:`Cycle`. A stall raises StallError with ``.cycle`` (the partial figures) and
         ``.cycles`` (the cycles completed before it)."""
+        return self._run(cycles, None)
+
+    def _run(self, cycles, recording):
         done = CycleTable()
         for _ in range(int(cycles)):
             try:
-                done.append(self.run_cycle())
+                done.append(self._run_cycle(recording))
             except StallError as err:
                 err.cycles = CycleTable(done)
                 raise
@@ -937,20 +947,23 @@ class Model:
         """
         self._refuse_inside("simulate()")
         interval = 0.0 if sample is None else float(sample)
-        observer, finish = _recorder(self._cb)
-        self._install_observer(observer, interval)
+        recording = _Recording(interval)
+        self._install_observer(None, 0.0)
+        self._check(self._cdll.dose_set_recorder(self._handle, ctypes.byref(recording.struct)), "simulate")
         figures = []
         try:
             if duration is None:
-                figures = self.run(cycles)
+                figures = self._run(cycles, recording)
             else:
-                self.step(duration, u)
+                self._refuse_inside("step()")
+                self._check(self._native_recorded(recording, "dose_step", float(duration), float(u)), "dose_step")
         except StallError as err:
-            err.trajectory = Trajectory(finish(), list(err.cycles) + [err.cycle], self.drive)
+            err.trajectory = Trajectory(recording.samples(), list(err.cycles) + [err.cycle], self.drive)
             raise
         finally:
+            self._cdll.dose_set_recorder(self._handle, None)
             self._install_observer(self._observer_fn, self._observer_interval)
-        return Trajectory(finish(), figures, self.drive)
+        return Trajectory(recording.samples(), figures, self.drive)
 
     # -- hooks --
 

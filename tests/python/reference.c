@@ -73,6 +73,11 @@ static void layout(void)
 
     SIZE(dose_cycle_run_t);
     MEMBER(dose_cycle_run_t, size); MEMBER(dose_cycle_run_t, kept);
+
+    SIZE(dose_recorder_t);
+    MEMBER(dose_recorder_t, size); MEMBER(dose_recorder_t, sample_size); MEMBER(dose_recorder_t, interval);
+    MEMBER(dose_recorder_t, samples); MEMBER(dose_recorder_t, lo); MEMBER(dose_recorder_t, hi);
+    MEMBER(dose_recorder_t, capacity); MEMBER(dose_recorder_t, count); MEMBER(dose_recorder_t, total);
 }
 
 #define F(field) printf(" %s=%.17g", #field, (double)c.field)

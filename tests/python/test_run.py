@@ -210,6 +210,22 @@ class SimulateTest(unittest.TestCase):
             traj = dosing.Model(drive).simulate(cycles=n, sample=1e-4)
             self.assertEqual(traj.cycles, plain, drive)
 
+    def test_recorded_samples_are_an_observers(self):
+        """simulate() records in C (dose_set_recorder) what a Python observer of the same interval
+        is given, bit for bit, also across the arrays it grows when they are full (DOSE_FULL)."""
+        for drive, n in (("hydraulic", 2), ("cam", 3)):
+            seen = []
+            watched = dosing.Model(drive)
+            watched.set_observer(lambda s: seen.append(s), interval=1e-4)
+            watched.run(cycles=n)
+            traj = dosing.Model(drive).simulate(cycles=n, sample=1e-4)
+            self.assertGreater(traj.n, 16384, drive)  # more than the first array holds
+            self.assertEqual(traj.n, len(seen), drive)
+            for name in ("t", "x", "p_disp", "q_supply", "mode"):
+                self.assertTrue(np.array_equal(traj.samples[name], np.array([getattr(s, name) for s in seen])),
+                                (drive, name))
+            self.assertTrue(np.all(np.diff(traj.t) >= 0.0), drive)
+
     def test_held_input(self):
         m = dosing.Model("hydraulic")
         traj = m.simulate(duration=0.25, u=1.0, sample=1e-3)
