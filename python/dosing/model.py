@@ -472,6 +472,29 @@ def __getattr__(name):
     raise AttributeError("module %r has no attribute %r" % (__name__, name))
 
 
+class _Columns(Mapping):
+    """The columns of a record of samples, each made a contiguous array when first asked for."""
+
+    def __init__(self, samples):
+        self._samples = samples
+        self._made = {}
+
+    def __getitem__(self, name):
+        column = self._made.get(name)
+        if column is None:
+            if name not in COLUMNS:
+                raise KeyError(name)
+            column = _numpy().ascontiguousarray(self._samples[_COLUMN_SOURCE.get(name, name)])
+            self._made[name] = column
+        return column
+
+    def __iter__(self):
+        return iter(COLUMNS)
+
+    def __len__(self):
+        return len(COLUMNS)
+
+
 class Trajectory(Mapping):
     """Time series of a simulation: a mapping of column name -> 1-D numpy array.
 
@@ -489,9 +512,7 @@ class Trajectory(Mapping):
         self.samples = samples
         self.cycles = CycleTable(cycles)
         self.drive = drive
-        np = _numpy()
-        self._columns = {name: np.ascontiguousarray(samples[_COLUMN_SOURCE.get(name, name)])
-                         for name in COLUMNS}
+        self._columns = _Columns(samples)
 
     columns = COLUMNS
     units = UNITS
@@ -562,8 +583,9 @@ class _Recording:
         self._give(2 * self.struct.capacity)
 
     def samples(self):
-        """Everything recorded so far, in one array."""
-        return self._np.concatenate(self._chunks + [self._buf[:self.struct.count]])
+        """Everything recorded so far, in one array (the one array itself when it never filled)."""
+        last = self._buf[:self.struct.count]
+        return self._np.concatenate(self._chunks + [last]) if self._chunks else last
 
 
 # ---- the model -------------------------------------------------------------------------------

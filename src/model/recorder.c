@@ -56,11 +56,18 @@ static void copy_to(const dose_recorder_t *r, dose_sample_t *array, size_t k, co
     memcpy(dst, &size, sizeof size);
 }
 
+dose_sample_t *dose_recorder_slot(const dose_model_t *m)
+{
+    const dose_recorder_t *r = m->recorder;
+    if (r == NULL || r->count >= r->capacity || r->sample_size != sizeof(dose_sample_t)) return NULL;
+    return r->samples + r->count;
+}
+
 void dose_recorder_put(dose_model_t *m, const dose_sample_t *s)
 {
     dose_recorder_t *r = m->recorder;
     if (r == NULL || r->count >= r->capacity) return; /* (the run loop made room first) */
-    copy_to(r, r->samples, r->count, s);
+    if (s != dose_recorder_slot(m)) copy_to(r, r->samples, r->count, s);
     if (r->lo != NULL) {
         envelope_add(m, s);
         copy_to(r, r->lo, r->count, &m->recorder_lo);

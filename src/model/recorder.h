@@ -13,7 +13,11 @@
 size_t dose_recorder_room(const dose_model_t *m);
 /* The arrays and their sizes are usable: else the run is refused, naming what is wrong. */
 int dose_recorder_check(dose_model_t *m);
-/* Write a sample (and its envelope: the points seen since the last sample, and this one). */
+/* Where the next sample is written, when the sample can be made there in place (the caller's
+ * arrays are of this library's dose_sample_t); else NULL. */
+dose_sample_t *dose_recorder_slot(const dose_model_t *m);
+/* Write a sample (made in the slot, or copied) and its envelope: the points seen since the last
+ * sample, and this one. */
 void dose_recorder_put(dose_model_t *m, const dose_sample_t *s);
 /* A point of the envelope that is no sample (an accepted step's end between two grid points). */
 void dose_recorder_see(dose_model_t *m, const dose_sample_t *s);

@@ -120,11 +120,12 @@ static int observe_to(dose_model_t *m, const double *y, int sinks)
     if (m->observer == NULL) sinks &= ~TO_OBSERVER;
     if (m->recorder == NULL) sinks &= ~TO_RECORDER;
     if (sinks == 0) return DOSE_OK;
-    dose_sample_t sample;
-    m->ops->sample(m, y, &sample);
-    if (sinks & TO_RECORDER) dose_recorder_put(m, &sample);
-    if ((sinks & TO_OBSERVER) && m->observer(&sample, m->observer_user) != 0)
-        return dose_model_fail(m, DOSE_ECALLBACK, "the observer stopped the run at t = %.9g s", sample.t);
+    dose_sample_t own, *sample = &own, *slot = (sinks & TO_RECORDER) ? dose_recorder_slot(m) : NULL;
+    if (slot != NULL) sample = slot; /* made where it is kept: no copy */
+    m->ops->sample(m, y, sample);
+    if (sinks & TO_RECORDER) dose_recorder_put(m, sample);
+    if ((sinks & TO_OBSERVER) && m->observer(sample, m->observer_user) != 0)
+        return dose_model_fail(m, DOSE_ECALLBACK, "the observer stopped the run at t = %.9g s", sample->t);
     return DOSE_OK;
 }
 
