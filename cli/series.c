@@ -3,10 +3,12 @@
  *
  * A series with a limit is thinned as it grows: when it holds `limit` points, its time span is
  * cut into SLICES equal slices and each slice keeps only its first and last point and, for every
- * plotted quantity, its lowest and highest point and its first non-finite one (a gap in the
- * curve). That is the figure's own per-pixel-column rule (svg.c) at a finer grain than the
- * figure's pixels, so the figure drawn from the thinned series shows every peak, jump and gap,
- * to within a slice, while the memory stays bounded whatever the run's length. */
+ * plotted quantity, the points of its lowest and highest envelope and its first non-finite one
+ * (a gap in the curve); a point dropped widens the envelope of the next one kept, so the
+ * envelope still holds everything the integrator gave. That is the figure's own per-pixel-column
+ * rule (svg.c) at a finer grain than the figure's pixels, so the figure drawn from the thinned
+ * series shows every peak, jump and gap, while the memory stays bounded whatever the run's
+ * length. */
 #include "series.h"
 
 #include <math.h>
@@ -15,7 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The quantities the figure plots (svg.c's panels) and u, whose switching draws the motor bands. */
+/* The quantities the figure plots (svg.c's panels) and u, whose switching draws the motor bands:
+ * the quantities with an envelope, band k the k-th of them. */
 static const size_t plotted[] = {
     offsetof(series_point_t, omega),    offsetof(series_point_t, x),
     offsetof(series_point_t, v),        offsetof(series_point_t, p_pow),
@@ -30,6 +33,9 @@ enum {
     SLICE_DIVISOR = 2 * KEEP_PER_SLICE
 };
 
+/* one band per plotted quantity (a C99 compile-time check) */
+typedef char series_bands_fit[(int)NPLOTTED == (int)SERIES_BANDS ? 1 : -1];
+
 static double value_at(const series_point_t *p, size_t offset)
 {
     double v;
@@ -37,7 +43,27 @@ static double value_at(const series_point_t *p, size_t offset)
     return v;
 }
 
-void series_point_from_sample(const dose_sample_t *s, series_point_t *p)
+int series_band_of(size_t offset)
+{
+    for (int k = 0; k < NPLOTTED; k++)
+        if (plotted[k] == offset) return k;
+    return -1;
+}
+
+double series_low(const series_point_t *p, size_t offset)
+{
+    int k = series_band_of(offset);
+    return k >= 0 ? p->lo[k] : value_at(p, offset);
+}
+
+double series_high(const series_point_t *p, size_t offset)
+{
+    int k = series_band_of(offset);
+    return k >= 0 ? p->hi[k] : value_at(p, offset);
+}
+
+/* The sample's own quantities: the values, each band the value alone. */
+static void point_values(const dose_sample_t *s, series_point_t *p)
 {
     p->t = s->t, p->phi = s->phi, p->omega = s->omega, p->x = s->x, p->v = s->v;
     p->p_pow = s->p_pow, p->p_disp = s->p_disp;
@@ -46,6 +72,31 @@ void series_point_from_sample(const dose_sample_t *s, series_point_t *p)
     p->u = s->u;
     p->mode = s->mode;
     p->load_torque = s->load_torque, p->pressure_angle = s->pressure_angle;
+}
+
+void series_point_from_sample(const dose_sample_t *s, series_point_t *p)
+{
+    point_values(s, p);
+    for (int k = 0; k < NPLOTTED; k++) p->lo[k] = p->hi[k] = value_at(p, plotted[k]);
+}
+
+void series_point_from_recorded(const dose_sample_t *s, const dose_sample_t *lo, const dose_sample_t *hi,
+                                series_point_t *p)
+{
+    series_point_t low, high;
+    point_values(lo, &low);
+    point_values(hi, &high);
+    point_values(s, p);
+    for (int k = 0; k < NPLOTTED; k++) p->lo[k] = value_at(&low, plotted[k]), p->hi[k] = value_at(&high, plotted[k]);
+}
+
+/* The envelope of b widened by that of a (a point dropped before b). */
+static void band_merge(series_point_t *b, const series_point_t *a)
+{
+    for (int k = 0; k < NPLOTTED; k++) {
+        if (a->lo[k] < b->lo[k]) b->lo[k] = a->lo[k];
+        if (a->hi[k] > b->hi[k]) b->hi[k] = a->hi[k];
+    }
 }
 
 /* The points of [first, end) that one slice keeps, as indices in time order (no repeats). */
@@ -61,8 +112,8 @@ static size_t slice_keep(const series_point_t *pts, size_t first, size_t end, si
                 if (gap == SIZE_MAX) gap = i;
                 continue;
             }
-            if (lo == SIZE_MAX || v < value_at(&pts[lo], plotted[c])) lo = i;
-            if (hi == SIZE_MAX || v > value_at(&pts[hi], plotted[c])) hi = i;
+            if (lo == SIZE_MAX || pts[i].lo[c] < pts[lo].lo[c]) lo = i;
+            if (hi == SIZE_MAX || pts[i].hi[c] > pts[hi].hi[c]) hi = i;
         }
         size_t found[3] = {lo, hi, gap};
         for (int k = 0; k < 3; k++) {
@@ -99,7 +150,13 @@ static int series_thin(series_t *s)
         while (end < s->count && floor((pts[end].t - t0) / width) <= slice) end++;
         size_t keep[KEEP_PER_SLICE];
         size_t n = slice_keep(pts, first, end, keep);
-        for (size_t k = 0; k < n; k++) pts[out++] = pts[keep[k]]; /* out <= keep[k]: no overwrite */
+        size_t next = first; /* the points dropped before a kept one widen its envelope */
+        for (size_t k = 0; k < n; k++) {
+            series_point_t kept = pts[keep[k]];
+            for (; next < keep[k]; next++) band_merge(&kept, &pts[next]);
+            next = keep[k] + 1;
+            pts[out++] = kept; /* out <= keep[k]: no overwrite of a point still to read */
+        }
         first = end;
     }
     s->count = out;

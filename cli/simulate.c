@@ -1,7 +1,9 @@
-/* The cycle loop on dose_run_cycle, with an observer that turns the library's samples into
- * series points. The library calls the observer on its grid, at every event that changes the
- * state or mode, and at the start of each run; consecutive samples that are the very same point
- * (an event right at a cycle's end is also the next cycle's start) are passed on once.
+/* The cycle loop on dose_run_cycle, with the library's recorder (dose_set_recorder) writing the
+ * samples and their envelopes into arrays drained into series points. The library samples on its
+ * grid, at every event that changes the state or mode, and at the start of each run;
+ * consecutive samples that are the very same point (an event right at a cycle's end is also the
+ * next cycle's start) are passed on once. The envelope of each sample (what the integrator gave
+ * since the sample before) lets the figure draw every peak at any sampling interval.
  *
  * The flows' peaks of each cycle are taken from every accepted step, never from the samples:
  * the samples of a grid miss the top of a pulse that falls between two of its points. */
@@ -48,17 +50,64 @@ static cycle_peaks_t peaks_seen(const cycle_peaks_t *p)
     return out;
 }
 
-static int observe(const dose_sample_t *sample, void *user)
+/* The observer of every step that keeps the peaks (of the twin, or of a run without samples). */
+static int observe_peaks(const dose_sample_t *sample, void *user)
 {
     observer_context_t *ctx = user;
-    if (ctx->track_peaks) peaks_see(&ctx->current, sample);
-    if (ctx->hooks == NULL || ctx->hooks->on_sample == NULL) return 0;
+    peaks_see(&ctx->current, sample);
+    return 0;
+}
+
+/* A recorded sample and its envelope (the library's recorder), as a series point to the consumer. */
+static int take_recorded(observer_context_t *ctx, const dose_sample_t *s, const dose_sample_t *lo,
+                         const dose_sample_t *hi)
+{
+    if (ctx->track_peaks) peaks_see(&ctx->current, s);
     series_point_t p;
-    series_point_from_sample(sample, &p);
+    series_point_from_recorded(s, lo, hi, &p);
     if (ctx->have_last && same_point(&p, &ctx->last)) return 0;
     ctx->last = p;
     ctx->have_last = 1;
     return ctx->hooks->on_sample(&p, ctx->hooks->user, ctx->why, sizeof ctx->why);
+}
+
+/* The samples of the run, written by the library into these arrays (dose_set_recorder) with the
+ * envelope of every interval, so that the figure keeps every peak; drained whenever full. */
+enum { RECORDING_CAPACITY = 4096 };
+typedef struct recording {
+    dose_recorder_t rec;
+    dose_sample_t samples[RECORDING_CAPACITY], lo[RECORDING_CAPACITY], hi[RECORDING_CAPACITY];
+} recording_t;
+
+static recording_t *recording_new(double interval)
+{
+    recording_t *r = malloc(sizeof *r);
+    if (r == NULL) return NULL;
+    dose_recorder_t rec = {sizeof rec, sizeof(dose_sample_t), interval, r->samples, r->lo, r->hi,
+                           RECORDING_CAPACITY, 0, 0};
+    r->rec = rec;
+    return r;
+}
+
+/* Pass the recorded samples on and empty the arrays; nonzero when the consumer refused one. */
+static int recording_drain(recording_t *r, observer_context_t *ctx)
+{
+    int failed = 0;
+    for (size_t i = 0; i < r->rec.count && !failed; i++)
+        failed = take_recorded(ctx, &r->samples[i], &r->lo[i], &r->hi[i]) != 0;
+    r->rec.count = 0;
+    return failed;
+}
+
+/* One cycle, going on after every drain of a full recorder (DOSE_FULL) where it stopped. */
+static int run_recorded_cycle(dose_model_t *m, recording_t *r, observer_context_t *ctx, dose_cycle_t *c)
+{
+    int rc;
+    do {
+        rc = dose_run_cycle(m, c);
+        if (r != NULL && recording_drain(r, ctx)) rc = DOSE_ECALLBACK; /* ctx->why says why */
+    } while (rc == DOSE_FULL);
+    return rc;
 }
 
 static int keep_cycle(run_result_t *r, const dose_cycle_t *c, const cycle_peaks_t *peaks)
@@ -89,7 +138,7 @@ static dose_model_t *peaks_twin(const design_t *d, const sim_hooks_t *hooks, dou
     if (twin == NULL) return NULL;
     memset(twin_ctx, 0, sizeof *twin_ctx);
     twin_ctx->track_peaks = 1;
-    if (dose_set_observer(twin, observe, twin_ctx, 0.0) != DOSE_OK) {
+    if (dose_set_observer(twin, observe_peaks, twin_ctx, 0.0) != DOSE_OK) {
         dose_model_free(twin);
         return NULL;
     }
@@ -120,13 +169,18 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
     ctx.hooks = hooks;
     observer_context_t twin_ctx;
     dose_model_t *twin = peaks_twin(d, hooks, sample_interval, &twin_ctx);
-    /* Without a grid to sample this observer sees every step and keeps the peaks itself. */
+    /* Without a grid to sample the samples are every step's: they give the peaks themselves. */
     ctx.track_peaks = hooks->want_peaks && twin == NULL && (hooks->on_sample == NULL || sample_interval <= 0.0);
-    double interval = hooks->on_sample != NULL ? sample_interval : 0.0;
-    if ((hooks->on_sample != NULL || ctx.track_peaks) &&
-        dose_set_observer(d->model, observe, &ctx, interval) != DOSE_OK) {
-        r->status = DOSE_EINVAL;
-        snprintf(r->error, sizeof r->error, "%s", dose_last_error(d->model));
+    /* the samples come from the library's recorder; the peaks alone from an observer of every step */
+    recording_t *recording = hooks->on_sample != NULL ? recording_new(sample_interval) : NULL;
+    int refused = hooks->on_sample != NULL && (recording == NULL || dose_set_recorder(d->model, &recording->rec) != DOSE_OK);
+    if (!refused && hooks->on_sample == NULL && ctx.track_peaks)
+        refused = dose_set_observer(d->model, observe_peaks, &ctx, 0.0) != DOSE_OK;
+    if (refused) {
+        r->status = recording == NULL && hooks->on_sample != NULL ? DOSE_ENOMEM : DOSE_EINVAL;
+        snprintf(r->error, sizeof r->error, "%s",
+                 r->status == DOSE_ENOMEM ? "out of memory for the recorder's arrays" : dose_last_error(d->model));
+        free(recording);
         if (twin != NULL) dose_model_free(twin);
         return EXIT_SIMULATION;
     }
@@ -138,7 +192,7 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         memset(&c, 0, sizeof c);
         c.size = sizeof c;
         peaks_start(&ctx.current);
-        int rc = dose_run_cycle(d->model, &c);
+        int rc = run_recorded_cycle(d->model, recording, &ctx, &c);
         cycle_peaks_t peaks = peaks_seen(&ctx.current);
         if (twin != NULL) {
             peaks_start(&twin_ctx.current);
@@ -161,6 +215,8 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         if (rc < 0) break;
     }
     dose_set_observer(d->model, NULL, NULL, 0.0);
+    dose_set_recorder(d->model, NULL); /* (a run stopped while suspended is abandoned) */
+    free(recording);
     if (twin != NULL) dose_model_free(twin);
     return r->status == DOSE_OK ? EXIT_DONE : EXIT_SIMULATION;
 }

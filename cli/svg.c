@@ -3,8 +3,10 @@
  * under the last), each with its own nicely rounded value axis and its unit in its title.
  *
  * A long run has far more samples than the panel has pixels; each trace is thinned per pixel
- * column to the first, lowest, highest and last sample in it (the "M4" rule), which keeps every
- * peak and jump visible while the file stays small whatever the run's length. */
+ * column to the first sample in it, the lowest and highest of their envelopes (series.h: what the
+ * integrator gave between the samples, so a peak between two grid points is drawn, and none
+ * that is not there) and the last (the "M4" rule), which keeps every peak and jump visible while
+ * the file stays small whatever the run's length. */
 #include "svg.h"
 
 #include <math.h>
@@ -117,21 +119,37 @@ typedef struct path_writer {
     int started;
 } path_writer_t;
 
-static void path_point(path_writer_t *w, size_t i)
+/* Which of a point's values a path goes through: the value, or the low or high of its envelope. */
+typedef enum { AT_VALUE, AT_LOW, AT_HIGH } point_part_t;
+
+static double part_of(const series_point_t *pt, size_t offset, point_part_t part)
+{
+    return part == AT_LOW ? series_low(pt, offset) : part == AT_HIGH ? series_high(pt, offset) : channel(pt, offset);
+}
+
+static void path_point(path_writer_t *w, size_t i, point_part_t part)
 {
     const series_point_t *pt = &w->t->series->points[w->t->first + i];
-    double x = px_x(w->fr, pt->t - w->t->t0), y = px_y(w->fr, channel(pt, w->offset) * w->scale);
+    double x = px_x(w->fr, pt->t - w->t->t0), y = px_y(w->fr, part_of(pt, w->offset, part) * w->scale);
     fprintf(w->f, "%s%.1f %.1f", w->pen_down ? " L" : w->started ? " M" : "M", x, y);
     w->pen_down = w->started = 1;
 }
 
-/* Emit a column's points in time order (first <= lowest, highest <= last), each once. */
+/* Emit a column's points in time order: the first value, the lowest low and the highest high of
+ * the envelopes (the one of the earlier point first), the last value; a point's value once. */
 static void column_flush(path_writer_t *w, column_t *c)
 {
     if (!c->active) return;
-    size_t idx[4] = {c->first, c->lo < c->hi ? c->lo : c->hi, c->lo < c->hi ? c->hi : c->lo, c->last};
-    for (int k = 0; k < 4; k++)
-        if (k == 0 || idx[k] != idx[k - 1]) path_point(w, idx[k]);
+    const int low_first = c->lo <= c->hi;
+    size_t idx[4] = {c->first, low_first ? c->lo : c->hi, low_first ? c->hi : c->lo, c->last};
+    point_part_t part[4] = {AT_VALUE, low_first ? AT_LOW : AT_HIGH, low_first ? AT_HIGH : AT_LOW, AT_VALUE};
+    for (int k = 0; k < 4; k++) {
+        const series_point_t *pt = &w->t->series->points[w->t->first + idx[k]];
+        /* an extreme that is the point's value itself, next to it in the path, is drawn once */
+        if (k > 0 && idx[k] == idx[k - 1] && part_of(pt, w->offset, part[k]) == part_of(pt, w->offset, part[k - 1]))
+            continue;
+        path_point(w, idx[k], part[k]);
+    }
     c->active = 0;
 }
 
@@ -155,8 +173,8 @@ static void trace_path(FILE *f, const frame_t *fr, const plot_trace_t *t, size_t
         long x = (long)floor(px_x(fr, pts[i].t - t->t0));
         if (c.active && x == c.x) {
             c.last = i;
-            if (v < channel(&pts[c.lo], offset)) c.lo = i;
-            if (v > channel(&pts[c.hi], offset)) c.hi = i;
+            if (series_low(&pts[i], offset) < series_low(&pts[c.lo], offset)) c.lo = i;
+            if (series_high(&pts[i], offset) > series_high(&pts[c.hi], offset)) c.hi = i;
             continue;
         }
         column_flush(&w, &c);
@@ -177,10 +195,15 @@ static void panel_range(const panel_t *panel, const plot_t *p, double *min, doub
             const series_point_t *pt = &t->series->points[t->first + i];
             size_t chans[2] = {panel->channel, panel->channel2};
             for (int c = 0; c < (panel->channel2 ? 2 : 1); c++) {
-                double v = channel(pt, chans[c]) * trace_scale(panel, p, t);
+                const double scale = trace_scale(panel, p, t);
+                double v = channel(pt, chans[c]) * scale;
                 if (!isfinite(v)) continue;
-                if (v < *min) *min = v;
-                if (v > *max) *max = v;
+                /* the envelope's extremes (scale > 0) */
+                double low = series_low(pt, chans[c]) * scale, high = series_high(pt, chans[c]) * scale;
+                if (!(low <= v)) low = v;
+                if (!(high >= v)) high = v;
+                if (low < *min) *min = low;
+                if (high > *max) *max = high;
             }
         }
     }

@@ -35,6 +35,20 @@ void axis_nice(double min, double max, int target, int widen, axis_t *a)
     a->decimals = decimals > 0 ? decimals : 0;
 }
 
+/* The ticks of a's step within [lo, hi]. */
+static double ticks_inside(const axis_t *a)
+{
+    return floor(a->hi / a->step + 1e-9) - ceil(a->lo / a->step - 1e-9) + 1.0;
+}
+
+/* The nice number below a nice step: 5 -> 2 -> 1 -> 0.5 (times a power of ten). */
+static double smaller_nice(double step)
+{
+    double exponent = floor(log10(step) + 1e-9);
+    double fraction = step / pow(10.0, exponent);
+    return (fraction > 4.0 ? 2.0 : fraction > 1.5 ? 1.0 : 0.5) * pow(10.0, exponent);
+}
+
 void axis_for_data(double min, double max, int target, axis_t *a)
 {
     if (!isfinite(min) || !isfinite(max) || min > max) min = 0.0, max = 1.0;
@@ -45,8 +59,10 @@ void axis_for_data(double min, double max, int target, axis_t *a)
     if (max <= zero && hi > 0.0) hi = fmax(max, 0.0);
     axis_nice(lo, hi, target, 0, a); /* opens a range of zero width, sets the decimals */
     if (a->hi > a->lo && target >= 2) {
-        /* the step from the range itself: about target ticks in it, not in a rounded-out one */
+        /* the step from the range itself: about target ticks in it, not in a rounded-out one;
+         * one rounded up can leave only two (50 over -87 .. 45), then the next smaller nice step */
         a->step = nice_number((a->hi - a->lo) / (target - 1), 1);
+        while (ticks_inside(a) < 3 && target >= 3) a->step = smaller_nice(a->step);
         int decimals = (int)-floor(log10(a->step) + 1e-9);
         a->decimals = decimals > 0 ? decimals : 0;
     }

@@ -181,7 +181,11 @@ class FigureLabelsAndRanges(TempDirTestCase):
         return v1 + (top + height - y1) * per_px, v1 + (top - y1) * per_px
 
     def test_value_axes_fit_the_data_with_a_small_margin(self):
-        root = self.figure("--cycles", "3", "--csv", "run.csv")
+        root = self.figure("--cycles", "3")
+        # the data the figure draws: the samples' envelopes, whose extremes are those of every
+        # accepted step (--sample 0), not of the grid's samples alone
+        r = self.dosesim("run", "--cycles", "3", "--sample", "0", "--csv", "run.csv")
+        self.assertEqual(r.returncode, 0, r.stderr)
         with open(self.path("run.csv"), newline="") as f:
             rows = list(csv.reader(f))
         col = {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
