@@ -124,8 +124,9 @@ static void test_recorder_records_the_observers_samples(void **state)
 }
 
 /* The envelope of a coarse grid holds every point of the record of every step, so its peaks are
- * those of that record (and inside the cycle's own extremes, taken on the interpolant too); each
- * sample lies within its envelope. */
+ * those of that record or, where a grid point on the interpolant rises above the steps' ends,
+ * a little beyond (and inside the cycle's own extremes, taken on the interpolant too); each
+ * sample lies within its envelope, which covers the time since the sample before. */
 static void test_envelope_keeps_every_peak(void **state)
 {
     (void)state;
@@ -149,8 +150,10 @@ static void test_envelope_keeps_every_peak(void **state)
         assert_true(q_env >= q_true);
         assert_true(q_env <= q_true * (1.0 + 1e-2));
         assert_true(q_grid < 0.9 * q_true || drive == DOSE_DRIVE_CAM); /* the grid alone misses the peak */
-        assert_true(p_env <= c.p_disp_max && p_env >= c.p_disp_max * (1.0 - 1e-4));
-        assert_true(p_low >= c.p_disp_min && p_low <= c.p_disp_min * (1.0 + 1e-4));
+        /* the cycle's own extremes are taken on the interpolant inside the steps as well */
+        const double span = c.p_disp_max - c.p_disp_min;
+        assert_true(p_env <= c.p_disp_max && p_env >= c.p_disp_max - 1e-4 * span);
+        assert_true(p_low >= c.p_disp_min && p_low <= c.p_disp_min + 1e-4 * span);
         record_free(&every), record_free(&coarse);
     }
 }

@@ -213,27 +213,13 @@ static int record_step(dose_model_t *m, double t, int step_rc)
     return dose_recorder_room(m) < places_at_step_end(m, step_rc);
 }
 
-/* The points of an accepted step (t_prev, t] that are no samples still belong to the recorder's
- * envelope: its end, and for a method whose steps are long its middle on the interpolant (where
- * the dense output is cheap: one evaluation), as the cycle's extremes are taken (tracker.c),
- * unless a grid sample lies inside it already; the points join the envelope in time order. The
- * model is at the step's end. */
-static void record_step_points(dose_model_t *m, double t_prev, const double *y, int step_rc)
+/* An accepted step's end that is no sample is still a point of the recorder's envelope (the
+ * grid samples inside the step, on the interpolant, are points of it as samples). The model is
+ * at the step's end. */
+static void record_step_end(dose_model_t *m, const double *y, int step_rc)
 {
-    if (!dose_recorder_wants_points(m) || m->recorder->interval == 0.0) return;
+    if (step_rc == DOSE_ROOT || !dose_recorder_wants_points(m) || m->recorder->interval == 0.0) return;
     dose_sample_t sample;
-    const double interval = m->recorder->interval;
-    const double last_grid = dose_model_time_since_epoch(m, m->recorder_next_grid - interval);
-    if (m->long_steps && !(last_grid > t_prev)) { /* (a grid point inside is a dense point itself) */
-        double y_mid[DOSE_MODEL_MAX_STATES], t = m->t;
-        m->t = 0.5 * (t_prev + t);
-        if (dose_ode_dense(m->ode, m->t, y_mid) == DOSE_OK) {
-            m->ops->sample(m, y_mid, &sample);
-            dose_recorder_see(m, &sample);
-        }
-        m->t = t;
-    }
-    if (step_rc == DOSE_ROOT) return; /* the event is a sample */
     m->ops->sample(m, y, &sample);
     dose_recorder_see(m, &sample);
 }
@@ -444,7 +430,7 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
         m->ops->unpack(m, y, &m->plant);
         if (plant_is_finite(&m->plant)) loop->last_good = m->plant, loop->last_good_t = t, loop->last_good_mode = m->mode;
         dose_tracker_step(m, tracker, t_prev, t);
-        record_step_points(m, t_prev, y, step_rc);
+        record_step_end(m, y, step_rc);
         if (step_rc == DOSE_ROOT) {
             int which[DOSE_ODE_MAX_ROOTS];
             dose_ode_root_info(m->ode, which);

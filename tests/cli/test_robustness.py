@@ -90,18 +90,22 @@ class FigureMemory(TempDirTestCase):
                    "flows": ("Q1 (m^3/s)", 1e6), "flows2": ("Q2 (m^3/s)", 1e6),
                    "motor_torque": ("motor_torque (N*m)", 1.0)}
         with open(self.path("run.csv")) as f:
+            rows = sum(1 for _ in f) - 1
+        self.assertGreater(rows, 65536)  # more than the series holds (SERIES_FIGURE_LIMIT): thinned
+        # the extremes the figure must show: those of every accepted step (--sample 0), which the
+        # samples' envelopes hold, not only those of the grid's samples
+        r = self.dosesim("run", "--cycles", "300", "--sample", "0", "--csv", "steps.csv")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(self.path("steps.csv")) as f:
             reader = csv.reader(f)
             header = next(reader)
             index = {name: header.index(col) for name, (col, _) in columns.items()}
             lo = {name: math.inf for name in columns}
             hi = {name: -math.inf for name in columns}
-            rows = 0
             for row in reader:
-                rows += 1
                 for name, k in index.items():
                     v = float(row[k])
                     lo[name], hi[name] = min(lo[name], v), max(hi[name], v)
-        self.assertGreater(rows, 131072)  # more than the series holds (SERIES_FIGURE_LIMIT): thinned
         with open(self.path("run.svg")) as f:
             svg = f.read()
         # a panel runs to the next one (it holds groups of its own, such as the cycle labels)
