@@ -8,13 +8,17 @@ For each drive's default design, one cycle (the model going on from the last, as
   - observer: the way simulate() recorded before the recorder (libdose 1.1), a ctypes observer at
     the same interval copying each dose_sample_t into numpy chunks (one Python call and one
     memmove per sample), for the side by side.
-Each figure is the best of REPEAT rounds of ROUNDS cycles, the three interleaved.
+Each figure is the median of REPEAT x ROUNDS calls, each timed alone, in rounds of ROUNDS calls of
+each kind in turn: the median is the cost of a call whose arrays come from memory the process has
+used before; the first call of a round can pay several milliseconds more on a machine where
+fresh pages are slow to fault in (a cycle's record at 1e-4 s is 2.8 MB for the hydraulic drive).
 
 Run from the repository after `make`:
     python3 bench/simulate.py
 """
 import ctypes
 import os
+import statistics
 import sys
 import time
 
@@ -28,7 +32,7 @@ import dosing  # noqa: E402
 from dosing import _lib  # noqa: E402
 
 REPEAT = 5
-ROUNDS = 4
+ROUNDS = 10
 SAMPLE = 1e-4
 
 
@@ -56,11 +60,14 @@ def observer_simulate(model, interval, first=8192):
     return np.concatenate(chunks + [state["buf"][:state["n"]]])
 
 
-def time_per_cycle(fn):
-    t0 = time.perf_counter()
-    for _ in range(ROUNDS):
+def call_times(fn, n):
+    """The times of n calls of fn, each measured alone."""
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
         fn()
-    return (time.perf_counter() - t0) / ROUNDS
+        times.append(time.perf_counter() - t0)
+    return times
 
 
 def main():
@@ -69,11 +76,12 @@ def main():
     for drive in ("hydraulic", "cam"):
         plain, recorded, observed = dosing.Model(drive), dosing.Model(drive), dosing.Model(drive)
         n = recorded.simulate(cycles=1, sample=SAMPLE).n
-        best = {"run": float("inf"), "sim": float("inf"), "obs": float("inf")}
+        times = {"run": [], "sim": [], "obs": []}
         for _ in range(REPEAT):
-            best["run"] = min(best["run"], time_per_cycle(plain.run_cycle))
-            best["sim"] = min(best["sim"], time_per_cycle(lambda: recorded.simulate(cycles=1, sample=SAMPLE)))
-            best["obs"] = min(best["obs"], time_per_cycle(lambda: observer_simulate(observed, SAMPLE)))
+            times["run"] += call_times(plain.run_cycle, ROUNDS)
+            times["sim"] += call_times(lambda: recorded.simulate(cycles=1, sample=SAMPLE), ROUNDS)
+            times["obs"] += call_times(lambda: observer_simulate(observed, SAMPLE), ROUNDS)
+        best = {name: statistics.median(t) for name, t in times.items()}
         print("| %s | %d | %.3f | %.3f | %.2f | %.3f | %.2f |" % (
             drive, n, 1e3 * best["run"], 1e3 * best["sim"], best["sim"] / best["run"], 1e3 * best["obs"],
             best["obs"] / best["run"]))
