@@ -1,10 +1,11 @@
 /* The static memory the images place their model in (dose_model_init_in): no heap for the
- * library's objects. dose_model_size() is 9,288 bytes on both Cortex-M targets; the images
- * check it against this at run time. */
+ * library's objects. dose_model_size() is about 10,100 bytes on both Cortex-M targets (9,288
+ * before 1.2's recorder kept its envelope and a suspended run in the model); the images check it
+ * against this at run time. */
 #ifndef FIRMWARE_MODEL_MEMORY_H
 #define FIRMWARE_MODEL_MEMORY_H
 
-#define FIRMWARE_MODEL_BYTES 9728
+#define FIRMWARE_MODEL_BYTES 10752
 
 typedef union firmware_model_memory {
     double align;

@@ -15,7 +15,7 @@
 #define DOSE_DRIVE_PARAMS_DOUBLES 64
 #define DOSE_DRIVE_DATA_DOUBLES 32
 /* Room for a run the recorder suspended (recorder.h) */
-#define DOSE_SUSPENSION_DOUBLES 320
+#define DOSE_SUSPENSION_DOUBLES 50
 
 /* The shared derived constants (docs/model.md section 2, "Derived constants"); a drive keeps its own in
  * its data struct. */

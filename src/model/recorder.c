@@ -126,19 +126,29 @@ int dose_set_recorder(dose_model_t *m, dose_recorder_t *rec)
 
 static run_suspension_t *suspension(dose_model_t *m) { return (run_suspension_t *)(void *)m->suspended; }
 
-static void take_fingerprint(const dose_model_t *m, model_fingerprint_t *f)
+/* FNV-1a over the bytes of an object, going on from h. */
+static uint64_t hash_bytes(uint64_t h, const void *data, size_t n)
 {
-    memset(f, 0, sizeof *f);
-    f->t = m->t, f->u = m->u, f->clock_hi = m->clock_hi, f->clock_lo = m->clock_lo;
-    f->mode = m->mode, f->follows_defaults = m->follows_defaults;
-    memcpy(&f->plant, &m->plant, sizeof f->plant);
-    memcpy(&f->origin, &m->origin, sizeof f->origin);
-    memcpy(&f->params, &m->params, sizeof f->params);
-    memcpy(f->drive_params, m->drive_params, sizeof f->drive_params);
-    memcpy(f->drive_data, m->drive_data, sizeof f->drive_data);
-    memcpy(&f->run, &m->run, sizeof f->run);
-    memcpy(f->quiet_sign, m->quiet_sign, sizeof f->quiet_sign);
-    f->motor_hook = m->motor_hook, f->cam_hook = m->cam_hook, f->recorder = m->recorder;
+    const unsigned char *p = data;
+    for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * 1099511628211u;
+    return h;
+}
+
+#define HASH_OF(h, member) hash_bytes((h), &(member), sizeof(member))
+
+/* A hash of what a suspended run needs unchanged: the state, the clock, the parameters, the
+ * drive's data and the run's, the hooks and the recorder (a change to any of them, whatever
+ * call made it, abandons the run; 2^-64 is the chance that one goes unseen). */
+static uint64_t fingerprint(const dose_model_t *m)
+{
+    uint64_t h = 14695981039346656037u;
+    h = HASH_OF(h, m->t), h = HASH_OF(h, m->u), h = HASH_OF(h, m->clock_hi), h = HASH_OF(h, m->clock_lo);
+    h = HASH_OF(h, m->mode), h = HASH_OF(h, m->follows_defaults);
+    h = HASH_OF(h, m->plant), h = HASH_OF(h, m->origin), h = HASH_OF(h, m->params);
+    h = HASH_OF(h, m->drive_params), h = HASH_OF(h, m->drive_data), h = HASH_OF(h, m->run);
+    h = HASH_OF(h, m->quiet_sign), h = HASH_OF(h, m->motor_hook), h = HASH_OF(h, m->cam_hook);
+    h = HASH_OF(h, m->motor_user), h = HASH_OF(h, m->cam_user), h = HASH_OF(h, m->recorder);
+    return h;
 }
 
 void dose_suspend_run(dose_model_t *m, suspended_kind_t kind, double dt, double u, const run_loop_t *loop,
@@ -148,7 +158,7 @@ void dose_suspend_run(dose_model_t *m, suspended_kind_t kind, double dt, double 
     s->kind = kind, s->dt = dt, s->u = u;
     s->loop = *loop;
     s->tracker = *tracker;
-    take_fingerprint(m, &s->fingerprint);
+    s->fingerprint = fingerprint(m);
 }
 
 suspended_kind_t dose_suspended_kind(const dose_model_t *m)
@@ -161,10 +171,8 @@ int dose_resume_run(dose_model_t *m, suspended_kind_t kind, double dt, double u,
 {
     run_suspension_t *s = suspension(m);
     if (s->kind == SUSPENDED_NONE) return 0;
-    model_fingerprint_t now;
-    take_fingerprint(m, &now);
     const int same = s->kind == kind && (kind != SUSPENDED_STEP || (s->dt == dt && s->u == u)) &&
-                     memcmp(&now, &s->fingerprint, sizeof now) == 0;
+                     fingerprint(m) == s->fingerprint;
     if (same) *loop = s->loop, *tracker = s->tracker;
     s->kind = SUSPENDED_NONE;
     return same;

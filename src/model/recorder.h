@@ -40,27 +40,13 @@ typedef struct run_loop {
     double pending_t, pending_y[DOSE_MODEL_MAX_STATES];
 } run_loop_t;
 
-/* What must be as the suspension left it for the repeated call to go on. */
-typedef struct model_fingerprint {
-    double t, u, clock_hi, clock_lo;
-    int mode, follows_defaults;
-    plant_state_t plant, origin;
-    model_params_t params;
-    double drive_params[DOSE_DRIVE_PARAMS_DOUBLES];
-    double drive_data[DOSE_DRIVE_DATA_DOUBLES];
-    run_context_t run;
-    signed char quiet_sign[DOSE_MODEL_MAX_ROOTS];
-    dose_motor_fn motor_hook;
-    dose_cam_fn cam_hook;
-    dose_recorder_t *recorder;
-} model_fingerprint_t;
-
 typedef struct run_suspension {
     suspended_kind_t kind;
     double dt, u; /* dose_step's arguments */
     run_loop_t loop;
     cycle_tracker_t tracker;
-    model_fingerprint_t fingerprint;
+    /* what must be as the suspension left it for the repeated call to go on (recorder.c) */
+    uint64_t fingerprint;
 } run_suspension_t;
 
 /* the suspension fits into the model's storage for it (a C99 compile-time check) */
