@@ -47,6 +47,32 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     return 0;
 }
 
+/* A cycle recorded into static arrays of 8 samples with their envelope (dose_set_recorder),
+ * drained at every DOSE_FULL: the samples' count, the grid's and the envelope's supply-flow peak. */
+static void record_cycle(dose_model_t *m)
+{
+    static dose_sample_t samples[8], lo[8], hi[8];
+    dose_recorder_t rec = {sizeof rec, sizeof(dose_sample_t), 1e-3, samples, lo, hi, 1, 0, 0};
+    print_outcome(m, "dose_set_recorder with capacity 1", dose_set_recorder(m, &rec));
+    rec.capacity = 8;
+    print_outcome(m, "dose_set_recorder", dose_set_recorder(m, &rec));
+    double q_grid = 0.0, q_peak = 0.0;
+    unsigned long fulls = 0;
+    int rc;
+    while ((rc = dose_run_cycle(m, NULL)) == DOSE_FULL || rec.count > 0) {
+        for (size_t k = 0; k < rec.count; k++) {
+            if (samples[k].q_supply > q_grid) q_grid = samples[k].q_supply;
+            if (hi[k].q_supply > q_peak) q_peak = hi[k].q_supply;
+        }
+        rec.count = 0;
+        if (rc != DOSE_FULL) break;
+        fulls++;
+    }
+    printf("recorded cycle -> %d: %llu samples, %lu times full, supply flow peak %a (grid %a)\n", rc,
+           (unsigned long long)rec.total, fulls, q_peak, q_grid);
+    dose_set_recorder(m, NULL);
+}
+
 int main(void)
 {
     if (dose_model_size() > sizeof memory.bytes) {
@@ -98,6 +124,7 @@ int main(void)
         set_number(m, "solver.max_steps", 100000.0);
         int rc = dose_run_cycle(m, &cycle);
         printf("dose_run_cycle -> %d, v_delivered %a, duration %a\n", rc, cycle.v_delivered, cycle.duration);
+        record_cycle(m);
     }
     return failures;
 }
