@@ -345,6 +345,43 @@ static void test_stiff_runs_use_the_analytic_jacobian(void **state)
     }
 }
 
+/* The stages of a step that crosses a phase end evaluate the law past it: there the cam's own
+ * law holds (the phase the angle falls in), not the segment's polynomial continued, in either
+ * direction of turning. */
+static void test_cam_law_past_the_phase_end_is_the_next_phase(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_CAM);
+    const double pi = 3.14159265358979323846, rise = pi - 0.5, stroke = get_or_fail(m, "plunger.stroke");
+    set_or_fail(m, "cam.rise", rise);
+    set_or_fail(m, "cam.dwell_top", 0.5);
+    double s[3], want[3];
+    /* in the rise, turning forward: past its end the dwell at the top, then the return */
+    dose_cam_locate_phase(m, 0.3, 1);
+    assert_int_equal(cam_data(m)->phase, CAM_PHASE_RISE);
+    assert_int_equal(dose_cam_profile(m, rise + 0.2, s), 0);
+    assert_true(s[0] == stroke && s[1] == 0.0 && s[2] == 0.0);
+    assert_int_equal(dose_cam_profile(m, rise + 0.6, s), 0);
+    dose_cam_phase_profile(CAM_POLY7, CAM_PHASE_RETURN, stroke, pi, 0.1 / pi, want);
+    for (int k = 0; k < 3; k++) assert_close(s[k], want[k], 1e-12);
+    /* the continued rise polynomial would have the plunger elsewhere */
+    dose_cam_phase_profile(CAM_POLY7, CAM_PHASE_RISE, stroke, rise, 1.0 + 0.6 / rise, want);
+    assert_true(fabs(want[0] - s[0]) > 1e-3 * stroke);
+    /* inside the phase nothing changes */
+    assert_int_equal(dose_cam_profile(m, 1.0, s), 0);
+    dose_cam_phase_profile(CAM_POLY7, CAM_PHASE_RISE, stroke, rise, 1.0 / rise, want);
+    for (int k = 0; k < 3; k++) assert_true(s[k] == want[k]);
+    /* in the return, turning backward: before its start the dwell, then the rise */
+    dose_cam_locate_phase(m, pi + 0.3, -1);
+    assert_int_equal(cam_data(m)->phase, CAM_PHASE_RETURN);
+    assert_int_equal(dose_cam_profile(m, rise + 0.1, s), 0);
+    assert_true(s[0] == stroke && s[1] == 0.0 && s[2] == 0.0);
+    assert_int_equal(dose_cam_profile(m, rise - 0.2, s), 0);
+    dose_cam_phase_profile(CAM_POLY7, CAM_PHASE_RISE, stroke, rise, (rise - 0.2) / rise, want);
+    for (int k = 0; k < 3; k++) assert_close(s[k], want[k], 1e-12);
+    dose_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -354,6 +391,7 @@ int main(void)
         cmocka_unit_test(test_cam_jacobian_matches_differences),
         cmocka_unit_test(test_cam_jacobian_with_hooks),
         cmocka_unit_test(test_valve_entries_near_the_kink),
+        cmocka_unit_test(test_cam_law_past_the_phase_end_is_the_next_phase),
         cmocka_unit_test(test_jacobian_reports_a_failing_hook),
         cmocka_unit_test(test_stiff_runs_use_the_analytic_jacobian),
     };

@@ -334,7 +334,16 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
     int last_good_mode = m->mode;
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
-        int step_rc = dose_ode_step(m->ode, t_end, &t, y);
+        /* the budget counts attempts, rejected ones too: a step that needs more than are left
+         * stops before the attempt that would exceed it */
+        dose_ode_stats_t used = {sizeof used, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+        dose_ode_get_stats(m->ode, &used);
+        int step_rc = used.nsteps < max_steps ? dose_ode_set_max_steps(m->ode, max_steps - used.nsteps) : DOSE_EMAXSTEPS;
+        if (step_rc == DOSE_OK) step_rc = dose_ode_step(m->ode, t_end, &t, y);
+        if (step_rc == DOSE_EMAXSTEPS) {
+            rc = budget_used_up(m, run->control, t_end);
+            break;
+        }
         if (step_rc < 0) {
             /* y is the last good point, which the model holds already (unpacking it again would
              * evaluate a cam hook that may fail there now, writing NaN into x) */

@@ -48,8 +48,9 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
             return dose_model_fail(m, DOSE_ECALLBACK, "cam hook returned a non-finite value at phi = %g rad", phi_rev);
         return 0;
     }
-    dose_cam_phase_profile((int)cp->law, cd->phase, p->plunger_stroke, cd->phase_length[cd->phase],
-                           dose_cam_phase_tau(m, phi), s);
+    int phase;
+    double tau = dose_cam_phase_at(m, phi, &phase);
+    dose_cam_phase_profile((int)cp->law, phase, p->plunger_stroke, cd->phase_length[phase], tau, s);
     return 0;
 }
 
@@ -59,8 +60,7 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
  * phase: the law continued past its end turns back, at tau = -1e-16 a velocity of -1e-46 m/s,
  * which the stiff method's valve slopes (jacobian_elements.c) read as the plunger drawing back (the
  * first step then passed the displaced liquid back through the supply valve, the dose 8e-5
- * short). Past the far end the law is continued: the stages of the step that crosses it, which
- * the phase-end root cuts. */
+ * short). */
 double dose_cam_phase_tau(const dose_model_t *m, double phi)
 {
     const cam_data_t *cd = cam_data(m);
@@ -78,6 +78,42 @@ static int cam_next_phase(const dose_model_t *m, int phase, int step)
         if (cd->phase_length[candidate] > 0.0) return candidate;
     }
     return phase;
+}
+
+/* Past the far end of the segment's phase (where the stages of the step that crosses it, which
+ * the phase-end root cuts, evaluate the law) the cam's own law holds: the phase phi falls in, not
+ * the segment's polynomial continued. The continued poly7 rises without bound past tau = 1 (the
+ * chamber of a rise's last step then saw pressures of 1e10 Pa in its stages, and the step landed
+ * 200 tolerances off: bench/README.md, "The cam's outlier cycles"). The segment's friction sign
+ * and shaft direction stay frozen: only the lift is the true one. */
+double dose_cam_phase_at(const dose_model_t *m, double phi, int *phase)
+{
+    const cam_data_t *cd = cam_data(m);
+    double tau = dose_cam_phase_tau(m, phi);
+    *phase = cd->phase;
+    if (cd->direction > 0 && tau > 1.0) {
+        double start = cd->phase_start_abs + cd->phase_length[cd->phase];
+        int k = cam_next_phase(m, cd->phase, +1);
+        for (int n = 0; n < 8 && phi - start >= cd->phase_length[k]; n++) {
+            start += cd->phase_length[k];
+            k = cam_next_phase(m, k, +1);
+        }
+        *phase = k;
+        tau = (phi - start) / cd->phase_length[k];
+        return tau < 1.0 ? tau : 1.0; /* more than two turns past: the last phase's end */
+    }
+    if (cd->direction < 0 && tau < 0.0) {
+        int k = cam_next_phase(m, cd->phase, -1);
+        double start = cd->phase_start_abs - cd->phase_length[k];
+        for (int n = 0; n < 8 && phi < start; n++) {
+            k = cam_next_phase(m, k, -1);
+            start -= cd->phase_length[k];
+        }
+        *phase = k;
+        tau = (phi - start) / cd->phase_length[k];
+        return tau > 0.0 ? tau : 0.0;
+    }
+    return tau;
 }
 
 void dose_cam_locate_phase(dose_model_t *m, double phi, int dir)

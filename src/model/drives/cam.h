@@ -40,6 +40,9 @@ static inline cam_data_t *cam_data_mut(dose_model_t *m) { return dose_own_data(m
 int dose_cam_profile(const dose_model_t *m, double phi, double s[3]);
 /* The fraction tau of the segment's phase at phi for the built-in laws. */
 double dose_cam_phase_tau(const dose_model_t *m, double phi);
+/* The phase that phi lies in, from the segment's phase on in its direction, and its fraction tau
+ * there (the segment's phase and dose_cam_phase_tau's tau while phi is inside it). */
+double dose_cam_phase_at(const dose_model_t *m, double phi, int *phase);
 /* Locate the cam phase that phi (absolute) lies in, for motion in direction dir (+1/-1). */
 void dose_cam_locate_phase(dose_model_t *m, double phi, int dir);
 /* The cam's pressure angle alpha for a lift s, s', s'' (docs/model.md section 5, "Cam drive"). */

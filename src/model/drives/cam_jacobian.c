@@ -31,8 +31,10 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
     const cam_data_t *cd = cam_data(m);
     double beta = cd->phase_length[cd->phase];
     if (!((int)cp->law == CAM_USER && m->cam_hook != NULL)) { /* as dose_cam_profile decides */
-        double sign = cd->phase == CAM_PHASE_RISE ? 1.0 : cd->phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
-        double tau = dose_cam_phase_tau(m, phi);
+        int phase;
+        double tau = dose_cam_phase_at(m, phi, &phase);
+        double sign = phase == CAM_PHASE_RISE ? 1.0 : phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
+        beta = cd->phase_length[phase];
         *s3 = sign == 0.0 ? 0.0 : sign * p->plunger_stroke * lift_third((int)cp->law, tau) / (beta * beta * beta);
         return 0;
     }
