@@ -4,6 +4,7 @@
  * Then many cycles in a row per stiff method (a sweep's view): the mean cost, the median and the
  * worst cycle's steps, the outliers, and how much the dose varies between cycles that should be
  * alike. `--many` prints only that second table. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,16 +62,41 @@ static int by_value(const void *a, const void *b)
 }
 
 /* n cycles in a row on one model: mean cycles/s and steps, the median and the worst cycle's
- * steps, how many cycles take more than 1.5 times the median (the outliers), and the spread
- * (max - min) / max of the dose over the cycles after the first. */
+ * steps (and the 90th percentile's), how many cycles take more than 1.5 times the median (the outliers), the spread
+ * (max - min) / max of the dose over the cycles after the first, and the mean relative error of
+ * the dose against the same cycles by Rodas5P at rtol 1e-10 (reference_doses). */
 #define MANY_MAX 100
+#define REFERENCE_RTOL 1e-10
+static double reference_dose[2][MANY_MAX];
+static int reference_cycles[2];
+
+/* the reference cycles of the drive, once: n cycles in a row by Rodas5P at REFERENCE_RTOL */
+static const double *reference_doses(int drive, int n)
+{
+    if (reference_cycles[drive] >= n) return reference_dose[drive];
+    dose_model_t *m = new_model(drive, "rodas5p", REFERENCE_RTOL);
+    if (m == NULL) return NULL;
+    int k;
+    for (k = 0; k < n; k++) {
+        dose_cycle_t c;
+        memset(&c, 0, sizeof c);
+        c.size = sizeof c;
+        if (dose_run_cycle(m, &c) != DOSE_OK) break;
+        reference_dose[drive][k] = c.v_delivered;
+    }
+    dose_model_free(m);
+    reference_cycles[drive] = k;
+    return k >= n ? reference_dose[drive] : NULL;
+}
+
 static void bench_many(int drive, const char *method, double rtol, int n)
 {
     dose_model_t *m = new_model(drive, method, rtol);
     if (m == NULL) return;
     if (n > MANY_MAX) n = MANY_MAX;
+    const double *reference = reference_doses(drive, n);
     unsigned long long steps = 0, worst = 0, per_cycle[MANY_MAX];
-    double dose_min = 0.0, dose_max = 0.0, t0 = now();
+    double dose[MANY_MAX], dose_min = 0.0, dose_max = 0.0, t0 = now();
     int k, rc = DOSE_OK;
     for (k = 0; k < n && rc == DOSE_OK; k++) {
         dose_cycle_t c;
@@ -79,6 +105,7 @@ static void bench_many(int drive, const char *method, double rtol, int n)
         rc = dose_run_cycle(m, &c);
         steps += c.nsteps;
         per_cycle[k] = c.nsteps;
+        dose[k] = c.v_delivered;
         if (c.nsteps > worst) worst = c.nsteps;
         if (k == 1 || (k > 1 && c.v_delivered < dose_min)) dose_min = c.v_delivered;
         if (k == 1 || (k > 1 && c.v_delivered > dose_max)) dose_max = c.v_delivered;
@@ -88,12 +115,15 @@ static void bench_many(int drive, const char *method, double rtol, int n)
         printf("%-9s %-7s %7.0e  FAILED in cycle %d: %s\n", drive ? "hydraulic" : "cam", method, rtol, k,
                dose_last_error(m));
     } else {
+        double error = 0.0;
+        for (k = 0; k < n && reference != NULL; k++) error += fabs(dose[k] - reference[k]) / reference[k];
         qsort(per_cycle, (size_t)n, sizeof per_cycle[0], by_value);
-        unsigned long long median = per_cycle[n / 2];
+        unsigned long long median = per_cycle[n / 2], p90 = per_cycle[(9 * n) / 10];
         int outliers = 0;
         for (k = 0; k < n; k++) outliers += 2 * per_cycle[k] > 3 * median;
-        printf("%-9s %-7s %7.0e %7d %10.1f %10.1f %7llu %8llu %8d %10.1e\n", drive ? "hydraulic" : "cam", method, rtol,
-               n, n / elapsed, (double)steps / n, median, worst, outliers, (dose_max - dose_min) / dose_max);
+        printf("%-9s %-7s %7.0e %7d %10.1f %10.1f %7llu %7llu %8llu %8d %10.1e %10.1e\n", drive ? "hydraulic" : "cam",
+               method, rtol, n, n / elapsed, (double)steps / n, median, p90, worst, outliers, (dose_max - dose_min) / dose_max,
+               reference != NULL ? error / n : NAN);
     }
     dose_model_free(m);
 }
@@ -115,8 +145,8 @@ int main(int argc, char **argv)
 
     static const double sweep_rtols[] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
     printf("\nmany cycles in a row on one model\n");
-    printf("%-9s %-7s %7s %7s %10s %10s %7s %8s %8s %10s\n", "drive", "method", "rtol", "cycles", "cycles/s",
-           "steps", "median", "worst", ">1.5x", "dose spread");
+    printf("%-9s %-7s %7s %7s %10s %10s %7s %7s %8s %8s %10s %10s\n", "drive", "method", "rtol", "cycles", "cycles/s",
+           "steps", "median", "p90", "worst", ">1.5x", "dose spread", "dose error");
     for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++)
         for (size_t r = 0; r < sizeof sweep_rtols / sizeof sweep_rtols[0]; r++) {
             if (drive == DOSE_DRIVE_HYDRAULIC && r % 2 == 1) continue; /* 1e-4, 1e-6, 1e-8 */
