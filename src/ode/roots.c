@@ -339,26 +339,26 @@ static int piece_candidates(struct dose_ode *ode, double a, double b, int b_is_e
         int found;
         double tneg, gneg;
 
-        const double lo = r->woken[i] ? r->wake_t : a;
         if (s == 0)
             continue; /* inactive: wakes up at the first nonzero sample */
-        if (gb == 0.0 && r->g_left[i] == 0.0)
-            continue; /* still exactly on the 0 it landed on at its root: no new crossing */
-        if (sgn(gb) != s) { /* crossed (or landed on 0) */
+        if (s * gb <= 0.0) { /* crossed (or landed on 0) */
+            if (gb == 0.0 && r->g_left[i] == 0.0)
+                continue; /* still exactly on the 0 it landed on at its root: no new crossing */
             if (allowed(ode, i, -s)) {
-                k->i = i, k->lo = lo, k->hi = b, k->clo = s * r->g_left[i], k->chi = s * gb;
-                k->sg = s, k->dir = -s;
+                k->i = i, k->lo = r->woken[i] ? r->wake_t : a, k->hi = b, k->clo = s * r->g_left[i];
+                k->chi = s * gb, k->sg = s, k->dir = -s;
                 ++*ncand;
             }
             continue;
         }
-        if (!allowed(ode, i, -s) && !allowed(ode, i, s))
+        /* the same sign at both ends, the common case first: samples clear of zero */
+        if (window != NULL && clear_of_zero(s, window[0][i], window[1][i], window[2][i]))
             continue;
         if (r->woken[i])
             continue; /* a dip right after its zero at the start is not told from that zero */
-        if (window != NULL && clear_of_zero(s, window[0][i], window[1][i], window[2][i]))
+        if (!allowed(ode, i, -s) && !allowed(ode, i, s))
             continue;
-        /* same sign at both ends: a dip between them? */
+        /* a dip between them? */
         if (!r->dg_left_known) {
             if ((rc = probe(ode, a, delta, 0, r->g_left, r->dg_left)) != 0)
                 return rc;
