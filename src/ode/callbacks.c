@@ -9,21 +9,14 @@
 #include "ode/ode_internal.h"
 
 /* x * 0 is 0 for every finite x and NaN for a NaN or an infinity: one multiply-add per value
- * and no branch (this runs after every evaluation). Four sums at a time: the loop's own
- * counting was as many instructions as the test. */
+ * and no branch (this runs after every evaluation). */
 static int all_finite(const double *v, size_t n)
 {
-    double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0;
-    size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-        p0 += v[i] * 0.0;
-        p1 += v[i + 1] * 0.0;
-        p2 += v[i + 2] * 0.0;
-        p3 += v[i + 3] * 0.0;
-    }
-    for (; i < n; i++)
-        p0 += v[i] * 0.0;
-    return (p0 + p1) + (p2 + p3) == 0.0;
+    double probe = 0.0;
+    size_t i;
+    for (i = 0; i < n; i++)
+        probe += v[i] * 0.0;
+    return probe == 0.0;
 }
 
 /* t is internal (ode_internal.h): the callbacks see the caller's time. */
