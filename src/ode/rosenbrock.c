@@ -188,10 +188,11 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
     return 0;
 }
 
-/* k = E^-1 r for one stage (r in k on entry): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A).
+/* k = E^-1 r for one stage, r = k + f on entry (the sums over the earlier stages in k, the
+ * stage's f added as it is gathered): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A).
  * Instantiated per small m like the LU solve: the unknowns stay in registers. */
 static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size_t m, double hgamma,
-                                                double *restrict k, double *restrict v)
+                                                double *restrict k, const double *restrict f, double *restrict v)
 {
     const size_t n = ode->n;
     const int *restrict rows = ode->pivots, *restrict order = ode->active;
@@ -199,11 +200,11 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
     size_t a, q;
     ODE_UNROLL
     for (a = 0; a < m; a++)
-        v[a] = k[rows[a]];
+        v[a] = k[rows[a]] + f[rows[a]];
     dose_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
         const double *restrict row = jqa + (q - m) * m;
-        double s = k[order[q]];
+        double s = k[order[q]] + f[order[q]];
         ODE_UNROLL
         for (a = 0; a < m; a++)
             s += row[a] * v[a];
@@ -217,11 +218,11 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
 #define SOLVE_FIXED(M)                                                                          \
     case M: {                                                                                   \
         double v[M];                                                                            \
-        solve_partitioned(ode, M, hgamma, k, v);                                                \
+        solve_partitioned(ode, M, hgamma, k, f, v);                                             \
         return;                                                                                 \
     }
 
-static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
+static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k, const double *restrict f)
 {
     switch (ode->method_state.rosenbrock.nactive) {
     SOLVE_FIXED(1)
@@ -233,14 +234,15 @@ static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
     SOLVE_FIXED(7)
     SOLVE_FIXED(8)
     default:
-        solve_partitioned(ode, ode->method_state.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
+        solve_partitioned(ode, ode->method_state.rosenbrock.nactive, hgamma, k, f, ode->stage[KA]);
     }
 }
 
 /* The stages of one attempt, for a tableau of ns stages; E is factored. Instantiated for each
- * method's stage count, so that the loops over the stages unroll. */
+ * method's stage count, so that the loops over the stages unroll, and with and without the
+ * h d_i df/dt terms (with_fx 0: an autonomous problem, whose df/dt is 0). */
 static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_tableau_t *tab, const int ns,
-                                    double h)
+                                    const int with_fx, double h)
 {
     const size_t n = ode->n;
     const double t = ode->t, hgamma = h * tab->gamma, inv_h = 1.0 / h;
@@ -256,18 +258,34 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
         double ch[ROS_MAX_STAGES] = {0};
         double *restrict ki = kall + (size_t)i * n;
         const double *restrict fi = ode->f;
+        ODE_UNROLL
+        for (j = 0; j < i; j++)
+            ch[j] = tab->c[i][j] * inv_h;
+        /* The sums over the earlier stages, the stage value's and the right side's in one pass
+         * (each k_j read once); f of this stage is added last, in the solve. */
         if (i >= tab->chained) { /* the previous stage value (in yn) plus its increment */
             const double *restrict kp = kall + (size_t)(i - 1) * n;
-            for (c = 0; c < n; c++)
-                yn[c] += kp[c];
-        } else if (i > 0) {
-            /* component by component: the sums stay in registers */
             for (c = 0; c < n; c++) {
-                double sum = y[c];
+                double sum = with_fx ? hd * fx[c] : 0.0;
+                yn[c] += kp[c];
                 ODE_UNROLL
                 for (j = 0; j < i; j++)
-                    sum += tab->a[i][j] * kall[(size_t)j * n + c];
-                yn[c] = sum;
+                    sum += ch[j] * kall[(size_t)j * n + c];
+                ki[c] = sum;
+            }
+        } else {
+            /* component by component: the sums stay in registers */
+            for (c = 0; c < n; c++) {
+                double value = y[c], sum = with_fx ? hd * fx[c] : 0.0;
+                ODE_UNROLL
+                for (j = 0; j < i; j++) {
+                    const double kj = kall[(size_t)j * n + c];
+                    value += tab->a[i][j] * kj;
+                    sum += ch[j] * kj;
+                }
+                if (i > 0)
+                    yn[c] = value;
+                ki[c] = sum;
             }
         }
         if (i > 0) {
@@ -275,18 +293,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
                 return rc;
             fi = dy;
         }
-        ODE_UNROLL
-        for (j = 0; j < i; j++)
-            ch[j] = tab->c[i][j] * inv_h;
-        /* f of this stage last: the sum over the earlier stages is ready before it is */
-        for (c = 0; c < n; c++) {
-            double sum = hd * fx[c];
-            ODE_UNROLL
-            for (j = 0; j < i; j++)
-                sum += ch[j] * kall[(size_t)j * n + c];
-            ki[c] = sum + fi[c];
-        }
-        stage_solve(ode, hgamma, ki);
+        stage_solve(ode, hgamma, ki, fi);
     }
     return 0;
 }
@@ -325,7 +332,10 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
     s->nsing = 0;
 
     /* rosenbrock_tableaus.c: every tableau has 6 or 8 stages */
-    rc = tab->stages == 6 ? stages(ode, tab, 6, h) : stages(ode, tab, ROS_MAX_STAGES, h);
+    if (ode->autonomous) /* df/dt = 0: its terms left out (they add zeros) */
+        rc = tab->stages == 6 ? stages(ode, tab, 6, 0, h) : stages(ode, tab, ROS_MAX_STAGES, 0, h);
+    else
+        rc = tab->stages == 6 ? stages(ode, tab, 6, 1, h) : stages(ode, tab, ROS_MAX_STAGES, 1, h);
     if (rc != 0)
         return rc;
 
