@@ -36,7 +36,8 @@
  *
  * Workspace: all in the integrator's block (stage[0 .. s-1] = k_1 .. k_s, then fx, a scratch
  * vector and the A part of a stage; ynew holds the stage values; jacobian; lu holds the
- * factors of E_AA, m x m, followed by J_QA, (n - m) x m; pivots = the state behind each row of
+ * factors of E_AA, m x m, followed by J_QA's nonzero entries (sparse_jqa: values, row starts,
+ * columns; within the n x n block, as m + 2 <= 2 n); pivots = the state behind each row of
  * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
  */
 #include <math.h>
@@ -148,20 +149,69 @@ static void rosenbrock_partition(struct dose_ode *ode)
     ode->method_state.rosenbrock.nactive = m;
 }
 
-/* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
- * composed with the partition: pivots[r] is the state whose equation is row r of P E_AA.
- * Returns 0, ODE_NONFINITE when J has a NaN or an infinity (a user's Jacobian may: the copies
- * are every entry of J outside Q's columns, which are zero, and x * 0 is 0 for every finite x
- * and NaN otherwise), or ODE_RECOVER when E_AA is singular. */
+/* Where J_QA's nonzero entries are kept, after the factors of E_AA in lu (rosenbrock.c's
+ * header, "Workspace"): their values row by row, room for (n - m) m of them, then as ints the
+ * start of each row's entries (n - m + 1) and the column (in A's order) of each entry. The
+ * rows of Q are the integrals' (a volume's, an energy's: one or two entries of m each), so
+ * the stage solves' k_Q = hgamma (r_Q + J_QA k_A) reads only those. */
+typedef struct {
+    double *values;
+    int *starts, *columns;
+} sparse_jqa_t;
+
+static sparse_jqa_t sparse_jqa(const struct dose_ode *ode)
+{
+    const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
+    sparse_jqa_t j;
+    j.values = ode->lu + m * m;
+    j.starts = (int *)(void *)(j.values + (n - m) * m);
+    j.columns = j.starts + (n - m + 1);
+    return j;
+}
+
+/* J_QA's nonzero entries from J, once per Jacobian. Returns 0, or ODE_NONFINITE when J has a
+ * NaN or an infinity there (x * 0 is 0 for every finite x and NaN otherwise). */
+static int split_jacobian(struct dose_ode *ode)
+{
+    const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
+    const double *jac = ode->jacobian;
+    const int *order = ode->active;
+    const sparse_jqa_t j = sparse_jqa(ode);
+    double finite_probe = 0.0;
+    size_t b, q;
+    int count = 0;
+    if (m == n)
+        return 0; /* no Q: nothing to keep (and no room past the factors) */
+    for (q = m; q < n; q++) {
+        const double *row = jac + (size_t)order[q] * n;
+        j.starts[q - m] = count;
+        for (b = 0; b < m; b++) {
+            const double entry = row[order[b]];
+            finite_probe += entry * 0.0;
+            if (entry != 0.0) {
+                j.values[count] = entry;
+                j.columns[count] = (int)b;
+                count++;
+            }
+        }
+    }
+    j.starts[n - m] = count;
+    return finite_probe != 0.0 ? ODE_NONFINITE : 0;
+}
+
+/* E_AA = I / (h gamma) - J_AA into lu (m x m); factor E_AA. The pivots end up composed with
+ * the partition: pivots[r] is the state whose equation is row r of P E_AA. Returns 0,
+ * ODE_NONFINITE when J_AA has a NaN or an infinity (a user's Jacobian may; J_QA is checked by
+ * split_jacobian), or ODE_RECOVER when E_AA is singular. */
 static int iteration_matrix(struct dose_ode *ode, double fac)
 {
     const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
     const double *jac = ode->jacobian;
     const int *order = ode->active;
     int *rows = ode->pivots;
-    double *lu = ode->lu, *jqa = ode->lu + m * m;
+    double *lu = ode->lu;
     double finite_probe = 0.0;
-    size_t a, b, q;
+    size_t a, b;
     for (a = 0; a < m; a++) {
         const double *row = jac + (size_t)order[a] * n;
         for (b = 0; b < m; b++) {
@@ -170,14 +220,6 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
             finite_probe += entry * 0.0;
         }
         lu[a * m + a] += fac;
-    }
-    for (q = m; q < n; q++) {
-        const double *row = jac + (size_t)order[q] * n;
-        for (b = 0; b < m; b++) {
-            const double entry = row[order[b]];
-            jqa[(q - m) * m + b] = entry;
-            finite_probe += entry * 0.0;
-        }
     }
     if (finite_probe != 0.0)
         return ODE_NONFINITE;
@@ -196,18 +238,18 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
 {
     const size_t n = ode->n;
     const int *restrict rows = ode->pivots, *restrict order = ode->active;
-    const double *restrict lu = ode->lu, *restrict jqa = ode->lu + m * m;
+    const double *restrict lu = ode->lu;
+    const sparse_jqa_t jqa = sparse_jqa(ode);
     size_t a, q;
+    int e;
     ODE_UNROLL
     for (a = 0; a < m; a++)
         v[a] = k[rows[a]] + f[rows[a]];
     dose_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
-        const double *restrict row = jqa + (q - m) * m;
         double s = k[order[q]] + f[order[q]];
-        ODE_UNROLL
-        for (a = 0; a < m; a++)
-            s += row[a] * v[a];
+        for (e = jqa.starts[q - m]; e < jqa.starts[q - m + 1]; e++)
+            s += jqa.values[e] * v[jqa.columns[e]];
         k[order[q]] = hgamma * s;
     }
     ODE_UNROLL
@@ -315,6 +357,10 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
         if ((rc = rosenbrock_jacobian(ode)) != 0)
             return rc;
         rosenbrock_partition(ode);
+        if (split_jacobian(ode) != 0) { /* not kept: a later call evaluates J anew */
+            ode->stats.ndecomp++;
+            return DOSE_ENONFINITE;
+        }
         s->jac_valid = 1;
     }
 
