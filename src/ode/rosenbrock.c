@@ -36,8 +36,8 @@
  *
  * Workspace: all in the integrator's block (stage[0 .. s-1] = k_1 .. k_s, then fx, a scratch
  * vector and the A part of a stage; ynew holds the stage values; jacobian; lu holds the
- * factors of E_AA, m x m, followed by J_QA's nonzero entries (sparse_jqa: values, row starts,
- * columns; within the n x n block, as m + 2 <= 2 n); pivots = the state behind each row of
+ * factors of E_AA, m x m, followed by J_QA, dense ((n - m) x m) or its nonzero entries
+ * (sparse_jqa: values, row starts, columns; within the n x n block, as m + 2 <= 2 n); pivots = the state behind each row of
  * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
  */
 #include <math.h>
@@ -149,19 +149,23 @@ static void rosenbrock_partition(struct dose_ode *ode)
     ode->method_state.rosenbrock.nactive = m;
 }
 
-/* Where J_QA's nonzero entries are kept, after the factors of E_AA in lu (rosenbrock.c's
- * header, "Workspace"): their values row by row, room for (n - m) m of them, then as ints the
- * start of each row's entries (n - m + 1) and the column (in A's order) of each entry. The
- * rows of Q are the integrals' (a volume's, an energy's: one or two entries of m each), so
- * the stage solves' k_Q = hgamma (r_Q + J_QA k_A) reads only those. */
+/* J_QA is kept after the factors of E_AA in lu, once per Jacobian. With m below
+ * SPARSE_QA_MIN it is dense, (n - m) x m, and the stage solves' product k_Q = hgamma (r_Q +
+ * J_QA k_A) unrolls over its rows; from SPARSE_QA_MIN on only its nonzero entries are kept:
+ * their values row by row (room for (n - m) m of them), then as ints the start of each row's
+ * entries (n - m + 1) and the column (in A's order) of each entry. The rows of Q are the
+ * integrals' (a volume's, an energy's: one or two entries of m each); in callgrind the sparse
+ * rows saved 1.2% of a hydraulic cycle (m up to 5) and cost 0.7% of a cam cycle (m up to 3). */
+#define SPARSE_QA_MIN 4
+
 typedef struct {
     double *values;
     int *starts, *columns;
 } sparse_jqa_t;
 
-static sparse_jqa_t sparse_jqa(const struct dose_ode *ode)
+static sparse_jqa_t sparse_jqa(const struct dose_ode *ode, size_t m)
 {
-    const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
+    const size_t n = ode->n;
     sparse_jqa_t j;
     j.values = ode->lu + m * m;
     j.starts = (int *)(void *)(j.values + (n - m) * m);
@@ -169,14 +173,14 @@ static sparse_jqa_t sparse_jqa(const struct dose_ode *ode)
     return j;
 }
 
-/* J_QA's nonzero entries from J, once per Jacobian. Returns 0, or ODE_NONFINITE when J has a
- * NaN or an infinity there (x * 0 is 0 for every finite x and NaN otherwise). */
+/* J_QA from J, dense or sparse as m says. Returns 0, or ODE_NONFINITE when J has a NaN or an
+ * infinity there (x * 0 is 0 for every finite x and NaN otherwise). */
 static int split_jacobian(struct dose_ode *ode)
 {
     const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
     const double *jac = ode->jacobian;
     const int *order = ode->active;
-    const sparse_jqa_t j = sparse_jqa(ode);
+    const sparse_jqa_t j = sparse_jqa(ode, m);
     double finite_probe = 0.0;
     size_t b, q;
     int count = 0;
@@ -184,6 +188,13 @@ static int split_jacobian(struct dose_ode *ode)
         return 0; /* no Q: nothing to keep (and no room past the factors) */
     for (q = m; q < n; q++) {
         const double *row = jac + (size_t)order[q] * n;
+        if (m < SPARSE_QA_MIN) {
+            for (b = 0; b < m; b++) {
+                j.values[(q - m) * m + b] = row[order[b]];
+                finite_probe += row[order[b]] * 0.0;
+            }
+            continue;
+        }
         j.starts[q - m] = count;
         for (b = 0; b < m; b++) {
             const double entry = row[order[b]];
@@ -195,7 +206,8 @@ static int split_jacobian(struct dose_ode *ode)
             }
         }
     }
-    j.starts[n - m] = count;
+    if (m >= SPARSE_QA_MIN)
+        j.starts[n - m] = count;
     return finite_probe != 0.0 ? ODE_NONFINITE : 0;
 }
 
@@ -239,7 +251,7 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
     const size_t n = ode->n;
     const int *restrict rows = ode->pivots, *restrict order = ode->active;
     const double *restrict lu = ode->lu;
-    const sparse_jqa_t jqa = sparse_jqa(ode);
+    const sparse_jqa_t jqa = sparse_jqa(ode, m);
     size_t a, q;
     int e;
     ODE_UNROLL
@@ -248,8 +260,15 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
     dose_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
         double s = k[order[q]] + f[order[q]];
-        for (e = jqa.starts[q - m]; e < jqa.starts[q - m + 1]; e++)
-            s += jqa.values[e] * v[jqa.columns[e]];
+        if (m < SPARSE_QA_MIN) {
+            const double *restrict row = jqa.values + (q - m) * m;
+            ODE_UNROLL
+            for (a = 0; a < m; a++)
+                s += row[a] * v[a];
+        } else {
+            for (e = jqa.starts[q - m]; e < jqa.starts[q - m + 1]; e++)
+                s += jqa.values[e] * v[jqa.columns[e]];
+        }
         k[order[q]] = hgamma * s;
     }
     ODE_UNROLL
