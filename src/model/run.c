@@ -332,13 +332,14 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
     plant_state_t last_good = m->plant;
     double last_good_t = m->t;
     int last_good_mode = m->mode;
+    dose_ode_stats_t used = {sizeof used, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    dose_ode_get_stats(m->ode, &used);
+    uint64_t steps_used = used.nsteps;
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
         /* the budget counts attempts, rejected ones too: a step that needs more than are left
          * stops before the attempt that would exceed it */
-        dose_ode_stats_t used = {sizeof used, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
-        dose_ode_get_stats(m->ode, &used);
-        int step_rc = used.nsteps < max_steps ? dose_ode_set_max_steps(m->ode, max_steps - used.nsteps) : DOSE_EMAXSTEPS;
+        int step_rc = steps_used < max_steps ? dose_ode_set_max_steps(m->ode, max_steps - steps_used) : DOSE_EMAXSTEPS;
         if (step_rc == DOSE_OK) step_rc = dose_ode_step(m->ode, t_end, &t, y);
         if (step_rc == DOSE_EMAXSTEPS) {
             rc = budget_used_up(m, run->control, t_end);
@@ -378,6 +379,7 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
         rc = DOSE_OK;
         dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &now);
+        steps_used = now.nsteps;
         if (now.nsteps >= max_steps) {
             rc = budget_used_up(m, run->control, t_end);
             break;
