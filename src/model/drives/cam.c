@@ -48,8 +48,10 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
             return dose_model_fail(m, DOSE_ECALLBACK, "cam hook returned a non-finite value at phi = %g rad", phi_rev);
         return 0;
     }
-    int phase;
-    double tau = dose_cam_phase_at(m, phi, &phase);
+    int phase = cd->phase;
+    double tau = (phi - cd->phase_start_abs) / cd->phase_length[phase];
+    if (!(tau >= 0.0 && tau <= 1.0)) /* outside the segment's phase (rarely: a stage past its end) */
+        tau = dose_cam_phase_at(m, phi, &phase);
     dose_cam_phase_profile((int)cp->law, phase, p->plunger_stroke, cd->phase_length[phase], tau, s);
     return 0;
 }
