@@ -118,9 +118,10 @@ class Running(unittest.TestCase):
     def test_base_dict_designs_list_and_the_step_cap(self):
         table = dosing.sweep({"drive": "cam", "cam.law": "cycloidal"},
                              designs=[{"dispenser.bore": 0.02}, {"dispenser.bore": -1.0}], cycles=2,
-                             max_steps=400)
+                             max_steps=300)
+        # the first cycle attempts about 170 steps, the two about 380: the cap ends the second
         self.assertEqual(column(table, "status"), ["step_cap", "invalid"])
-        self.assertIn("step cap of 400 steps", column(table, "message")[0])
+        self.assertIn("step cap of 300 steps", column(table, "message")[0])
         self.assertIn("dispenser.bore", column(table, "message")[1])
         self.assertEqual(column(table, "cycles"), [1, 0])
 
