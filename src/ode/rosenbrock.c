@@ -37,8 +37,9 @@
  * Workspace: all in the integrator's block (stage[0 .. s-1] = k_1 .. k_s, then fx, a scratch
  * vector and the A part of a stage; ynew holds the stage values; jacobian; lu holds the
  * factors of E_AA, m x m, followed by J_QA, dense ((n - m) x m) or its nonzero entries
- * (sparse_jqa: values, row starts, columns; within the n x n block, as m + 2 <= 2 n); pivots = the state behind each row of
- * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
+ * (sparse_jqa: values, row starts, columns; within the n x n block, as m + 2 <= 2 n);
+ * pivots = the state behind each row of the factored E_AA; active = the indices of A then
+ * those of Q); nothing is allocated.
  */
 #include <math.h>
 #include <string.h>

@@ -244,7 +244,11 @@ class Optimize(TempDirTestCase):
         r = self.optimize("--drive", "cam", "--cycles", "1", "--vary", "dispenser.bore=0.015:0.018", "--minimize",
                           "dose_error", "--target-dose", "6e-6", "--budget", "30")
         self.assertIn("note: dispenser.bore sits on the upper bound of its range (0.018)", r.stdout)
-        self.assertEqual(float(re.search(r"dispenser\.bore = (\S+)", r.stdout).group(1)), 0.018)
+        # on the bound as cmd_optimize.c counts it (ON_BOUND: within 1e-6 of the range), not to the
+        # last bit: where the search stops there depends on the cycle's figures in their last digits
+        bore = float(re.search(r"dispenser\.bore = (\S+)", r.stdout).group(1))
+        self.assertLessEqual(bore, 0.018)
+        self.assertLessEqual(0.018 - bore, 1e-6 * (0.018 - 0.015))
 
     def test_infeasible_designs_are_logged_but_never_best(self):
         # a wide bore range: the smallest bores are invalid (the rod is 12 mm), large ones cavitate
