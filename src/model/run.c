@@ -399,6 +399,9 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
     run_context_t *run = &m->run;
     const double t_end = loop->t_end;
     double y[DOSE_MODEL_MAX_STATES];
+    dose_ode_stats_t used = {sizeof used, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    dose_ode_get_stats(m->ode, &used);
+    uint64_t steps_used = used.nsteps;
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
         int step_rc;
@@ -407,7 +410,15 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
             memcpy(y, loop->pending_y, sizeof y);
             loop->pending = 0;
         } else {
-            step_rc = dose_ode_step(m->ode, t_end, &t, y);
+            /* the budget counts attempts, rejected ones too: a step that needs more than are left
+             * stops before the attempt that would exceed it */
+            step_rc = steps_used < loop->max_steps ? dose_ode_set_max_steps(m->ode, loop->max_steps - steps_used)
+                                                   : DOSE_EMAXSTEPS;
+            if (step_rc == DOSE_OK) step_rc = dose_ode_step(m->ode, t_end, &t, y);
+            if (step_rc == DOSE_EMAXSTEPS) {
+                rc = budget_used_up(m, run->control, t_end);
+                break;
+            }
             if (step_rc < 0) {
                 /* y is the last good point, which the model holds already (unpacking it again would
                  * evaluate a cam hook that may fail there now, writing NaN into x) */
@@ -450,6 +461,7 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
         rc = DOSE_OK;
         dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &now);
+        steps_used = now.nsteps;
         if (now.nsteps >= loop->max_steps) {
             rc = budget_used_up(m, run->control, t_end);
             break;

@@ -36,8 +36,10 @@
  *
  * Workspace: all in the integrator's block (stage[0 .. s-1] = k_1 .. k_s, then fx, a scratch
  * vector and the A part of a stage; ynew holds the stage values; jacobian; lu holds the
- * factors of E_AA, m x m, followed by J_QA, (n - m) x m; pivots = the state behind each row of
- * the factored E_AA; active = the indices of A then those of Q); nothing is allocated.
+ * factors of E_AA, m x m, followed by J_QA, dense ((n - m) x m) or its nonzero entries
+ * (sparse_jqa: values, row starts, columns; within the n x n block, as m + 2 <= 2 n);
+ * pivots = the state behind each row of the factored E_AA; active = the indices of A then
+ * those of Q); nothing is allocated.
  */
 #include <math.h>
 #include <string.h>
@@ -148,20 +150,81 @@ static void rosenbrock_partition(struct dose_ode *ode)
     ode->method_state.rosenbrock.nactive = m;
 }
 
-/* E_AA = I / (h gamma) - J_AA into lu (m x m), J_QA after it; factor E_AA. The pivots end up
- * composed with the partition: pivots[r] is the state whose equation is row r of P E_AA.
- * Returns 0, ODE_NONFINITE when J has a NaN or an infinity (a user's Jacobian may: the copies
- * are every entry of J outside Q's columns, which are zero, and x * 0 is 0 for every finite x
- * and NaN otherwise), or ODE_RECOVER when E_AA is singular. */
+/* J_QA is kept after the factors of E_AA in lu, once per Jacobian. With m below
+ * SPARSE_QA_MIN it is dense, (n - m) x m, and the stage solves' product k_Q = hgamma (r_Q +
+ * J_QA k_A) unrolls over its rows; from SPARSE_QA_MIN on only its nonzero entries are kept:
+ * their values row by row (room for (n - m) m of them), then as ints the start of each row's
+ * entries (n - m + 1) and the column (in A's order) of each entry. The rows of Q are the
+ * integrals' (a volume's, an energy's: one or two entries of m each); in callgrind the sparse
+ * rows saved 1.2% of a hydraulic cycle (m up to 5) and cost 0.7% of a cam cycle (m up to 3). */
+#define SPARSE_QA_MIN 4
+
+typedef struct {
+    double *values;
+    int *starts, *columns;
+} sparse_jqa_t;
+
+static sparse_jqa_t sparse_jqa(const struct dose_ode *ode, size_t m)
+{
+    const size_t n = ode->n;
+    sparse_jqa_t j;
+    j.values = ode->lu + m * m;
+    j.starts = (int *)(void *)(j.values + (n - m) * m);
+    j.columns = j.starts + (n - m + 1);
+    return j;
+}
+
+/* J_QA from J, dense or sparse as m says. Returns 0, or ODE_NONFINITE when J has a NaN or an
+ * infinity there (x * 0 is 0 for every finite x and NaN otherwise). */
+static int split_jacobian(struct dose_ode *ode)
+{
+    const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
+    const double *jac = ode->jacobian;
+    const int *order = ode->active;
+    const sparse_jqa_t j = sparse_jqa(ode, m);
+    double finite_probe = 0.0;
+    size_t b, q;
+    int count = 0;
+    if (m == n)
+        return 0; /* no Q: nothing to keep (and no room past the factors) */
+    for (q = m; q < n; q++) {
+        const double *row = jac + (size_t)order[q] * n;
+        if (m < SPARSE_QA_MIN) {
+            for (b = 0; b < m; b++) {
+                j.values[(q - m) * m + b] = row[order[b]];
+                finite_probe += row[order[b]] * 0.0;
+            }
+            continue;
+        }
+        j.starts[q - m] = count;
+        for (b = 0; b < m; b++) {
+            const double entry = row[order[b]];
+            finite_probe += entry * 0.0;
+            if (entry != 0.0) {
+                j.values[count] = entry;
+                j.columns[count] = (int)b;
+                count++;
+            }
+        }
+    }
+    if (m >= SPARSE_QA_MIN)
+        j.starts[n - m] = count;
+    return finite_probe != 0.0 ? ODE_NONFINITE : 0;
+}
+
+/* E_AA = I / (h gamma) - J_AA into lu (m x m); factor E_AA. The pivots end up composed with
+ * the partition: pivots[r] is the state whose equation is row r of P E_AA. Returns 0,
+ * ODE_NONFINITE when J_AA has a NaN or an infinity (a user's Jacobian may; J_QA is checked by
+ * split_jacobian), or ODE_RECOVER when E_AA is singular. */
 static int iteration_matrix(struct dose_ode *ode, double fac)
 {
     const size_t n = ode->n, m = ode->method_state.rosenbrock.nactive;
     const double *jac = ode->jacobian;
     const int *order = ode->active;
     int *rows = ode->pivots;
-    double *lu = ode->lu, *jqa = ode->lu + m * m;
+    double *lu = ode->lu;
     double finite_probe = 0.0;
-    size_t a, b, q;
+    size_t a, b;
     for (a = 0; a < m; a++) {
         const double *row = jac + (size_t)order[a] * n;
         for (b = 0; b < m; b++) {
@@ -170,14 +233,6 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
             finite_probe += entry * 0.0;
         }
         lu[a * m + a] += fac;
-    }
-    for (q = m; q < n; q++) {
-        const double *row = jac + (size_t)order[q] * n;
-        for (b = 0; b < m; b++) {
-            const double entry = row[order[b]];
-            jqa[(q - m) * m + b] = entry;
-            finite_probe += entry * 0.0;
-        }
     }
     if (finite_probe != 0.0)
         return ODE_NONFINITE;
@@ -188,25 +243,33 @@ static int iteration_matrix(struct dose_ode *ode, double fac)
     return 0;
 }
 
-/* k = E^-1 r for one stage (r in k on entry): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A).
+/* k = E^-1 r for one stage, r = k + f on entry (the sums over the earlier stages in k, the
+ * stage's f added as it is gathered): E_AA k_A = r_A, then k_Q = hgamma (r_Q + J_QA k_A).
  * Instantiated per small m like the LU solve: the unknowns stay in registers. */
 static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size_t m, double hgamma,
-                                                double *restrict k, double *restrict v)
+                                                double *restrict k, const double *restrict f, double *restrict v)
 {
     const size_t n = ode->n;
     const int *restrict rows = ode->pivots, *restrict order = ode->active;
-    const double *restrict lu = ode->lu, *restrict jqa = ode->lu + m * m;
+    const double *restrict lu = ode->lu;
+    const sparse_jqa_t jqa = sparse_jqa(ode, m);
     size_t a, q;
+    int e;
     ODE_UNROLL
     for (a = 0; a < m; a++)
-        v[a] = k[rows[a]];
+        v[a] = k[rows[a]] + f[rows[a]];
     dose_lu_substitute(m, lu, v);
     for (q = m; q < n; q++) {
-        const double *restrict row = jqa + (q - m) * m;
-        double s = k[order[q]];
-        ODE_UNROLL
-        for (a = 0; a < m; a++)
-            s += row[a] * v[a];
+        double s = k[order[q]] + f[order[q]];
+        if (m < SPARSE_QA_MIN) {
+            const double *restrict row = jqa.values + (q - m) * m;
+            ODE_UNROLL
+            for (a = 0; a < m; a++)
+                s += row[a] * v[a];
+        } else {
+            for (e = jqa.starts[q - m]; e < jqa.starts[q - m + 1]; e++)
+                s += jqa.values[e] * v[jqa.columns[e]];
+        }
         k[order[q]] = hgamma * s;
     }
     ODE_UNROLL
@@ -217,11 +280,11 @@ static ODE_ALWAYS_INLINE void solve_partitioned(struct dose_ode *ode, const size
 #define SOLVE_FIXED(M)                                                                          \
     case M: {                                                                                   \
         double v[M];                                                                            \
-        solve_partitioned(ode, M, hgamma, k, v);                                                \
+        solve_partitioned(ode, M, hgamma, k, f, v);                                             \
         return;                                                                                 \
     }
 
-static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
+static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k, const double *restrict f)
 {
     switch (ode->method_state.rosenbrock.nactive) {
     SOLVE_FIXED(1)
@@ -233,14 +296,15 @@ static void stage_solve(struct dose_ode *ode, double hgamma, double *restrict k)
     SOLVE_FIXED(7)
     SOLVE_FIXED(8)
     default:
-        solve_partitioned(ode, ode->method_state.rosenbrock.nactive, hgamma, k, ode->stage[KA]);
+        solve_partitioned(ode, ode->method_state.rosenbrock.nactive, hgamma, k, f, ode->stage[KA]);
     }
 }
 
 /* The stages of one attempt, for a tableau of ns stages; E is factored. Instantiated for each
- * method's stage count, so that the loops over the stages unroll. */
+ * method's stage count, so that the loops over the stages unroll, and with and without the
+ * h d_i df/dt terms (with_fx 0: an autonomous problem, whose df/dt is 0). */
 static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_tableau_t *tab, const int ns,
-                                    double h)
+                                    const int with_fx, double h)
 {
     const size_t n = ode->n;
     const double t = ode->t, hgamma = h * tab->gamma, inv_h = 1.0 / h;
@@ -256,18 +320,34 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
         double ch[ROS_MAX_STAGES] = {0};
         double *restrict ki = kall + (size_t)i * n;
         const double *restrict fi = ode->f;
+        ODE_UNROLL
+        for (j = 0; j < i; j++)
+            ch[j] = tab->c[i][j] * inv_h;
+        /* The sums over the earlier stages, the stage value's and the right side's in one pass
+         * (each k_j read once); f of this stage is added last, in the solve. */
         if (i >= tab->chained) { /* the previous stage value (in yn) plus its increment */
             const double *restrict kp = kall + (size_t)(i - 1) * n;
-            for (c = 0; c < n; c++)
-                yn[c] += kp[c];
-        } else if (i > 0) {
-            /* component by component: the sums stay in registers */
             for (c = 0; c < n; c++) {
-                double sum = y[c];
+                double sum = with_fx ? hd * fx[c] : 0.0;
+                yn[c] += kp[c];
                 ODE_UNROLL
                 for (j = 0; j < i; j++)
-                    sum += tab->a[i][j] * kall[(size_t)j * n + c];
-                yn[c] = sum;
+                    sum += ch[j] * kall[(size_t)j * n + c];
+                ki[c] = sum;
+            }
+        } else {
+            /* component by component: the sums stay in registers */
+            for (c = 0; c < n; c++) {
+                double value = y[c], sum = with_fx ? hd * fx[c] : 0.0;
+                ODE_UNROLL
+                for (j = 0; j < i; j++) {
+                    const double kj = kall[(size_t)j * n + c];
+                    value += tab->a[i][j] * kj;
+                    sum += ch[j] * kj;
+                }
+                if (i > 0)
+                    yn[c] = value;
+                ki[c] = sum;
             }
         }
         if (i > 0) {
@@ -275,18 +355,7 @@ static ODE_ALWAYS_INLINE int stages(struct dose_ode *ode, const rosenbrock_table
                 return rc;
             fi = dy;
         }
-        ODE_UNROLL
-        for (j = 0; j < i; j++)
-            ch[j] = tab->c[i][j] * inv_h;
-        /* f of this stage last: the sum over the earlier stages is ready before it is */
-        for (c = 0; c < n; c++) {
-            double sum = hd * fx[c];
-            ODE_UNROLL
-            for (j = 0; j < i; j++)
-                sum += ch[j] * kall[(size_t)j * n + c];
-            ki[c] = sum + fi[c];
-        }
-        stage_solve(ode, hgamma, ki);
+        stage_solve(ode, hgamma, ki, fi);
     }
     return 0;
 }
@@ -308,6 +377,10 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
         if ((rc = rosenbrock_jacobian(ode)) != 0)
             return rc;
         rosenbrock_partition(ode);
+        if (split_jacobian(ode) != 0) { /* not kept: a later call evaluates J anew */
+            ode->stats.ndecomp++;
+            return DOSE_ENONFINITE;
+        }
         s->jac_valid = 1;
     }
 
@@ -325,7 +398,10 @@ static int rosenbrock_attempt(struct dose_ode *ode, double h, double *errout)
     s->nsing = 0;
 
     /* rosenbrock_tableaus.c: every tableau has 6 or 8 stages */
-    rc = tab->stages == 6 ? stages(ode, tab, 6, h) : stages(ode, tab, ROS_MAX_STAGES, h);
+    if (ode->autonomous) /* df/dt = 0: its terms left out (they add zeros) */
+        rc = tab->stages == 6 ? stages(ode, tab, 6, 0, h) : stages(ode, tab, ROS_MAX_STAGES, 0, h);
+    else
+        rc = tab->stages == 6 ? stages(ode, tab, 6, 1, h) : stages(ode, tab, ROS_MAX_STAGES, 1, h);
     if (rc != 0)
         return rc;
 
