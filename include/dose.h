@@ -433,6 +433,36 @@ typedef struct dose_cycle_run {
 DOSE_API int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t *current,
                           dose_cycle_t *ended);
 
+/* ---- tabulated laws: a measured motor curve and cam lift (since 1.2) ----------------------- */
+
+/** The motor's torque over its speed from a table: n >= 2 rows, omega_motor[k] (rad/s, at the
+ *  motor shaft, strictly increasing) and torque[k] (N*m), finite. The arrays stay the caller's
+ *  and must outlive their use (the model keeps the pointers; nothing is copied or allocated).
+ *  Interpolated by monotone piecewise cubics (Fritsch-Carlson / PCHIP): continuous with their
+ *  slope, never overshooting the rows. Outside the rows the end torques are held (slope 0): the
+ *  integrator's trial stages evaluate the motor far beyond the speeds the shaft reaches
+ *  (docs/api.md, "Hooks and tables"). The rows must cover 0 .. motor.sync_speed (the run starts
+ *  there), a rule checked by dose_validate and when a run starts. One motor at a time: the table
+ *  replaces a motor hook, dose_set_motor replaces the table; (NULL, NULL, 0) removes it (Kloss). */
+DOSE_API int dose_set_motor_table(dose_model_t *m, const double *omega_motor, const double *torque, size_t n);
+
+/** Doubles of workspace dose_set_cam_table needs for n rows (3n); 0 for fewer than 5 rows. */
+DOSE_API size_t dose_cam_table_work_size(size_t n);
+/** The cam's lift over one turn from a table (the cam drive; used while cam.law = table): n >= 5
+ *  rows phi[k] (rad, strictly increasing from 0 to 2*pi, each end within 1e-6 rad) and lift[k]
+ *  (m), the last row repeating the first. The lift rises from its lowest row to its highest
+ *  (the rise: forward_duration is the time spent there), may dwell there, falls back (the
+ *  return) and may dwell at the bottom: once per turn, else DOSE_EINVAL naming the row. It is
+ *  measured from its lowest row and scaled to plunger.stroke, which its range must equal to
+ *  within 0.5 % (a rule of dose_validate). Interpolated by a periodic cubic spline: lift, slope
+ *  and curvature continuous over the turn, also where it closes. The coefficients go to the
+ *  caller's work (nwork >= dose_cam_table_work_size(n) doubles, not overlapping the rows); rows
+ *  and work stay the caller's and must outlive their use (nothing is allocated). A model at its
+ *  default initial state moves to the new table's lowest point. (NULL, NULL, 0, NULL, 0)
+ *  removes the table. */
+DOSE_API int dose_set_cam_table(dose_model_t *m, const double *phi, const double *lift, size_t n, double *work,
+                                size_t nwork);
+
 #ifdef __cplusplus
 }
 #endif

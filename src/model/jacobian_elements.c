@@ -114,6 +114,10 @@ double dose_jac_orifice_slope(double conductance, double dp, double line)
 int dose_jac_motor_torque_slope(const dose_model_t *m, double omega_m, double *torque, double *slope)
 {
     const model_params_t *p = &m->params;
+    if (m->motor_hook == NULL && m->motor_table.n > 0) {
+        *torque = dose_motor_table_torque(&m->motor_table, omega_m, slope);
+        return 0;
+    }
     if (m->motor_hook == NULL) {
         double w0 = p->motor_sync_speed, mk = p->motor_breakdown_torque, sk = p->motor_critical_slip;
         double s = (w0 - omega_m) / w0, den = s * s + sk * sk;

@@ -218,6 +218,7 @@ int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user)
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     m->motor_hook = f;
     m->motor_user = f ? user : NULL;
+    m->motor_table.n = 0; /* one motor at a time: a hook (or NULL, the Kloss law) replaces a table */
     clear_error(m);
     return DOSE_OK;
 }

@@ -7,6 +7,7 @@
 #include "model/params.h"
 #include "struct_copy.h"
 #include "model/interrupt.h"
+#include "model/tables.h"
 
 #define DOSE_MODEL_MAX_STATES 9
 #define DOSE_MODEL_ERROR_SIZE 512
@@ -123,6 +124,10 @@ struct dose_model {
     dose_progress_fn progress;
     void *progress_user;
     uint64_t progress_every;
+    /* laws given as tables of the caller's (tables.h): the motor's torque (instead of the Kloss
+     * law or a hook: dose_set_motor_table) and the cam's lift (cam.law = table) */
+    dose_motor_table_t motor_table;
+    dose_cam_table_t cam_table;
 };
 
 /* The drive's own parameter struct and data struct of a model. */

@@ -9,6 +9,7 @@ double dose_motor_torque(const dose_model_t *m, double omega_m)
 {
     const model_params_t *p = &m->params;
     if (m->motor_hook != NULL) return m->motor_hook(omega_m, m->motor_user);
+    if (m->motor_table.n > 0) return dose_motor_table_torque(&m->motor_table, omega_m, NULL);
     return dose_motor_kloss(omega_m, p->motor_sync_speed, p->motor_breakdown_torque, p->motor_critical_slip);
 }
 
@@ -17,6 +18,10 @@ int dose_motor_torque_failed(const dose_model_t *m, double omega_m)
     const model_params_t *p = &m->params;
     if (m->motor_hook != NULL)
         return dose_model_fail(m, DOSE_ECALLBACK, "motor hook returned a non-finite torque at motor speed %g rad/s", omega_m);
+    if (m->motor_table.n > 0)
+        return dose_model_fail(m, DOSE_ENONFINITE,
+                               "the motor table's torque is not finite at motor speed %g rad/s: its values are out of scale",
+                               omega_m);
     /* the built-in law: only parameters out of scale make it so (s^2 + s_k^2 underflowing to 0) */
     return dose_model_fail(m, DOSE_ENONFINITE,
                            "the motor's Kloss torque is not finite at motor speed %g rad/s: motor.critical_slip = %g, "

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "model/model_internal.h"
+#include "model/motor_table.h"
 #include "model/rules.h"
 #include "text/format.h"
 
@@ -36,6 +37,7 @@ int dose_model_validate(dose_model_t *m)
                          "motor.inertia = %g, gear.ratio = %g, shaft.inertia = %g: the total inertia "
                          "motor.inertia*gear.ratio^2 + shaft.inertia must be > 0",
                          p->motor_inertia, p->gear_ratio, p->shaft_inertia);
+    dose_motor_table_validate(m, &r);
     m->ops->validate(m, &r);
     return r.broken ? (m->error->code = DOSE_EINCONSISTENT) : DOSE_OK;
 }

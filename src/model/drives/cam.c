@@ -8,6 +8,7 @@
 
 #include "constants.h"
 #include "model/drives/cam.h"
+#include "model/drives/cam_table.h"
 #include "model/elements.h"
 #include "model/rules.h"
 
@@ -48,6 +49,10 @@ int dose_cam_profile(const dose_model_t *m, double phi, double s[3])
             return dose_model_fail(m, DOSE_ECALLBACK, "cam hook returned a non-finite value at phi = %g rad", phi_rev);
         return 0;
     }
+    if (dose_cam_uses_table(m)) {
+        dose_cam_table_lift(m, phi, s, NULL);
+        return 0;
+    }
     dose_cam_phase_profile((int)cp->law, cd->phase, p->plunger_stroke, cd->phase_length[cd->phase],
                            dose_cam_phase_tau(m, phi), s);
     return 0;
@@ -84,8 +89,10 @@ void dose_cam_locate_phase(dose_model_t *m, double phi, int dir)
 {
     cam_data_t *cd = cam_data_mut(m);
     const cam_data_t *d = cd;
-    double revolution = DOSE_TWO_PI * floor(phi / DOSE_TWO_PI);
-    double phi_rev = phi - revolution;
+    /* the turn counted from the start of the rise (0 but for a table's, cam_table.c) */
+    const double base = d->phase_start[CAM_PHASE_RISE];
+    double revolution = DOSE_TWO_PI * floor((phi - base) / DOSE_TWO_PI);
+    double phi_rev = phi - revolution; /* in [base, base + 2 pi) */
     double eps = 64.0 * 2.2e-16 * fmax(1.0, fabs(phi));
     int phase = CAM_PHASE_RISE;
     for (int k = 0; k < 4; k++) {
@@ -346,9 +353,10 @@ static void cam_initial_state(dose_model_t *m)
 {
     const model_params_t *p = &m->params;
     memset(&m->plant, 0, sizeof m->plant);
+    m->plant.phi = cam_data(m)->phase_start[CAM_PHASE_RISE]; /* the lowest point: 0 but for a table */
     m->plant.omega = p->motor_sync_speed / p->gear_ratio;
     m->plant.p_disp = p->supply_pressure;
-    dose_cam_locate_phase(m, 0.0, +1);
+    dose_cam_locate_phase(m, m->plant.phi, +1);
     cam_begin_segment(m);
 }
 
@@ -387,6 +395,7 @@ static void cam_derive(dose_model_t *m)
         cd->phase_length[k] = scale == 1.0 ? lengths[k] : lengths[k] * scale;
         start += cd->phase_length[k];
     }
+    if (dose_cam_uses_table(m)) dose_cam_table_phases(m, cd->phase_start, cd->phase_length);
     double r2 = cp->base_radius * cp->base_radius - cp->eccentricity * cp->eccentricity;
     cd->s0 = r2 > 0.0 ? sqrt(r2) : 0.0;
     cd->inertial_mass = p->plunger_mass / (1.0 - cp->friction);
@@ -407,6 +416,7 @@ static void cam_validate(const dose_model_t *m, dose_rule_report_t *r)
                          cp->eccentricity, cp->base_radius);
     if ((int)cp->law == CAM_USER && m->cam_hook == NULL)
         dose_rule_broken(r, "cam.law = user: needs a cam hook (dose_set_cam)");
+    dose_cam_table_validate(m, r);
 }
 
 /* x, v and the mode follow from phi and omega through the cam law: nothing more to check. */
@@ -446,11 +456,11 @@ static double cam_forward_duration(const dose_model_t *m, double t_start)
 
 #define AT(field) offsetof(cam_params_t, field)
 #define INF DOSE_PARAM_INF
-static const char *const law_labels[] = {"poly7", "poly5", "cycloidal", "harmonic", "user"};
+static const char *const law_labels[] = {"poly7", "poly5", "cycloidal", "harmonic", "user", "table"};
 
 static const dose_param_entry_t cam_entries[] = {
-    {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook", AT(law), 0.0, 0, 4,
-     DOSE_PARAM_ENUM, law_labels, 5},
+    {"cam.law", "", "cam law: 0 poly7, 1 poly5, 2 cycloidal, 3 harmonic, 4 user hook, 5 table", AT(law), 0.0, 0, 5,
+     DOSE_PARAM_ENUM, law_labels, 6},
     {"cam.rise", "rad", "cam angle of the rise (delivery stroke; at least 1e-3 rad)", AT(rise), DOSE_PI, 1e-3, 2 * DOSE_PI,
      DOSE_PARAM_REAL, NULL, 0},
     {"cam.dwell_top", "rad", "cam angle of the dwell at the top", AT(dwell_top), 0.0, 0, 2 * DOSE_PI, DOSE_PARAM_REAL,

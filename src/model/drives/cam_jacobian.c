@@ -9,6 +9,7 @@
 #include "constants.h"
 #include "minmax.h"
 #include "model/drives/cam.h"
+#include "model/drives/cam_table.h"
 #include "model/jacobian_elements.h"
 
 /* f''' of a built-in law (cam_law.c has f, f', f''). */
@@ -30,6 +31,11 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
     const cam_params_t *cp = cam_params(m);
     const cam_data_t *cd = cam_data(m);
     double beta = cd->phase_length[cd->phase];
+    if (dose_cam_uses_table(m)) { /* the spline's, piecewise constant */
+        double lift[3];
+        dose_cam_table_lift(m, phi, lift, s3);
+        return 0;
+    }
     if (!((int)cp->law == CAM_USER && m->cam_hook != NULL)) { /* as dose_cam_profile decides */
         double sign = cd->phase == CAM_PHASE_RISE ? 1.0 : cd->phase == CAM_PHASE_RETURN ? -1.0 : 0.0;
         double tau = dose_cam_phase_tau(m, phi);
