@@ -231,6 +231,44 @@ static void test_cam_jacobian_with_hooks(void **state)
     dose_model_free(m);
 }
 
+/* Tabulated laws (cam_table.c, motor_table.c): the spline's third derivative (piecewise
+ * constant) and the monotone cubic's slope enter the Jacobian analytically. The table: poly5
+ * rises and returns of 2.4 and 2.6 rad with dwells between, about every 5 degrees; the motor: a
+ * falling curve of 12 rows. */
+static double table_phi[73], table_lift[73], table_work[3 * 73];
+static const double table_w[] = {0, 21.5, 52.3, 91, 118, 135, 145, 150, 154, 157.08, 165, 180}; /* no row at a state of hydraulic_states */
+static const double table_tq[] = {4.1, 4.3, 4.9, 5.6, 5.7, 5.0, 3.6, 2.4, 1.1, 0.0, -2.0, -4.0};
+
+static double table_poly5(double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); }
+
+static void test_jacobian_with_tables(void **state)
+{
+    (void)state;
+    const double rise = 2.4, dwell = 0.6, ret = 2.6, L = 0.02;
+    for (int k = 0; k < 73; k++) {
+        /* rows off a regular grid, so that no state of cam_states falls on a row, where the
+         * differences would straddle a jump of the third derivative */
+        double phi = 2.0 * PI * k / 72.0 + (k % 72 ? 0.013 * sin(3.0 * k) : 0.0), s = 0;
+        table_phi[k] = phi;
+        if (phi < rise) s = table_poly5(phi / rise);
+        else if (phi < rise + dwell) s = 1;
+        else if (phi < rise + dwell + ret) s = 1 - table_poly5((phi - rise - dwell) / ret);
+        table_lift[k] = L * s;
+    }
+    table_lift[72] = table_lift[0];
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_CAM);
+    set_or_fail(m, "cam.law", 5);
+    assert_int_equal(dose_set_cam_table(m, table_phi, table_lift, 73, table_work, 3 * 73), DOSE_OK);
+    assert_int_equal(dose_set_motor_table(m, table_w, table_tq, 12), DOSE_OK);
+    m->u = 0.7;
+    assert_int_equal(cam_states(m, "cam, tables"), 4 * 5 * 3 * 5);
+    dose_model_free(m);
+    m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    assert_int_equal(dose_set_motor_table(m, table_w, table_tq, 12), DOSE_OK);
+    hydraulic_states(m, "hydraulic, motor table");
+    dose_model_free(m);
+}
+
 /* ---- the valves near their kink ------------------------------------------------------------- */
 
 /* A cam state in the rise with the chamber at p_disp; the Jacobian and right-hand side there. */
@@ -353,6 +391,7 @@ int main(void)
         cmocka_unit_test(test_hydraulic_jacobian_with_motor_hook),
         cmocka_unit_test(test_cam_jacobian_matches_differences),
         cmocka_unit_test(test_cam_jacobian_with_hooks),
+        cmocka_unit_test(test_jacobian_with_tables),
         cmocka_unit_test(test_valve_entries_near_the_kink),
         cmocka_unit_test(test_jacobian_reports_a_failing_hook),
         cmocka_unit_test(test_stiff_runs_use_the_analytic_jacobian),
