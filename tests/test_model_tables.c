@@ -57,29 +57,31 @@ static void assert_cycles_agree(const dose_cycle_t *a, const dose_cycle_t *b, do
 }
 
 /* The cycle of poly5 sampled every 5 degrees (73 rows) and every 0.25 degree (1441 rows) against
- * the built-in poly5: the figures agree to 1e-4 and 1e-5 (the integrator's tolerance, not the
- * spline, sets the second) */
+ * the built-in poly5, the first cycle (from the initial state) and the second: the figures agree
+ * to 1e-4 and 5e-5 (the integrator's tolerance, not the spline, sets the second: the peak torque
+ * between accepted steps) */
 static void test_cam_table_of_poly5_reproduces_poly5(void **state)
 {
     (void)state;
     const size_t rows[] = {73, 1441};
-    const double tol[] = {1e-4, 1e-5};
-    dose_model_t *ref = dose_model_new(DOSE_DRIVE_CAM);
-    set_or_fail(ref, "cam.law", 1);
-    dose_cycle_t want;
-    run_cycles(ref, 2, &want);
+    const double tol[] = {1e-4, 5e-5};
     for (int i = 0; i < 2; i++) {
-        dose_model_t *m = dose_model_new(DOSE_DRIVE_CAM);
+        dose_model_t *ref = dose_model_new(DOSE_DRIVE_CAM), *m = dose_model_new(DOSE_DRIVE_CAM);
+        set_or_fail(ref, "cam.law", 1);
         set_cam_table_or_fail(m, sample_poly5(rows[i], get_or_fail(m, "plunger.stroke")));
-        dose_cycle_t got;
-        run_cycles(m, 2, &got);
-        print_message("poly5 table of %zu rows: V_out %.9g (built-in %.9g), forward %.9g (%.9g), E_m %.9g (%.9g)\n",
-                      rows[i], got.v_delivered, want.v_delivered, got.forward_duration, want.forward_duration,
-                      got.e_motor, want.e_motor);
-        assert_cycles_agree(&got, &want, tol[i]);
+        for (int cycle = 1; cycle <= 2; cycle++) { /* the first, from the initial state, too */
+            dose_cycle_t want, got;
+            run_cycles(ref, 1, &want);
+            run_cycles(m, 1, &got);
+            print_message("poly5 table of %zu rows, cycle %d: V_out %.9g (built-in %.9g), forward %.9g (%.9g), "
+                          "E_m %.9g (%.9g)\n",
+                          rows[i], cycle, got.v_delivered, want.v_delivered, got.forward_duration,
+                          want.forward_duration, got.e_motor, want.e_motor);
+            assert_cycles_agree(&got, &want, tol[i]);
+        }
         dose_model_free(m);
+        dose_model_free(ref);
     }
-    dose_model_free(ref);
 }
 
 /* s' and s'' of the spline are the derivatives of s and s' (central differences, to 1e-6 of

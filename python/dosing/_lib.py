@@ -314,6 +314,9 @@ FUNCTIONS = {
     "dose_interrupt": (None, [_model]),
     "dose_set_progress": (c_int, [_model, PROGRESS_FN, c_void_p, c_uint64]),
     "dose_run_for": (c_int, [_model, c_double, POINTER(CycleRun), POINTER(Cycle), POINTER(Cycle)]),
+    "dose_set_motor_table": (c_int, [_model, _pdouble, _pdouble, c_size_t]),
+    "dose_cam_table_work_size": (c_size_t, [c_size_t]),
+    "dose_set_cam_table": (c_int, [_model, _pdouble, _pdouble, c_size_t, _pdouble, c_size_t]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

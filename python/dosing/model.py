@@ -573,6 +573,21 @@ def _recorder(callbacks, first=8192):
 
 # ---- the model -------------------------------------------------------------------------------
 
+#: The library's messages for a failed hook: "motor hook returned a non-finite torque at motor
+#: speed W rad/s, t = T s: <where>" and "cam hook failed at phi = P rad, t = T s: <where>"
+#: (src/model/hook_context.c adds the time and the place).
+_HOOK_FAILURES = (("motor", "motor hook returned a non-finite torque"), ("cam", "cam hook failed"),
+                  ("cam", "cam hook returned a non-finite value"))
+
+
+def _hook_failure_context(message):
+    """(hook, " at ...") of a library message about a failed hook, or None."""
+    for hook, prefix in _HOOK_FAILURES:
+        if message.startswith(prefix + " at "):
+            return hook, message[len(prefix):]
+    return None
+
+
 class _Callbacks:
     """What the C callbacks share with the model: the Python exception a hook raised, kept for
     re-raising once the C call has returned. (Held by the model and the hooks' closures; the
@@ -609,13 +624,14 @@ class Model:
     ``Model("hydraulic")`` or ``Model("cam")``, parameters at their defaults; give parameters as
     ``params={"dispenser.bore": 0.02, "pump.type": "vane"}`` and/or as keywords with ``__`` for
     the dots (``dispenser__bore=0.02``); keywords are applied after ``params``. Enumerations take
-    their label or their index.
+    their label or their index. ``motor_table=(omega_motor, torque)`` and ``cam_table=(phi,
+    lift)`` give measured curves (:meth:`set_motor_table`, :meth:`set_cam_table`).
 
     ``m["dispenser.bore"]`` reads and sets a parameter; ``m.params`` is a read-only mapping of
     the drive's parameters with their units, docs, bounds and defaults.
     """
 
-    def __init__(self, drive="hydraulic", params=None, **kwargs):
+    def __init__(self, drive="hydraulic", params=None, *, motor_table=None, cam_table=None, **kwargs):
         self._h = None
         self._cdll = _lib.lib()
         self._drive = _drive_number(drive)
@@ -624,6 +640,8 @@ class Model:
         self._motor = self._cam = self._observer = None           # the Python callables
         self._observer_interval = 0.0
         self._law_before_cam_hook = None
+        self._motor_table = self._cam_table = None  # (ctypes arrays the library points into)
+        self._law_before_cam_table = None
         self._cycle_run = None  # the built-in controller's memory between run_for calls
         h = self._cdll.dose_model_new(self._drive)
         if not h:
@@ -638,6 +656,10 @@ class Model:
             self.update(params)
         if kwargs:
             self.update({key.replace("__", "."): value for key, value in kwargs.items()})
+        if motor_table is not None:
+            self.set_motor_table(*motor_table)
+        if cam_table is not None:
+            self.set_cam_table(*cam_table)
 
     # -- lifetime --
 
@@ -728,7 +750,13 @@ class Model:
             # state places the plunger on the cam) may go on after the hook failed and succeed:
             # then the library has nothing to say, and "success" would be the wrong word.
             message = self._cdll.dose_last_error(self._h).decode() if self._h and rc < 0 else ""
-            if rc < 0:
+            hook = _hook_failure_context(message)
+            if hook is not None:
+                # the library's words for where the hook was asked (the speed or the angle, the
+                # time, an integrator stage or a point of the solution), with what it raised
+                exc.add_note("(%s hook raised %r%s; inside a libdose callback during %s)"
+                             % (hook[0], exc, hook[1], function))
+            elif rc < 0:
                 exc.add_note("(raised inside a libdose callback during %s; the library said: %s)"
                              % (function, message or _lib.strerror(rc)))
             else:
@@ -964,6 +992,7 @@ class Model:
         if f is None:
             self._check(self._cdll.dose_set_motor(self._handle, _lib.MOTOR_FN(), None), "dose_set_motor")
             self._motor = self._motor_fn = None
+            self._motor_table = None
             return
         if not callable(f):
             raise TypeError("set_motor: %r is not callable" % (f,))
@@ -982,6 +1011,7 @@ class Model:
         fn = _lib.MOTOR_FN(motor)
         self._check(self._cdll.dose_set_motor(self._handle, fn, None), "dose_set_motor")
         self._motor, self._motor_fn = f, fn
+        self._motor_table = None  # the hook replaced the table
 
     def set_cam(self, f):
         """Replace the cam law (cam drive only): ``f(phi) -> (s, ds/dphi, d2s/dphi2)`` for phi
@@ -1030,6 +1060,60 @@ class Model:
             self._law_before_cam_hook = law
         self._cam, self._cam_fn = f, fn
 
+    # -- tabulated laws --
+
+    def set_motor_table(self, omega_motor, torque=None):
+        """The motor's torque from a measured curve: ``omega_motor`` (rad/s at the motor shaft,
+        increasing) and ``torque`` (N*m), lists or numpy arrays of the same length (at least 2).
+        Between the rows a monotone cubic (PCHIP), beyond them the end torques held; the rows
+        must cover 0 .. motor.sync_speed (checked when a run starts). Replaces a motor hook;
+        ``None`` removes it (the Kloss law). The values are copied into the model object."""
+        self._refuse_inside("set_motor_table()")
+        if omega_motor is None:
+            self._check(self._cdll.dose_set_motor_table(self._handle, None, None, 0), "dose_set_motor_table")
+            self._motor_table = None
+            return
+        w, m = _table_columns("set_motor_table", omega_motor, torque, "omega_motor", "torque")
+        self._check(self._cdll.dose_set_motor_table(self._handle, w, m, len(w)), "dose_set_motor_table")
+        self._motor_table = (w, m)
+        self._motor = self._motor_fn = None  # the table replaced the hook
+
+    @property
+    def motor_table(self):
+        """The motor table set (``(omega_motor, torque)`` as lists), or None."""
+        return None if self._motor_table is None else (list(self._motor_table[0]), list(self._motor_table[1]))
+
+    def set_cam_table(self, phi, lift=None):
+        """The cam law from a table (cam drive only): ``phi`` (rad, increasing from 0 to 2*pi, the
+        last row repeating the first) and ``lift`` (m), lists or numpy arrays (at least 5 rows).
+        A periodic cubic spline through the rows; the rise runs from the lowest row to the
+        highest. Sets cam.law to "table"; ``None`` removes the table and restores the law set
+        before. The values are copied into the model object."""
+        if not DRIVES.reports(self._drive) & _lib.REPORTS_CAM:
+            raise ValueError("set_cam_table: a cam table needs drive='cam' (this model is %s)" % self.drive)
+        self._refuse_inside("set_cam_table()")
+        if phi is None:
+            self._check(self._native("dose_set_cam_table", None, None, 0, None, 0), "dose_set_cam_table")
+            self._cam_table = None
+            if self["cam.law"] == "table":
+                self["cam.law"] = self._law_before_cam_table or "poly7"
+            self._law_before_cam_table = None
+            return
+        p, s = _table_columns("set_cam_table", phi, lift, "phi", "lift")
+        need = self._cdll.dose_cam_table_work_size(len(p))
+        work = (ctypes.c_double * max(need, 1))()
+        self._check(self._native("dose_set_cam_table", p, s, len(p), work, need), "dose_set_cam_table")
+        self._cam_table = (p, s, work)
+        law = self["cam.law"]
+        if law != "table":
+            self["cam.law"] = "table"
+            self._law_before_cam_table = law
+
+    @property
+    def cam_table(self):
+        """The cam table set (``(phi, lift)`` as lists), or None."""
+        return None if self._cam_table is None else (list(self._cam_table[0]), list(self._cam_table[1]))
+
     def set_observer(self, f, interval=0.0):
         """Call ``f(sample)`` (a :class:`Sample`) every ``interval`` seconds of model time (0:
         every accepted step), at every event and at the start of every run. A true return value
@@ -1065,6 +1149,22 @@ class Model:
             fn = _lib.OBSERVER_FN()  # NULL: no observer
         self._check(self._cdll.dose_set_observer(self._handle, fn, None, interval), "dose_set_observer")
         self._installed_observer = fn  # keep whatever the library holds alive
+
+
+def _table_columns(function, xs, ys, xname, yname):
+    """Two columns of a table as ctypes arrays the library may keep pointing into: sequences
+    or numpy arrays of numbers, of one length."""
+    if ys is None:
+        raise TypeError("%s: give both %s and %s" % (function, xname, yname))
+    try:
+        x = [float(v) for v in xs]
+        y = [float(v) for v in ys]
+    except (TypeError, ValueError):
+        raise TypeError("%s: %s and %s must be sequences of numbers" % (function, xname, yname)) from None
+    if len(x) != len(y):
+        raise ValueError("%s: %d values of %s but %d of %s: one of each per row"
+                         % (function, len(x), xname, len(y), yname))
+    return (ctypes.c_double * len(x))(*x), (ctypes.c_double * len(y))(*y)
 
 
 class ParamsView(Mapping):

@@ -50,22 +50,28 @@ class _Base:
     """What every design starts from: the drive, the parameters, the hooks. Plain data, so that it
     pickles for executors in other processes (when the hooks do)."""
 
-    def __init__(self, drive, params, motor=None, cam=None):
+    def __init__(self, drive, params, motor=None, cam=None, motor_table=None, cam_table=None):
         self.drive = drive
         self.params = params
         self.motor = motor
         self.cam = cam
+        self.motor_table = motor_table  # (omega_motor, torque) lists, or None
+        self.cam_table = cam_table      # (phi, lift) lists, or None
 
     def model(self):
         m = Model(self.drive)
         for name, value in self.params.items():
-            if name == "cam.law" and value == "user":
-                continue  # set_cam sets it
+            if name == "cam.law" and value in ("user", "table"):
+                continue  # set_cam and set_cam_table set it
             m[name] = value
         if self.motor is not None:
             m.set_motor(self.motor)
         if self.cam is not None:
             m.set_cam(self.cam)
+        if self.motor_table is not None:
+            m.set_motor_table(*self.motor_table)
+        if self.cam_table is not None:
+            m.set_cam_table(*self.cam_table)
         return m
 
 
@@ -73,7 +79,7 @@ def _base_of(base):
     if isinstance(base, str):
         return _Base(base, {})
     if isinstance(base, Model):
-        return _Base(base.drive, base.as_dict(), base._motor, base._cam)
+        return _Base(base.drive, base.as_dict(), base._motor, base._cam, base.motor_table, base.cam_table)
     if isinstance(base, Mapping):
         params = dict(base)
         drive = params.pop("drive", "hydraulic")

@@ -10,6 +10,7 @@
 #include "model/drives/cam.h"
 #include "model/drives/cam_table.h"
 #include "model/elements.h"
+#include "model/hook_context.h"
 #include "model/rules.h"
 
 enum {
@@ -197,13 +198,12 @@ static int cam_derivatives(const dose_model_t *m, const double *y, double *dydt)
 
 static int cam_rhs(double t, const double *y, double *dydt, void *user)
 {
-    (void)t;
-    return cam_derivatives(user, y, dydt);
+    if (cam_derivatives(user, y, dydt) != 0) return dose_hook_failed_at(user, t, DOSE_HOOK_AT_STAGE);
+    return 0;
 }
 
 static int cam_roots(double t, const double *y, double *g, void *user)
 {
-    (void)t;
     const dose_model_t *m = user;
     const cam_data_t *cd = cam_data(m);
     const model_params_t *p = &m->params;
@@ -224,7 +224,8 @@ static int cam_roots(double t, const double *y, double *g, void *user)
     g[CR_BREAKAWAY] = -1.0;
     if (cd->stuck) {
         double lift[3], held;
-        if (dose_cam_profile(m, m->origin.phi + y[CY_PHI], lift) != 0) return -1;
+        if (dose_cam_profile(m, m->origin.phi + y[CY_PHI], lift) != 0)
+            return dose_hook_failed_at(m, t, DOSE_HOOK_AT_ROOTS);
         g[CR_BREAKAWAY] = fabs(cam_rest_torque(m, lift, y[CY_P_DISP], &held)) - held;
     }
     return 0;

@@ -10,6 +10,7 @@
 #include "minmax.h"
 #include "model/drives/cam.h"
 #include "model/drives/cam_table.h"
+#include "model/hook_context.h"
 #include "model/jacobian_elements.h"
 
 /* f''' of a built-in law (cam_law.c has f, f', f''). */
@@ -58,7 +59,6 @@ static int cam_third(const dose_model_t *m, double phi, double *s3)
 
 int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
 {
-    (void)t;
     enum { N = CAM_N_STATES };
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
@@ -69,10 +69,12 @@ int dose_cam_jacobian(double t, const double *y, const double *fy, double *jac, 
     memset(jac, 0, N * N * sizeof *jac);
 
     double lift[3], s3;
-    if (dose_cam_profile(m, phi, lift) != 0 || cam_third(m, phi, &s3) != 0) return -1;
+    if (dose_cam_profile(m, phi, lift) != 0 || cam_third(m, phi, &s3) != 0)
+        return dose_hook_failed_at(m, t, DOSE_HOOK_AT_JACOBIAN);
     double s = lift[0], sp = lift[1], spp = lift[2];
     double gear = p->gear_ratio, omega_m = gear * omega, torque, slope;
-    if (dose_jac_motor_torque_slope(m, omega_m, &torque, &slope) != 0) return -1;
+    if (dose_jac_motor_torque_slope(m, omega_m, &torque, &slope) != 0)
+        return dose_hook_failed_at(m, t, DOSE_HOOK_AT_JACOBIAN);
     double u = m->u;
 
     /* F_rest = A2 p - A4 p8 + c (x0 + s) + sigma (F0 + B4 |s' omega| + B6 |p| + B8 |p8|) */

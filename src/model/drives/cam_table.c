@@ -26,6 +26,12 @@
 #define CAM_TABLE_TURN_TOLERANCE 1e-6   /* rad: the first row at 0, the last at 2 pi */
 #define CAM_TABLE_CLOSE_TOLERANCE 1e-6  /* of the range: the last row repeats the first's lift */
 #define CAM_TABLE_STROKE_TOLERANCE 5e-3 /* of plunger.stroke: the lift's range */
+/* Slopes below this fraction of the range per radian are the rounding of the spline's solve
+ * (a table of poly5 has s' = -1e-15 m/rad at its lowest row, where the law has 0): they are 0.
+ * Else a plunger at rest at the bottom reads as drawing back, and the stiff method's valve
+ * slopes close the supply valve on the first step (the first dose came out 1e-4 short; cam.c's
+ * dose_cam_phase_tau holds the built-in laws to their phase for the same reason). */
+#define CAM_TABLE_SLOPE_NOISE 1e-12
 
 int dose_cam_uses_table(const dose_model_t *m)
 {
@@ -239,6 +245,7 @@ void dose_cam_table_lift(const dose_model_t *m, double phi, double s[3], double 
                    (y1 / h - M[hi] * h / 6.0) * b;
     double slope = (M[hi] * b * b - M[lo] * a * a) / (2.0 * h) + (y1 - y0) / h - (M[hi] - M[lo]) * h / 6.0;
     double curvature = (M[lo] * a + M[hi] * b) / h;
+    if (fabs(slope) <= CAM_TABLE_SLOPE_NOISE * t->range) slope = 0.0;
     /* from the table's angle u and lift to the model's phi and x (0 .. plunger.stroke) */
     double k = m->params.plunger_stroke / t->range, g = t->angle_scale;
     s[0] = (value - t->low) * k;

@@ -7,6 +7,7 @@
 #include "constants.h"
 #include "model/drives/hydraulic.h"
 #include "model/elements.h"
+#include "model/hook_context.h"
 #include "model/rules.h"
 
 enum {
@@ -77,7 +78,6 @@ static void hydraulic_flows(const dose_model_t *m, const double *y, double *q_ou
 
 static int hydraulic_rhs(double t, const double *y, double *dydt, void *user)
 {
-    (void)t;
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
     const model_derived_t *d = &m->derived;
@@ -89,7 +89,7 @@ static int hydraulic_rhs(double t, const double *y, double *dydt, void *user)
     double motor = m->u * dose_motor_torque(m, omega_m);
     if (!isfinite(motor)) {
         dose_motor_torque_failed(m, omega_m);
-        return -1;
+        return dose_hook_failed_at(m, t, DOSE_HOOK_AT_STAGE);
     }
     double drive_torque = motor * p->gear_ratio * p->gear_efficiency;
     double pump_torque = hd->g1 * (p_pow - hp->pump_inlet_pressure);

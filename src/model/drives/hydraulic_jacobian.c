@@ -7,11 +7,11 @@
 
 #include "model/drives/hydraulic.h"
 #include "model/elements.h"
+#include "model/hook_context.h"
 #include "model/jacobian_elements.h"
 
 int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double *jac, void *user)
 {
-    (void)t;
     enum { N = HYD_N_STATES };
     const dose_model_t *m = user;
     const model_params_t *p = &m->params;
@@ -23,7 +23,8 @@ int dose_hydraulic_jacobian(double t, const double *y, const double *fy, double 
     memset(jac, 0, N * N * sizeof *jac);
 
     double gear = p->gear_ratio, omega_m = gear * omega, torque, slope;
-    if (dose_jac_motor_torque_slope(m, omega_m, &torque, &slope) != 0) return -1;
+    if (dose_jac_motor_torque_slope(m, omega_m, &torque, &slope) != 0)
+        return dose_hook_failed_at(m, t, DOSE_HOOK_AT_JACOBIAN);
     double u = m->u;
 
     /* phi' = omega */
