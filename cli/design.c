@@ -36,11 +36,12 @@ static const setting_t *first_named_setting(const design_t *d, const char *rule)
     const char *best_at = NULL;
     for (size_t k = 0; k < d->settings.count; k++) {
         const char *name = d->settings.items[k].name;
+        if (law_table_phrase(name) != NULL) name = law_table_phrase(name); /* "cam table: ..." */
         size_t len = strlen(name);
         for (const char *at = strstr(rule, name); at != NULL; at = strstr(at + 1, name)) {
             int whole = (at == rule || !is_name_char(at[-1])) && !is_name_char(at[len]);
             if (whole) {
-                const setting_t *s = settings_find(&d->settings, name); /* the one in force */
+                const setting_t *s = settings_find(&d->settings, d->settings.items[k].name); /* the one in force */
                 if (best_at == NULL || at < best_at) best = s, best_at = at;
                 break;
             }
@@ -81,6 +82,7 @@ static void report_unknown(const setting_t *s)
  * the library as written, so that its parsing and its messages stay the one authority. */
 static int apply(design_t *d, const setting_t *s)
 {
+    if (law_table_is_setting(s->name)) return law_tables_apply_setting(&d->tables, d->model, s, d->config);
     int index = dose_param_find(s->name);
     if (index < 0) {
         report_unknown(s);
@@ -138,7 +140,12 @@ static int check_unused(const design_t *d, int file_drive, int flags)
         if (!s->in_file && (flags & DESIGN_SHARED_OVERRIDES)) continue; /* design_check_shared_overrides */
         dose_param_info_t info;
         int index = dose_param_find(s->name);
-        if (index < 0 || drive_param_info(index, d->drive, &info)) continue;
+        if (law_table_is_setting(s->name)) { /* not the library's parameter: the drives it fits */
+            memset(&info, 0, sizeof info);
+            info.drives = law_table_used_by(s->name);
+            if ((info.drives >> d->drive) & 1) continue;
+        } else if (index < 0 || drive_param_info(index, d->drive, &info))
+            continue;
         char users[96], message[600];
         users_of(&info, users, sizeof users);
         int hint = s->in_file && file_drive < 0 && info.drives != 0;
@@ -234,5 +241,6 @@ void design_free(design_t *d)
 {
     dose_model_free(d->model);
     d->model = NULL;
+    law_tables_free(&d->tables);
     settings_free(&d->settings);
 }

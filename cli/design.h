@@ -4,6 +4,7 @@
 
 #include "args.h"
 #include "dose.h"
+#include "law_table.h"
 #include "settings.h"
 
 typedef struct design {
@@ -12,6 +13,7 @@ typedef struct design {
     int drive;              /* DOSE_DRIVE_* */
     dose_model_t *model;
     settings_t settings;    /* every assignment applied, in order, with where it came from */
+    law_tables_t tables;    /* cam.table, motor.table: the rows the model points into */
 } design_t;
 
 /* Build a design: drive = drive_option if >= 0, else the config file's, else hydraulic; then the

@@ -16,32 +16,41 @@ int evaluation_init(evaluation_t *e, long cycles)
 dose_model_t *evaluate_model(const design_t *base, const char *const *names, const double *values, size_t n,
                              char *err, size_t errsize)
 {
-    dose_model_t *m = dose_model_new(base->drive);
-    if (m == NULL) {
+    /* the model and its own cam-table workspace in one block (law_table.h) */
+    void *mem = malloc(law_tables_model_size(&base->tables));
+    if (mem == NULL) {
         snprintf(err, errsize, "out of memory creating the model");
+        return NULL;
+    }
+    dose_model_t *m = law_tables_model_in(&base->tables, mem, base->drive, err, errsize);
+    if (m == NULL) {
+        free(mem);
         return NULL;
     }
     for (size_t k = 0; k < base->settings.count; k++) {
         const setting_t *s = &base->settings.items[k];
+        if (law_table_is_setting(s->name)) continue; /* given above */
         if (dose_set_string(m, s->name, s->value) != DOSE_OK) {
             snprintf(err, errsize, "%s: %s", s->where, dose_last_error(m));
-            dose_model_free(m);
+            free(mem);
             return NULL;
         }
     }
     for (size_t k = 0; k < n; k++)
         if (dose_set(m, names[k], values[k]) != DOSE_OK) {
             snprintf(err, errsize, "%s", dose_last_error(m));
-            dose_model_free(m);
+            free(mem);
             return NULL;
         }
     if (dose_validate(m) != DOSE_OK) {
         snprintf(err, errsize, "%s", dose_last_error(m));
-        dose_model_free(m);
+        free(mem);
         return NULL;
     }
     return m;
 }
+
+void evaluate_model_free(dose_model_t *m) { free(m); }
 
 eval_status_t evaluate_design(const design_t *base, const char *const *names, const double *values, size_t n,
                               long cycles, evaluation_t *e)
@@ -63,7 +72,7 @@ eval_status_t evaluate_design(const design_t *base, const char *const *names, co
             break;
         }
     }
-    dose_model_free(m);
+    evaluate_model_free(m);
     return e->status;
 }
 

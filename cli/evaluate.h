@@ -30,8 +30,10 @@ eval_status_t evaluate_design(const design_t *base, const char *const *names, co
 const char *eval_status_word(eval_status_t s);
 void evaluation_free(evaluation_t *e);
 
-/* A model of base + {names[i] = values[i]}, validated; NULL with err set on failure. */
+/* A model of base + {names[i] = values[i]}, validated; NULL with err set on failure. Free it
+ * with evaluate_model_free (it holds its cam table's workspace). */
 dose_model_t *evaluate_model(const design_t *base, const char *const *names, const double *values, size_t n,
                              char *err, size_t errsize);
+void evaluate_model_free(dose_model_t *m);
 
 #endif

@@ -90,7 +90,7 @@ static dose_model_t *peaks_twin(const design_t *d, const sim_hooks_t *hooks, dou
     memset(twin_ctx, 0, sizeof *twin_ctx);
     twin_ctx->track_peaks = 1;
     if (dose_set_observer(twin, observe, twin_ctx, 0.0) != DOSE_OK) {
-        dose_model_free(twin);
+        evaluate_model_free(twin);
         return NULL;
     }
     return twin;
@@ -127,7 +127,7 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         dose_set_observer(d->model, observe, &ctx, interval) != DOSE_OK) {
         r->status = DOSE_EINVAL;
         snprintf(r->error, sizeof r->error, "%s", dose_last_error(d->model));
-        if (twin != NULL) dose_model_free(twin);
+        if (twin != NULL) evaluate_model_free(twin);
         return EXIT_SIMULATION;
     }
     int show_progress = isatty(STDERR_FILENO);
@@ -161,7 +161,7 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         if (rc < 0) break;
     }
     dose_set_observer(d->model, NULL, NULL, 0.0);
-    if (twin != NULL) dose_model_free(twin);
+    if (twin != NULL) evaluate_model_free(twin);
     return r->status == DOSE_OK ? EXIT_DONE : EXIT_SIMULATION;
 }
 

@@ -26,7 +26,7 @@ static void *worker(void *arg)
 {
     pool_t *pool = arg;
     sweep_session_t *ss = pool->ss;
-    void *mem = malloc(dose_model_size());
+    void *mem = malloc(law_tables_model_size(&ss->study->base.tables));
     study_result_t *r = malloc(sizeof *r);
     for (;;) {
         pthread_mutex_lock(&ss->lock);

@@ -25,6 +25,7 @@ static int apply_values(const study_t *s, size_t index, dose_model_t *m, study_r
 {
     for (size_t k = 0; k < s->base.settings.count; k++) {
         const setting_t *set = &s->base.settings.items[k];
+        if (law_table_is_setting(set->name)) continue; /* given when the model was placed */
         if (dose_set_string(m, set->name, set->value) != DOSE_OK) { /* checked when the study was built */
             snprintf(r->message, sizeof r->message, "%s=%s: %s", set->name, set->value, dose_last_error(m));
             return -1;
@@ -60,10 +61,9 @@ static void run_design(const study_t *s, size_t index, void *model_mem, study_re
 {
     memset(r, 0, sizeof *r);
     r->index = index;
-    dose_model_t *m = dose_model_init_in(model_mem, dose_model_size(), s->base.drive);
+    dose_model_t *m = law_tables_model_in(&s->base.tables, model_mem, s->base.drive, r->message, sizeof r->message);
     if (m == NULL) {
         r->status = RESULT_FAILED, r->code = DOSE_EINVAL;
-        snprintf(r->message, sizeof r->message, "cannot place a model");
         return;
     }
     if (apply_values(s, index, m, r) != 0) {
