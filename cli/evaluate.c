@@ -30,7 +30,7 @@ dose_model_t *evaluate_model(const design_t *base, const char *const *names, con
     for (size_t k = 0; k < base->settings.count; k++) {
         const setting_t *s = &base->settings.items[k];
         if (law_table_is_setting(s->name)) continue; /* given above */
-        if (dose_set_string(m, s->name, s->value) != DOSE_OK) {
+        if (design_set_value(m, s->name, s->value) != DOSE_OK) {
             snprintf(err, errsize, "%s: %s", s->where, dose_last_error(m));
             free(mem);
             return NULL;

@@ -131,12 +131,23 @@ static void law_columns_free(law_column_pair_t *c)
     memset(c, 0, sizeof *c);
 }
 
+/* A message at the setting's place: "FILE:LINE: cam.table = X: ..." or "dosesim: --set: ...". */
+static void law_report_at_setting(const setting_t *s, const char *message)
+{
+    if (s->in_file)
+        diag_located("%s: %s = %s: %s", s->where, s->name, s->value, message);
+    else
+        diag_error("%s: %s = %s: %s", s->where, s->name, s->value, message);
+}
+
 /* Read path into c (SI values); 0, or -1 after a message for each bad line. */
-static int law_read(const law_kind_t *kind, const char *path, law_column_pair_t *c)
+static int law_read(const law_kind_t *kind, const char *path, law_column_pair_t *c, const setting_t *s)
 {
     FILE *f = fopen(path, "r");
     if (f == NULL) {
-        diag_error("%s: cannot read '%s': %s", kind->setting, path, strerror(errno));
+        char message[1200];
+        snprintf(message, sizeof message, "cannot read '%s': %s", path, strerror(errno));
+        law_report_at_setting(s, message);
         return -1;
     }
     char *buf = NULL;
@@ -218,10 +229,7 @@ static void law_report(const law_kind_t *kind, const law_column_pair_t *c, const
             return;
         }
     }
-    if (s->in_file)
-        diag_located("%s: %s = %s: %s", s->where, s->name, s->value, message);
-    else
-        diag_error("%s: %s = %s: %s", s->where, s->name, s->value, message);
+    law_report_at_setting(s, message);
 }
 
 /* Give the rows to m (the cam's with its own workspace). */
@@ -247,7 +255,7 @@ int law_tables_apply_setting(law_tables_t *t, dose_model_t *m, const setting_t *
     law_column_pair_t read;
     memset(&read, 0, sizeof read);
     read.path = law_resolve(s, config_path);
-    if (read.path == NULL || law_read(kind, read.path, &read) != 0) {
+    if (read.path == NULL || law_read(kind, read.path, &read, s) != 0) {
         if (read.path == NULL) diag_error("out of memory");
         law_columns_free(&read);
         return -1;

@@ -26,7 +26,7 @@ static int apply_values(const study_t *s, size_t index, dose_model_t *m, study_r
     for (size_t k = 0; k < s->base.settings.count; k++) {
         const setting_t *set = &s->base.settings.items[k];
         if (law_table_is_setting(set->name)) continue; /* given when the model was placed */
-        if (dose_set_string(m, set->name, set->value) != DOSE_OK) { /* checked when the study was built */
+        if (design_set_value(m, set->name, set->value) != DOSE_OK) { /* checked when the study was built */
             snprintf(r->message, sizeof r->message, "%s=%s: %s", set->name, set->value, dose_last_error(m));
             return -1;
         }
