@@ -27,7 +27,10 @@ Three checks, each failing with the file and line of the drift:
 The namespace of the expressions: `hyd`, `cam` -- the cycles (dicts of `dosesim run --json`, 3
 cycles, the default method) of the default designs; `hyd_dopri5`, `cam_dopri5`, `hyd_rodas4`,
 `cam_rodas4` -- the same with those methods; `param(name, drive)` -- a parameter's default;
-`math`. Runs are made once, on first use.
+`motor_probe(drive, method)` -- the motor speeds a motor hook is asked for over those 3 cycles
+(the Kloss law as a Python hook: "lo", "hi", "calls") beside the motor speeds of the solution
+("omega_lo", "omega_hi", the cycles' extremes times gear.ratio); `math`. Runs are made once, on
+first use.
 """
 import argparse
 import doctest
@@ -72,6 +75,27 @@ def param(name, drive="hydraulic"):
     raise KeyError(name)
 
 
+@functools.lru_cache(maxsize=None)
+def motor_probe(drive, method=None):
+    sys.path.insert(0, os.path.join(ROOT, "python"))
+    import dosing  # noqa: E402 - the binding of the library under test (DOSE_LIBRARY)
+    m = dosing.Model(drive)
+    if method:
+        m["solver.method"] = method
+    w0, mk, sk, gear = (m["motor.sync_speed"], m["motor.breakdown_torque"], m["motor.critical_slip"],
+                        m["gear.ratio"])
+    seen = []
+
+    def kloss(w):
+        seen.append(w)
+        return dosing.kloss(w, w0, mk, sk)
+
+    m.set_motor(kloss)
+    cycles = m.run(3)
+    return {"lo": min(seen), "hi": max(seen), "calls": len(seen),
+            "omega_lo": gear * min(c.omega_min for c in cycles), "omega_hi": gear * max(c.omega_max for c in cycles)}
+
+
 class Namespace(dict):
     """The expressions' names, each run made when first looked up."""
     LAZY = {"hyd": ("hydraulic", None), "cam": ("cam", None), "hyd_dopri5": ("hydraulic", "dopri5"),
@@ -96,7 +120,7 @@ def line_of(text, offset):
 
 def check_numbers(path, text, update):
     problems, out, last = [], [], 0
-    names = Namespace(math=math, param=param)
+    names = Namespace(math=math, param=param, motor_probe=motor_probe)
     for m in MARKER.finditer(text):
         try:
             want = formatted(eval(m.group("expr"), {"__builtins__": {}}, names), m.group("fmt"))
