@@ -370,6 +370,38 @@ static void test_motor_table_errors_and_rules(void **state)
     dose_model_free(m);
 }
 
+/* ---- a hook's failure says where the integrator asked ------------------------------------- */
+
+static double kloss_below_200(double omega_m, void *user)
+{
+    double *fastest = user;
+    if (omega_m > *fastest) *fastest = omega_m;
+    return omega_m > 200.0 ? (double)NAN : kloss(omega_m);
+}
+
+/* The shaft of the default hydraulic design never turns faster than 157 rad/s; the stiff
+ * method's trial stages ask for more, and the failure there says so, with the time. */
+static void test_a_hook_failure_names_time_and_trial_stage(void **state)
+{
+    (void)state;
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    double fastest = 0.0;
+    assert_int_equal(dose_set_motor(m, kloss_below_200, &fastest), DOSE_OK);
+    dose_cycle_t c = new_cycle();
+    int rc = DOSE_OK;
+    for (int i = 0; i < 3 && rc == DOSE_OK; i++) rc = dose_run_cycle(m, &c);
+    print_message("%s\n", dose_last_error(m));
+    assert_int_equal(rc, DOSE_ECALLBACK);
+    assert_true(fastest > 200.0);
+    assert_non_null(strstr(dose_last_error(m), "motor hook returned a non-finite torque at motor speed "));
+    assert_non_null(strstr(dose_last_error(m), " rad/s, t = "));
+    assert_non_null(strstr(dose_last_error(m), " s: a trial stage of the integrator"));
+    dose_state_t s = new_state();
+    assert_int_equal(dose_get_state(m, &s), DOSE_OK);
+    assert_true(s.omega < 160.0); /* the last good point: a point of the solution */
+    dose_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -381,6 +413,7 @@ int main(void)
         cmocka_unit_test(test_motor_table_of_kloss_reproduces_kloss),
         cmocka_unit_test(test_motor_table_is_monotone_c1_and_held_outside),
         cmocka_unit_test(test_motor_table_errors_and_rules),
+        cmocka_unit_test(test_a_hook_failure_names_time_and_trial_stage),
     };
     return cmocka_run_group_tests_name("model_tables", tests, NULL, NULL);
 }

@@ -47,6 +47,36 @@ static int rhs(double t, const double *y, double *dydt, void *user)
     return 0;
 }
 
+/* Tabulated laws live in the caller's arrays: their messages, and a cycle on each. */
+static void tables(void)
+{
+    static double phi[37], lift[37], work[3 * 37];
+    static const double w[] = {0.0, 80.0, 150.0}, torque[] = {4.0, 5.5, -0.5}, bad_w[] = {0.0, 80.0, 80.0};
+    for (int k = 0; k < 37; k++) {
+        double tau = k <= 18 ? k / 18.0 : (k - 18) / 18.0, f = tau * tau * (3.0 - 2.0 * tau);
+        phi[k] = 6.283185307179586 * k / 36.0;
+        lift[k] = 0.02 * (k <= 18 ? f : 1.0 - f);
+    }
+    lift[36] = lift[0];
+    dose_model_t *m = dose_model_init_in(memory.bytes, sizeof memory.bytes, DOSE_DRIVE_CAM);
+    printf("== tables\n");
+    lift[7] = 0.001;
+    print_outcome(m, "dose_set_cam_table (a dip in the rise)", dose_set_cam_table(m, phi, lift, 37, work, 111));
+    lift[7] = 0.02 * (7 / 18.0) * (7 / 18.0) * (3.0 - 14 / 18.0);
+    print_outcome(m, "dose_set_cam_table (small work)", dose_set_cam_table(m, phi, lift, 37, work, 110));
+    print_outcome(m, "dose_set_cam_table", dose_set_cam_table(m, phi, lift, 37, work, 111));
+    set_text(m, "cam.law", "table");
+    print_outcome(m, "dose_set_motor_table (speeds)", dose_set_motor_table(m, bad_w, torque, 3));
+    print_outcome(m, "dose_set_motor_table", dose_set_motor_table(m, w, torque, 3));
+    print_outcome(m, "dose_validate (short of motor.sync_speed)", dose_validate(m));
+    set_number(m, "motor.sync_speed", 150.0);
+    dose_cycle_t cycle;
+    memset(&cycle, 0, sizeof cycle);
+    cycle.size = sizeof cycle;
+    int rc = dose_run_cycle(m, &cycle);
+    printf("dose_run_cycle (tables) -> %d, v_delivered %a, duration %a\n", rc, cycle.v_delivered, cycle.duration);
+}
+
 int main(void)
 {
     if (dose_model_size() > sizeof memory.bytes) {
@@ -99,5 +129,6 @@ int main(void)
         int rc = dose_run_cycle(m, &cycle);
         printf("dose_run_cycle -> %d, v_delivered %a, duration %a\n", rc, cycle.v_delivered, cycle.duration);
     }
+    tables();
     return failures;
 }
