@@ -184,7 +184,7 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(STATIC) $(LIB_HDRS) $(wildcard tes
 $(BUILD)/tests/test_cli_expr: cli/expr.c cli/expr.h tests/expr_cases.txt
 # tests/test_cli_verdict links the command line's objects it tests.
 VERDICT_OBJS := $(addprefix $(BUILD)/cli/,criterion.o diag.o drive.o escape.o evaluate.o expr.o figures.o requirements.o \
-                  settings.o study_log.o study_verdict.o)
+                  settings.o study_log.o study_verdict.o law_table.o quantity.o setting_value.o)
 $(BUILD)/tests/test_cli_verdict: tests/test_cli_verdict.c $(VERDICT_OBJS) $(TEST_SUPPORT) $(STATIC)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Icli -Isrc -Itests/support -pthread $(LDFLAGS) -o $@ $< $(VERDICT_OBJS) $(TEST_SUPPORT) \

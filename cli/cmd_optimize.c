@@ -232,6 +232,7 @@ static int write_best(outfile_t *f, const problem_t *p, long best)
     snprintf(comment, sizeof comment, "the best design of 'dosesim optimize' (evaluation %ld), criterion %s\n"
              "reproduce its figures with: dosesim run --config FILE --cycles %ld", best, p->o->minimize, p->o->cycles);
     ini_write_design(f->f, m, comment);
+    law_tables_write(f->f, &p->base.tables);
     evaluate_model_free(m);
     return outfile_commit(f) == 0 ? EXIT_DONE : EXIT_IO;
 }

@@ -68,6 +68,7 @@ static int write_config(outfile_t *f, const design_t *d)
     snprintf(comment, sizeof comment, "the complete design of 'dosesim run'%s%s (dosesim %s)", d->config ? " of " : "",
              d->config ? d->config : "", dose_version_string());
     ini_write_design(f->f, d->model, comment);
+    law_tables_write(f->f, &d->tables);
     return outfile_commit(f) == 0 ? EXIT_DONE : EXIT_IO;
 }
 

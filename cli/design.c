@@ -114,20 +114,6 @@ static int apply(design_t *d, const setting_t *s)
     return -1;
 }
 
-int design_set_value(dose_model_t *m, const char *name, const char *text)
-{
-    int index = dose_param_find(name);
-    dose_param_info_t info;
-    memset(&info, 0, sizeof info);
-    info.size = sizeof info;
-    double value = 0.0;
-    char why[400];
-    if (index >= 0 && dose_param_info(index, &info) == DOSE_OK &&
-        quantity_read(text, info.unit, &value, why, sizeof why) == QUANTITY_CONVERTED)
-        return dose_set(m, name, value);
-    return dose_set_string(m, name, text);
-}
-
 /* The drives that use a parameter, named: "the cam drive", "the cam and hydraulic drives". */
 static void users_of(const dose_param_info_t *info, char *out, size_t size)
 {

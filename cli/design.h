@@ -35,10 +35,7 @@ int design_build_checked(design_t *d, const char *config, int drive_option, cons
 int design_check_shared_overrides(const design_t *designs, size_t n, const override_t *overrides,
                                   size_t noverrides, int flags);
 const char *design_origin(const design_t *d, const char *name);
-/* Set a parameter of m from its text as a design's setting holds it: a value with a unit
- * ("20mm") converted as design_build converts it, else the text to the library (models built
- * from a design's settings: a sweep's, an optimization's). */
-int design_set_value(dose_model_t *m, const char *name, const char *text);
+
 void design_free(design_t *d);
 
 #endif

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "setting_value.h"
+
 int evaluation_init(evaluation_t *e, long cycles)
 {
     memset(e, 0, sizeof *e);

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "diag.h"
 #include "quantity.h"
@@ -316,6 +317,18 @@ dose_model_t *law_tables_model_in(const law_tables_t *t, void *mem, int drive, c
         }
     }
     return m;
+}
+
+void law_tables_write(FILE *f, const law_tables_t *t)
+{
+    for (size_t k = 0; k < sizeof law_kinds / sizeof law_kinds[0]; k++) {
+        const law_column_pair_t *c = k == 0 ? &t->cam : &t->motor;
+        if (c->n == 0) continue;
+        char cwd[4096];
+        int relative = c->path[0] != '/' && getcwd(cwd, sizeof cwd) != NULL;
+        fprintf(f, "%s%s = %s%s%s\n", k == 0 || t->cam.n == 0 ? "\n# the measured curves (tabulated laws)\n" : "",
+                law_kinds[k].setting, relative ? cwd : "", relative ? "/" : "", c->path);
+    }
 }
 
 void law_tables_free(law_tables_t *t)

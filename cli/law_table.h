@@ -6,6 +6,7 @@
 #define DOSESIM_LAW_TABLE_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "dose.h"
 #include "settings.h"
@@ -41,6 +42,9 @@ size_t law_tables_model_size(const law_tables_t *t);
  * spline workspace of its own after the model: models of one design run in threads side by
  * side). NULL with err set on failure. */
 dose_model_t *law_tables_model_in(const law_tables_t *t, void *mem, int drive, char *err, size_t errsize);
+/* The table settings of a design as config lines ("cam.table = PATH", the path made absolute:
+ * the written file may live elsewhere), for --write-config and --best. */
+void law_tables_write(FILE *f, const law_tables_t *t);
 void law_tables_free(law_tables_t *t);
 
 #endif

@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "setting_value.h"
+
 const char *result_status_word(result_status_t status)
 {
     switch (status) {

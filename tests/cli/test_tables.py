@@ -78,6 +78,17 @@ class Tables(TempDirTestCase):
                 got = self.cycles("--drive", drive, "--set", "motor.table=motor.csv")
                 self.assert_cycles_close(got, want, 1e-4)
 
+    def test_write_config_keeps_the_tables(self):
+        # the written design names the tables by absolute path: it runs from another directory
+        want = self.cycles("--config", os.path.join(EXAMPLES, "cam_table.ini"), "--set",
+                           "motor.table=" + os.path.join(EXAMPLES, "motor_curve.csv"), "--write-config", "full.ini")
+        with open(self.path("full.ini")) as f:
+            text = f.read()
+        self.assertIn("cam.table = " + os.path.join(EXAMPLES, "cam_lift.csv"), text)
+        os.mkdir(self.path("elsewhere"))
+        shutil.move(self.path("full.ini"), self.path("elsewhere/full.ini"))
+        self.assertEqual(self.cycles("--config", "elsewhere/full.ini"), want)
+
     def test_a_sweep_of_a_table_design_runs_in_threads(self):
         r = self.dosesim("sweep", "--config", os.path.join(EXAMPLES, "cam_table.ini"), "--vary",
                          "dispenser.bore=0.016:0.024:4", "--cycles", "1", "--jobs", "2", "--out", "sweep.csv")
