@@ -1,5 +1,5 @@
 /* The static memory the images place their model in (dose_model_init_in): no heap for the
- * library's objects. dose_model_size() is 9,288 bytes on both Cortex-M targets; the images
+ * library's objects. dose_model_size() is 9,448 bytes on both Cortex-M targets; the images
  * check it against this at run time. */
 #ifndef FIRMWARE_MODEL_MEMORY_H
 #define FIRMWARE_MODEL_MEMORY_H

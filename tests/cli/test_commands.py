@@ -45,7 +45,7 @@ class Params(unittest.TestCase):
             self.assertEqual(entry["default"]["hydraulic"], p.default_hydraulic)
             self.assertEqual(entry["default"]["cam"], p.default_cam)
             self.assertEqual(entry["description"], p.doc.decode())
-        self.assertEqual(listed["cam.law"]["labels"], ["poly7", "poly5", "cycloidal", "harmonic", "user"])
+        self.assertEqual(listed["cam.law"]["labels"], ["poly7", "poly5", "cycloidal", "harmonic", "user", "table"])
         self.assertEqual((listed["dispenser.bore"]["min"], listed["dispenser.bore"]["max"]), (1e-4, 10))  # bounded
 
     def test_drive_selects_its_parameters(self):

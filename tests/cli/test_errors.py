@@ -43,7 +43,7 @@ class ConfigErrors(TempDirTestCase):
         self.assert_refused(self.config("[dispenser]\nbore = abc\n"), "pump.ini:2: dispenser.bore = 'abc': not a number")
         self.assert_refused(self.config("drive = cam\n[cam]\nlaw = square\n"),
                             "pump.ini:3: cam.law = 'square': unknown label; expected poly7, poly5, cycloidal, "
-                            "harmonic, user")
+                            "harmonic, user, table")
 
     def test_unknown_key(self):
         self.assert_refused(self.config("\n[dispenser]\nboer = 0.02\n"), "pump.ini:3: unknown parameter 'dispenser.boer'; did you mean 'dispenser.bore'?")
