@@ -139,7 +139,7 @@ static dose_model_t *peaks_twin(const design_t *d, const sim_hooks_t *hooks, dou
     memset(twin_ctx, 0, sizeof *twin_ctx);
     twin_ctx->track_peaks = 1;
     if (dose_set_observer(twin, observe_peaks, twin_ctx, 0.0) != DOSE_OK) {
-        dose_model_free(twin);
+        evaluate_model_free(twin);
         return NULL;
     }
     return twin;
@@ -181,7 +181,7 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
         snprintf(r->error, sizeof r->error, "%s",
                  r->status == DOSE_ENOMEM ? "out of memory for the recorder's arrays" : dose_last_error(d->model));
         free(recording);
-        if (twin != NULL) dose_model_free(twin);
+        if (twin != NULL) evaluate_model_free(twin);
         return EXIT_SIMULATION;
     }
     int show_progress = isatty(STDERR_FILENO);
@@ -217,7 +217,7 @@ int simulate(design_t *d, long ncycles, double sample_interval, const sim_hooks_
     dose_set_observer(d->model, NULL, NULL, 0.0);
     dose_set_recorder(d->model, NULL); /* (a run stopped while suspended is abandoned) */
     free(recording);
-    if (twin != NULL) dose_model_free(twin);
+    if (twin != NULL) evaluate_model_free(twin);
     return r->status == DOSE_OK ? EXIT_DONE : EXIT_SIMULATION;
 }
 
