@@ -44,6 +44,11 @@ static const law_kind_t *law_kind_of(const char *name)
 
 int law_table_is_setting(const char *name) { return law_kind_of(name) != NULL; }
 
+const char *law_table_setting(int k)
+{
+    return k >= 0 && (size_t)k < sizeof law_kinds / sizeof law_kinds[0] ? law_kinds[k].setting : NULL;
+}
+
 const char *law_table_phrase(const char *name)
 {
     const law_kind_t *kind = law_kind_of(name);

@@ -26,6 +26,8 @@ typedef struct law_tables {
 
 /* The setting names a table (cam.table, motor.table), not a parameter of the library. */
 int law_table_is_setting(const char *name);
+/* The k-th table setting's name ("cam.table"), NULL past the last: for "did you mean". */
+const char *law_table_setting(int k);
 /* How the library's messages name the table of a setting ("cam table" for cam.table), or NULL. */
 const char *law_table_phrase(const char *name);
 /* The DOSE_USED_BY_* mask of the drives a table setting applies to (cam: the drives with a cam,

@@ -81,7 +81,9 @@ class ValuesWithUnits(TempDirTestCase):
 class Suggestions(TempDirTestCase):
     def test_did_you_mean(self):
         for typed, meant in (("dispenser.bor", "dispenser.bore"), ("delivery_pressure", "line.delivery_pressure"),
-                             ("motor.sync_sped", "motor.sync_speed")):
+                             ("motor.sync_sped", "motor.sync_speed"),
+                             # the command line's own settings, and one true edit before another section's key
+                             ("cam.tabel", "cam.table"), ("moter.table", "motor.table")):
             r = self.dosesim("run", "--set", typed + "=1")
             self.assertEqual(r.stderr, "dosesim: --set: unknown parameter '%s'; did you mean '%s'?\n" % (typed, meant))
 
