@@ -26,7 +26,8 @@ Three checks, each failing with the file and line of the drift:
 
 The namespace of the expressions: `hyd`, `cam` -- the cycles (dicts of `dosesim run --json`, 3
 cycles, the default method) of the default designs; `hyd_dopri5`, `cam_dopri5`, `hyd_rodas4`,
-`cam_rodas4` -- the same with those methods; `param(name, drive)` -- a parameter's default;
+`cam_rodas4` -- the same with those methods; `run(drive, method, rtol)` -- the same at another
+tolerance; `param(name, drive)` -- a parameter's default;
 `motor_probe(drive, method)` -- the motor speeds a motor hook is asked for over those 3 cycles
 (the Kloss law as a Python hook: "lo", "hi", "calls") beside the motor speeds of the solution
 ("omega_lo", "omega_hi", the cycles' extremes times gear.ratio); `math`. Runs are made once, on
@@ -52,10 +53,12 @@ FOREIGN = re.compile(r"\b(MODEL|DESIGN)\.md\b")
 
 
 @functools.lru_cache(maxsize=None)
-def cycles(drive, method=None):
+def cycles(drive, method=None, rtol=None):
     args = [DOSESIM, "run", "--drive", drive, "--cycles", "3", "--json"]
     if method:
         args += ["--method", method]
+    if rtol:
+        args += ["--rtol", repr(rtol)]
     r = subprocess.run(args, capture_output=True, text=True, check=True)
     return json.loads(r.stdout)["cycles"]
 
@@ -120,7 +123,7 @@ def line_of(text, offset):
 
 def check_numbers(path, text, update):
     problems, out, last = [], [], 0
-    names = Namespace(math=math, param=param, motor_probe=motor_probe)
+    names = Namespace(math=math, param=param, motor_probe=motor_probe, run=cycles)
     for m in MARKER.finditer(text):
         try:
             want = formatted(eval(m.group("expr"), {"__builtins__": {}}, names), m.group("fmt"))
