@@ -157,6 +157,7 @@ int dose_set(dose_model_t *m, const char *name, double value)
     if (rc != DOSE_OK) return m->error->code = rc;
     *dose_params_slot(m, index) = value;
     dose_model_derive(m);
+    m->carry = 0; /* the next tick restarts under the new value (docs/api.md, "Ticks") */
     clear_error(m);
     if (!m->follows_defaults) return DOSE_OK;
     dose_model_enter(m); /* the cam drive's initial state evaluates a cam hook */
@@ -218,6 +219,7 @@ int dose_set_motor(dose_model_t *m, dose_motor_fn f, void *user)
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     m->motor_hook = f;
     m->motor_user = f ? user : NULL;
+    m->carry = 0;
     clear_error(m);
     return DOSE_OK;
 }
@@ -228,6 +230,7 @@ int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user)
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     m->cam_hook = f;
     m->cam_user = f ? user : NULL;
+    m->carry = 0;
     clear_error(m);
     return DOSE_OK;
 }
@@ -253,6 +256,7 @@ int dose_reset(dose_model_t *m)
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     dose_model_enter(m);
     dose_model_clock_set(m, 0.0);
+    m->carry = 0;
     m->u = 0.0;
     m->follows_defaults = 1;
     m->ops->initial_state(m);
@@ -318,6 +322,7 @@ static int set_state(dose_model_t *m, const dose_state_t *s)
     int rc = check_state(m, s);
     if (rc != DOSE_OK) return rc;
     dose_model_clock_set(m, s->t);
+    m->carry = 0;
     m->u = s->u;
     m->plant.phi = s->phi;
     m->plant.omega = s->omega;

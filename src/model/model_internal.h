@@ -79,6 +79,11 @@ struct dose_model {
     /* state */
     double t, u;            /* t: time since the clock's epoch (clock.c) */
     double clock_hi, clock_lo; /* the epoch, an exact sum of two doubles (clock.c) */
+    /* dose_step carries on (run.c, docs/api.md "Ticks"): the integrator is where the last tick
+     * left it, its step past the tick's end, and nothing changed since; tick_lo: the exact time
+     * since the run's start is t + tick_lo (clock.c, dose_model_tick_end) */
+    int carry;
+    double tick_lo;
     int mode;
     int follows_defaults;   /* still the default initial state: follows parameter changes */
     plant_state_t plant;
@@ -173,6 +178,11 @@ double dose_model_time(const dose_model_t *m);
 double dose_model_time_since_epoch(const dose_model_t *m, double t_public);
 void dose_model_clock_set(dose_model_t *m, double t_public);
 void dose_model_clock_rebase(dose_model_t *m);
+/* A tick of dt that goes on from the run's time m->t: its end (the double nearest the exact
+ * time) in *t_end and what that double lacks of it in *lo, for dose_model_clock_tick_done after
+ * the tick, which keeps the public time exact: the epoch takes up the difference. */
+void dose_model_tick_end(const dose_model_t *m, double dt, double *t_end, double *lo);
+void dose_model_clock_tick_done(dose_model_t *m, double lo);
 /* The busy guard: a call that changes or runs the model refuses (DOSE_EMISUSE) while the model
  * is busy; a call that may run a hook enters before and leaves after (leave frees the model
  * when dose_model_free was deferred: the caller must not touch it then, and returns rc). */

@@ -8,6 +8,7 @@
 #include "model/plausible.h"
 #include "model/run.h"
 #include "model/tracker.h"
+#include "ode/ode_carry.h"
 #include "struct_copy.h"
 
 void dose_run_fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
@@ -280,6 +281,7 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
     m->error->code = DOSE_OK;
     m->error->text[0] = '\0';
     dose_interrupt_flag_store(&m->interrupt, 0); /* a request made between runs is dropped */
+    m->carry = 0; /* the integrator restarts (dose_step says again when it may carry on) */
     m->u = u;
     memset(&m->run, 0, sizeof m->run);
     m->run.control = control;
@@ -301,8 +303,32 @@ static void run_go_on(dose_model_t *m)
     m->follows_defaults = 0;
     m->error->code = DOSE_OK;
     m->error->text[0] = '\0';
+    m->carry = 0;
     memset(&m->origin, 0, sizeof m->origin); /* (as dose_run_begin) */
     m->ops->begin_segment(m);
+}
+
+/* The work of a piece: the integrator's counters now less those at its start (the step size and
+ * the stiffness flag as they are now). */
+static void stats_since(const dose_ode_stats_t *now, const dose_ode_stats_t *base, dose_ode_stats_t *st)
+{
+    *st = *now;
+    st->nfev -= base->nfev, st->nsteps -= base->nsteps, st->naccept -= base->naccept;
+    st->nreject -= base->nreject, st->nroots -= base->nroots;
+    st->njac -= base->njac, st->ndecomp -= base->ndecomp;
+}
+
+static int run_steps(dose_model_t *m, double t_end, cycle_tracker_t *tracker, const dose_ode_stats_t *base);
+
+/* After a piece: the run's cavitation flag from its figures, its work (*st) added to the model's. */
+static void finish_piece(dose_model_t *m, const cycle_tracker_t *tracker, const dose_ode_stats_t *base,
+                         dose_ode_stats_t *st)
+{
+    dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) m->run.flags |= DOSE_FLAG_CAVITATION;
+    dose_ode_get_stats(m->ode, &now);
+    stats_since(&now, base, st);
+    accumulate_stats(m, st);
 }
 
 /* Integrate from the current state to t_end, after dose_run_prepare succeeded (run.h). */
@@ -310,19 +336,33 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
                    dose_ode_stats_t *st)
 {
     int rc;
-    run_context_t *run = &m->run;
     if (start != NULL) dose_run_begin(m, start->control, start->u);
     else run_go_on(m);
     if (start != NULL) dose_tracker_start(m, tracker);
     else dose_tracker_point(m, tracker);
-    if ((rc = restart_integrator(m)) != DOSE_OK) {
+    /* Only dose_step's held runs pass their end, to carry on from there (carry_on below); a
+     * cycle's pieces end on their targets, as one long call would. */
+    dose_ode_set_pass_tout(m->ode, m->run.control == CONTROL_HELD);
+    dose_ode_stats_t base = {sizeof base, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
+    dose_ode_get_stats(m->ode, &base);
+    if ((rc = restart_integrator(m)) != DOSE_OK)
         rc = dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
-        goto done;
-    }
+    else
+        rc = run_steps(m, t_end, tracker, &base);
+    finish_piece(m, tracker, &base, st);
+    return rc;
+}
 
+/* The loop of a piece: from the integrator's present point to t_end (or the end of the cycle),
+ * the observer, the figures and the budget kept; base: the integrator's counters at the piece's
+ * start. */
+static int run_steps(dose_model_t *m, double t_end, cycle_tracker_t *tracker, const dose_ode_stats_t *base)
+{
+    int rc = DOSE_OK;
+    run_context_t *run = &m->run;
     const double t_public = dose_model_time(m);
     double next_grid = m->observer_interval > 0.0 ? m->observer_interval * ceil(t_public / m->observer_interval) : 0.0;
-    if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) goto done;
+    if (m->observer != NULL && (rc = observe_now(m)) != DOSE_OK) return rc;
     if (m->observer_interval > 0.0 && next_grid <= t_public) next_grid += m->observer_interval;
 
     uint64_t max_steps = (uint64_t)(run->control == CONTROL_CYCLE ? m->params.solver_max_steps
@@ -369,23 +409,17 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
         rc = DOSE_OK;
         dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &now);
-        if (now.nsteps >= max_steps) {
+        if (now.nsteps - base->nsteps >= max_steps) {
             rc = budget_used_up(m, run->control, t_end);
             break;
         }
         if (!run->cycle_done && m->t < t_end &&
-            (rc = stop_requested(m, now.naccept, step_rc == DOSE_ROOT, &next_progress)) != DOSE_OK)
+            (rc = stop_requested(m, now.naccept - base->naccept, step_rc == DOSE_ROOT, &next_progress)) != DOSE_OK)
             break;
     }
     /* A hook that fails where it once gave the state (the cam's x and v, unpacked again when a
      * segment begins) must not leave NaN in it: the model keeps the last good point. */
     if (rc < 0 && !plant_is_finite(&m->plant)) m->plant = last_good, m->t = last_good_t, m->mode = last_good_mode;
-done:
-    if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) run->flags |= DOSE_FLAG_CAVITATION;
-    memset(st, 0, sizeof *st);
-    st->size = sizeof *st;
-    dose_ode_get_stats(m->ode, st);
-    accumulate_stats(m, st);
     return rc;
 }
 
@@ -406,6 +440,41 @@ static int integrate(dose_model_t *m, double t_end, control_kind_t control, doub
     return result_checked(m, &tracker, rc);
 }
 
+/* The run's time since its start, against dt, up to which ticks carry on: the tick's end is
+ * then still resolved to 2^-20 of dt (after 2^32 ticks, 5 days at 10 kHz, the run restarts). */
+#define CARRY_TICKS_MAX 4294967296.0
+
+/* May this tick go on where the last one left the integrator? Only when that tick succeeded
+ * and nothing changed since (m->carry, cleared by whatever changes the model: model.c), with
+ * the same input u. */
+static int may_carry_on(const dose_model_t *m, double dt, double u)
+{
+    return m->carry && u == m->u && m->run.control == CONTROL_HELD && m->t < CARRY_TICKS_MAX * dt;
+}
+
+/* A tick that goes on with the integrator where the last one left it, its step past the last
+ * tick's end (docs/api.md, "Ticks"): no validation (nothing changed since the last run
+ * validated), no restart, no new segment; the observer, the figures' checks, the budget and the
+ * last good point as in any run. */
+static int carry_on(dose_model_t *m, double dt)
+{
+    double t_end, lo;
+    cycle_tracker_t tracker;
+    dose_ode_stats_t base = {sizeof base, 0, 0, 0, 0, 0, 0, 0.0, 0, 0}, st;
+    dose_model_tick_end(m, dt, &t_end, &lo);
+    m->error->code = DOSE_OK;
+    m->error->text[0] = '\0';
+    dose_interrupt_flag_store(&m->interrupt, 0); /* (as dose_run_begin) */
+    m->run.flags = 0, m->run.nevents = 0;
+    dose_tracker_start(m, &tracker);
+    dose_ode_get_stats(m->ode, &base);
+    int rc = run_steps(m, t_end, &tracker, &base);
+    finish_piece(m, &tracker, &base, &st);
+    rc = result_checked(m, &tracker, rc);
+    if (rc == DOSE_OK) dose_model_clock_tick_done(m, lo);
+    return rc;
+}
+
 int dose_step(dose_model_t *m, double dt, double u)
 {
     if (m == NULL) return DOSE_EINVAL;
@@ -413,11 +482,18 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     dose_model_enter(m);
-    int rc = dose_run_prepare(m);
-    if (rc == DOSE_OK) {
-        dose_model_clock_rebase(m); /* m->t = 0: the run integrates exactly dt at any model time */
-        rc = integrate(m, m->t + dt, CONTROL_HELD, u, NULL);
+    int rc;
+    if (may_carry_on(m, dt, u)) {
+        rc = carry_on(m, dt);
+    } else {
+        m->carry = 0;
+        rc = dose_run_prepare(m);
+        if (rc == DOSE_OK) {
+            dose_model_clock_rebase(m); /* m->t = 0: the run integrates exactly dt at any model time */
+            rc = integrate(m, m->t + dt, CONTROL_HELD, u, NULL);
+        }
     }
+    m->carry = rc == DOSE_OK; /* a failed tick leaves the last good point: the next one restarts */
     return dose_model_leave(m, rc);
 }
 

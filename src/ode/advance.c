@@ -15,6 +15,10 @@
  * Roots: after every accepted step the part of it after the caller's point is searched on the
  * interpolant (roots.c). At a root the integrator keeps its step; the caller's point moves to
  * the root, and the next call searches the rest of the step before stepping on.
+ *
+ * Passing tout (dose_ode_set_pass_tout, ode_carry.h): the steps are not shortened to land on
+ * tout; the step that passes it answers tout from its interpolant, its roots searched up to tout
+ * only, and the next call goes on from the integrator's own point, searching the rest first.
  */
 #include <math.h>
 #include <string.h>
@@ -84,7 +88,7 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
 
     while (ode->t != tout) {
         double h = ode->h, h_planned, err, hnew;
-        int last = 0;
+        int last = 0, passed;
 
         if (ode->max_steps != 0 && steps >= ode->max_steps)
             return DOSE_EMAXSTEPS;
@@ -93,7 +97,7 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
         if (0.1 * fabs(h) <= fabs(ode->t) * ODE_UROUND || h == 0.0)
             return ode->last_fail_nonfinite ? DOSE_ENONFINITE : DOSE_ESTEP;
         h_planned = h;
-        if ((ode->t + 1.01 * h - tout) * ode->dir > 0.0) {
+        if (!ode->pass_tout && (ode->t + 1.01 * h - tout) * ode->dir > 0.0) {
             h = tout - ode->t;
             last = 1;
         }
@@ -143,9 +147,13 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
         ode->rejected = 0;
         ode->h = hnew;
 
+        /* A step that passed tout answers it from its interpolant: only the part up to tout is
+         * searched for roots, the rest is the next call's (a root beyond tout is not the
+         * caller's yet, who may change the problem there). */
+        passed = ode->pass_tout && (ode->t - tout) * ode->dir > 0.0;
         if (ode->ng > 0) {
             double troot;
-            rc = dose_ode_roots_search(ode, ode->t_old, ode->t, &troot);
+            rc = dose_ode_roots_search(ode, ode->t_old, passed ? tout : ode->t, &troot);
             if (rc < 0) {
                 /* the roots of this step are unknown: stay before it */
                 ode->t_user = ode->t_old;
@@ -155,8 +163,8 @@ static int step_to(struct dose_ode *ode, double tout, int one_step, double *t, d
             if (rc == DOSE_ROOT)
                 return stop_at_root(ode, troot, t, y);
         }
-        ode->t_user = ode->t;
-        if (one_step)
+        ode->t_user = passed ? tout : ode->t;
+        if (one_step || passed)
             break;
     }
     return DOSE_OK;
@@ -226,7 +234,7 @@ int dose_ode_integrate(dose_ode_t *ode, double tout_caller, int one_step, double
     if (rc == DOSE_ROOT)
         return rc;
     if (rc == DOSE_OK || ode->t_user == ode->t)
-        output(ode, ode->t, t, y);
+        output(ode, ode->t_user, t, y);
     return rc;
 }
 

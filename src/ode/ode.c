@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "minmax.h"
+#include "ode/ode_carry.h"
 #include "ode/ode_internal.h"
 #include "struct_copy.h"
 
@@ -66,7 +67,6 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
 {
     struct dose_ode *ode = mem;
     const size_t need = dose_ode_size(n);
-    double *p;
     size_t i;
 
     if (mem == NULL || f == NULL || need == 0 || size < need || (uintptr_t)mem % ODE_ALIGN != 0)
@@ -84,8 +84,17 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
     ode->root_samples = DEFAULT_ROOT_SAMPLES;
     ode->stiff_interval = DEFAULT_STIFF_INTERVAL;
     ode->stats.size = (uint32_t)sizeof(dose_ode_stats_t);
+    dose_ode_place_vectors(ode);
+    for (i = 0; i < n; i++)
+        ode->atol[i] = DEFAULT_ATOL;
+    return ode;
+}
 
-    p = (double *)(void *)((char *)mem + header_size());
+void dose_ode_place_vectors(struct dose_ode *ode)
+{
+    const size_t n = ode->n;
+    double *p = (double *)(void *)((char *)ode + header_size());
+    size_t i;
     ode->y = p;
     ode->ynew = p + n;
     ode->f = p + 2 * n;
@@ -101,9 +110,6 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
     ode->lu = p + n * n;
     ode->pivots = (int *)(void *)(p + 2 * n * n);
     ode->active = ode->pivots + n;
-    for (i = 0; i < n; i++)
-        ode->atol[i] = DEFAULT_ATOL;
-    return ode;
 }
 
 dose_ode_t *dose_ode_new(size_t n, dose_rhs_fn f, void *user)
@@ -207,8 +213,7 @@ void dose_ode_state_at(const struct dose_ode *ode, double t, double *y)
         ode->method->dense(ode, t, y);
 }
 
-/* The method of a DOSE_METHOD_* number, or NULL. */
-static const ode_method_t *method_of(int method)
+const ode_method_t *dose_ode_method_of(int method)
 {
     switch (method) {
     case DOSE_METHOD_DOPRI5: return &dose_ode_method_dopri5;
@@ -221,7 +226,7 @@ static const ode_method_t *method_of(int method)
 
 int dose_ode_method_info(int method, dose_ode_method_info_t *info)
 {
-    const ode_method_t *m = method_of(method);
+    const ode_method_t *m = dose_ode_method_of(method);
     dose_ode_method_info_t full;
     if (m == NULL || info == NULL)
         return DOSE_EINVAL;
@@ -238,7 +243,7 @@ int dose_ode_method_info(int method, dose_ode_method_info_t *info)
 
 int dose_ode_set_method(dose_ode_t *ode, int method)
 {
-    const ode_method_t *m = method_of(method);
+    const ode_method_t *m = dose_ode_method_of(method);
     if (ode == NULL || m == NULL)
         return DOSE_EINVAL;
     if (m == ode->method)
@@ -307,6 +312,14 @@ int dose_ode_set_initial_step(dose_ode_t *ode, double h0)
     if (ode == NULL || !isfinite(h0) || h0 < 0.0)
         return DOSE_EINVAL;
     ode->h0 = h0;
+    return DOSE_OK;
+}
+
+int dose_ode_set_pass_tout(dose_ode_t *ode, int on)
+{
+    if (ode == NULL || (on != 0 && on != 1))
+        return DOSE_EINVAL;
+    ode->pass_tout = on;
     return DOSE_OK;
 }
 

@@ -139,6 +139,8 @@ struct dose_ode {
     double h0;
     uint64_t max_steps;
     unsigned root_samples;
+    int pass_tout;              /* steps may pass tout, which is answered from the interpolant
+                                   (dose_ode_set_pass_tout) */
     uint64_t stiff_interval;    /* DOPRI5's stiffness test every this many accepted steps
                                    (Hairer's NSTIFF, 1000; no public setter yet) */
 
@@ -225,5 +227,10 @@ static inline double dose_ode_public_time(const struct dose_ode *ode, double t)
 }
 /* And back (a time the caller was given maps back to the internal time it came from). */
 double dose_ode_internal_time(const struct dose_ode *ode, double t);
+/* Point the vectors into the object's block, in their order from its start (y first, ynew
+ * second, f third, fnew fourth: acceptance swaps them, a restored snapshot puts them back). */
+void dose_ode_place_vectors(struct dose_ode *ode);
+/* The method of a DOSE_METHOD_* number, or NULL. */
+const ode_method_t *dose_ode_method_of(int method);
 
 #endif /* DOSE_ODE_INTERNAL_H */
