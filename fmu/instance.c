@@ -529,11 +529,18 @@ fmu_status_t fmu_unavailable(fmu_instance_t *in, const char *fn, const char *wha
 
 /* ---- FMU states ----------------------------------------------------------------------------- */
 
+/* An FMU state's bytes: the struct, then the model's snapshot (dose_snapshot_save: the
+ * integrator where dose_step carries it on too, so that a state set goes on to the bit as the
+ * run it was taken from). */
+static size_t snapshot_bytes(void) { return sizeof(fmu_snapshot_t) + dose_snapshot_size(); }
+static void *model_part(fmu_snapshot_t *st) { return (char *)st + sizeof *st; }
+static const void *model_part_const(const fmu_snapshot_t *st) { return (const char *)st + sizeof *st; }
+
 static void take(const fmu_instance_t *in, fmu_snapshot_t *st)
 {
-    memset(st, 0, sizeof *st);
+    memset(st, 0, snapshot_bytes());
     memcpy(st->magic, SNAPSHOT_MAGIC, sizeof st->magic);
-    st->size = sizeof *st;
+    st->size = (uint32_t)snapshot_bytes();
     st->drive = in->drive;
     memcpy(st->guid, in->guid, sizeof st->guid);
     st->machine = in->machine;
@@ -554,11 +561,12 @@ static void take(const fmu_instance_t *in, fmu_snapshot_t *st)
     st->state.size = sizeof st->state;
     dose_get_state(in->model, &st->state);
     st->run = in->run, st->current = in->current, st->last = in->last, st->cycles = in->cycles;
+    dose_snapshot_save(in->model, model_part(st), dose_snapshot_size());
 }
 
 static int is_snapshot_of(const fmu_instance_t *in, const fmu_snapshot_t *st)
 {
-    return memcmp(st->magic, SNAPSHOT_MAGIC, sizeof st->magic) == 0 && st->size == sizeof *st &&
+    return memcmp(st->magic, SNAPSHOT_MAGIC, sizeof st->magic) == 0 && st->size == snapshot_bytes() &&
            st->drive == in->drive && memcmp(st->guid, in->guid, sizeof st->guid) == 0 &&
            st->nparams == dose_param_count();
 }
@@ -570,7 +578,7 @@ fmu_status_t fmu_get_state(fmu_instance_t *in, const char *fn, fmu_snapshot_t **
     fmu_snapshot_t *st = *state;
     if (st != NULL && !is_snapshot_of(in, st))
         return fmu_fail(in, "%s: *FMUstate is neither NULL nor an FMU state of this instance", fn);
-    if (st == NULL && (st = in->host.allocate(in->host.env, sizeof *st)) == NULL)
+    if (st == NULL && (st = in->host.allocate(in->host.env, snapshot_bytes())) == NULL)
         return fmu_fail(in, "%s: the importer's allocateMemory gave no memory", fn);
     take(in, st);
     *state = st;
@@ -582,16 +590,9 @@ fmu_status_t fmu_set_state(fmu_instance_t *in, const char *fn, const fmu_snapsho
 {
     if (!allowed(in, fn, STATE_CALLS | FMU_ERROR_STATE)) return FMU_ERROR;
     if (st == NULL || !is_snapshot_of(in, st)) return fmu_fail(in, "%s: FMUstate is not an FMU state of this FMU", fn);
-    if (dose_reset(in->model) != DOSE_OK) return fmu_fail(in, "%s: %s", fn, dose_last_error(in->model));
-    for (int i = 0; i < st->nparams; i++) {
-        dose_param_info_t info;
-        memset(&info, 0, sizeof info);
-        info.size = sizeof info;
-        dose_param_info(i, &info);
-        if (dose_set(in->model, info.name, st->params[i]) != DOSE_OK)
-            return fmu_fail(in, "%s: %s", fn, dose_last_error(in->model));
-    }
-    if (st->has_state && dose_set_state(in->model, &st->state) != DOSE_OK)
+    /* the parameters, the state and the integrator's continuation, as they were (st->params and
+     * st->state say the same in plain words) */
+    if (dose_snapshot_restore(in->model, model_part_const(st), dose_snapshot_size()) != DOSE_OK)
         return fmu_fail(in, "%s: %s", fn, dose_last_error(in->model));
     in->machine = st->machine;
     in->controller = st->controller;
@@ -621,7 +622,7 @@ fmu_status_t fmu_state_size(fmu_instance_t *in, const char *fn, const fmu_snapsh
     if (!allowed(in, fn, ANY_LIVE)) return FMU_ERROR;
     if (st == NULL || !is_snapshot_of(in, st)) return fmu_fail(in, "%s: FMUstate is not an FMU state of this FMU", fn);
     if (size == NULL) return fmu_fail(in, "%s: size is NULL", fn);
-    *size = sizeof *st;
+    *size = snapshot_bytes();
     return FMU_OK;
 }
 
@@ -629,10 +630,10 @@ fmu_status_t fmu_serialize_state(fmu_instance_t *in, const char *fn, const fmu_s
 {
     if (!allowed(in, fn, ANY_LIVE)) return FMU_ERROR;
     if (st == NULL || !is_snapshot_of(in, st)) return fmu_fail(in, "%s: FMUstate is not an FMU state of this FMU", fn);
-    if (bytes == NULL || size != sizeof *st)
-        return fmu_fail(in, "%s: the buffer must be %zu bytes (the serialized state's size), not %zu%s", fn, sizeof *st, size,
+    if (bytes == NULL || size != snapshot_bytes())
+        return fmu_fail(in, "%s: the buffer must be %zu bytes (the serialized state's size), not %zu%s", fn, snapshot_bytes(), size,
                     bytes == NULL ? " at NULL" : "");
-    memcpy(bytes, st, sizeof *st);
+    memcpy(bytes, st, snapshot_bytes());
     return FMU_OK;
 }
 
@@ -642,16 +643,17 @@ fmu_status_t fmu_deserialize_state(fmu_instance_t *in, const char *fn, const cha
     if (!allowed(in, fn, ANY_LIVE)) return FMU_ERROR;
     if (bytes == NULL || state == NULL) return fmu_fail(in, "%s: serializedState or FMUstate is NULL", fn);
     fmu_snapshot_t probe;
-    if (size != sizeof probe) return fmu_fail(in, "%s: %zu bytes: not a serialized state of this FMU (%zu bytes)", fn, size, sizeof probe);
+    if (size != snapshot_bytes())
+        return fmu_fail(in, "%s: %zu bytes: not a serialized state of this FMU (%zu bytes)", fn, size, snapshot_bytes());
     memcpy(&probe, bytes, sizeof probe);
     if (!is_snapshot_of(in, &probe))
         return fmu_fail(in, "%s: the bytes are not a serialized state of this FMU (another FMU, build or version)", fn);
     if (probe.machine != FMU_INSTANTIATED && probe.machine != FMU_INITIALIZATION && probe.machine != FMU_STEP_COMPLETE &&
         probe.machine != FMU_STEP_FAILED && probe.machine != FMU_TERMINATED)
         return fmu_fail(in, "%s: the serialized state is damaged (state machine %d)", fn, (int)probe.machine);
-    fmu_snapshot_t *st = in->host.allocate(in->host.env, sizeof *st);
+    fmu_snapshot_t *st = in->host.allocate(in->host.env, snapshot_bytes());
     if (st == NULL) return fmu_fail(in, "%s: the importer's allocateMemory gave no memory", fn);
-    *st = probe;
+    memcpy(st, bytes, snapshot_bytes());
     *state = st;
     return FMU_OK;
 }

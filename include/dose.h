@@ -351,7 +351,10 @@ DOSE_API int dose_get_state(const dose_model_t *m, dose_state_t *s);
  *  from the parameters. x must be within [0, L]; the mode must agree with x and v. */
 DOSE_API int dose_set_state(dose_model_t *m, const dose_state_t *s);
 
-/** Advance exactly dt > 0 with the control input u in [0, 1] held, through any events. */
+/** Advance exactly dt > 0 with the control input u in [0, 1] held, through any events. A tick
+ *  with the same u as the last, when nothing was changed since (no dose_set, dose_set_state,
+ *  dose_reset, hook, other run or failure), carries the integration on where the last left it;
+ *  otherwise the integrator restarts at the tick's start (docs/api.md, "Ticks"). */
 DOSE_API int dose_step(dose_model_t *m, double dt, double u);
 /** One cycle with the built-in controller, its figures in *out (out may be NULL). The end state
  *  is the start of the next cycle. DOSE_ESTALL: cycle.t_max reached, the figures so far in *out,
@@ -428,10 +431,25 @@ typedef struct dose_cycle_run {
  *  cycle that lasts cycle.t_max ends there with DOSE_FLAG_STALLED. Returns the number of cycles
  *  that ended within dt (>= 0), the figures of the last of them in *ended (untouched if none),
  *  and those of the cycle under way, up to now, in *current (either may be NULL; the caller sets
- *  its size). The integrator restarts at every call, as for dose_step. On failure the model, *run
+ *  its size). The integrator restarts at every call (unlike dose_step's ticks, which carry on). On failure the model, *run
  *  and *current hold the last good point. */
 DOSE_API int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t *current,
                           dose_cycle_t *ended);
+
+/* ---- snapshots: the whole state of a run, to go on from it bit for bit (since 1.2) --------- */
+
+/** Bytes a snapshot takes (the same for every drive of this build). */
+DOSE_API size_t dose_snapshot_size(void);
+/** Save everything that makes m's next calls what they will be, into buf (size >=
+ *  dose_snapshot_size(), any alignment): the parameters, the state, the integrator where dose_step
+ *  carries it on, the counters. Not saved: the hooks, observer, progress callback and their user
+ *  pointers (the caller's; a restored model keeps its own). Plain bytes: they may be copied,
+ *  stored and restored in another model of the same drive and build, also in another process. */
+DOSE_API int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size);
+/** Make m what it was when buf was saved: the same calls then give the same results, to the bit.
+ *  A snapshot of another drive, build or version (or damaged bytes) is refused with DOSE_EINVAL
+ *  and changes nothing. */
+DOSE_API int dose_snapshot_restore(dose_model_t *m, const void *buf, size_t size);
 
 #ifdef __cplusplus
 }

@@ -586,6 +586,65 @@ static void test_states_replay_bit_for_bit_and_reset_starts_over(void **state)
     }
 }
 
+/* Under an external controller (u held by the master, dose_step carrying the integration on from
+ * one communication step to the next) an FMU state holds the integrator's continuation too: the
+ * run from it repeats bit for bit, after a change of u as well, in the same instance and in
+ * another one that had run elsewhere. */
+static void test_states_replay_bit_for_bit_under_an_external_controller(void **state)
+{
+    (void)state;
+    enum { BEFORE = 300, STEPS = 500 };
+    for (int d = 0; d < ndrives; d++) {
+        fmu_t *u = &fmus[d];
+        int width = output_count(u);
+        double *a = malloc(sizeof(double) * STEPS * (size_t)width), *b = malloc(sizeof(double) * STEPS * (size_t)width);
+        assert_non_null(a);
+        assert_non_null(b);
+        fmi2Component c[2];
+        for (int k = 0; k < 2; k++) {
+            c[k] = instantiate(u, k == 0 ? "external" : "elsewhere");
+            assert_int_equal(set_integer(u, c[k], "controller", 1), fmi2OK);
+            assert_int_equal(u->f.SetupExperiment(c[k], fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
+            assert_int_equal(u->f.EnterInitializationMode(c[k]), fmi2OK);
+            assert_int_equal(u->f.ExitInitializationMode(c[k]), fmi2OK);
+            assert_int_equal(set_real(u, c[k], "u", 1.0), fmi2OK);
+        }
+        double t0 = run_steps(u, c[0], 0.0, BEFORE, NULL, width);
+        run_steps(u, c[1], 0.0, 123, NULL, width); /* the other instance somewhere else */
+        fmi2FMUstate saved = NULL, other_state = NULL;
+        assert_int_equal(u->f.GetFMUstate(c[0], &saved), fmi2OK);
+        size_t size = 0;
+        assert_int_equal(u->f.SerializedFMUstateSize(c[0], saved, &size), fmi2OK);
+        fmi2Byte *bytes = malloc(size);
+        assert_non_null(bytes);
+        assert_int_equal(u->f.SerializeFMUstate(c[0], saved, bytes, size), fmi2OK);
+
+        double *trace[2] = {a, b};
+        for (int pass = 0; pass < 3; pass++) {
+            fmi2Component on = pass == 2 ? c[1] : c[0];
+            if (pass == 1) assert_int_equal(u->f.SetFMUstate(c[0], saved), fmi2OK);
+            if (pass == 2) {
+                assert_int_equal(u->f.DeSerializeFMUstate(c[1], bytes, size, &other_state), fmi2OK);
+                assert_int_equal(u->f.SetFMUstate(c[1], other_state), fmi2OK);
+            }
+            double *out = trace[pass == 0 ? 0 : 1];
+            memset(out, 0, sizeof(double) * STEPS * (size_t)width);
+            double t = run_steps(u, on, t0, STEPS / 2, out, width);
+            assert_int_equal(set_real(u, on, "u", 0.5), fmi2OK); /* a change of u: a restart there */
+            run_steps(u, on, t, STEPS - STEPS / 2, out + (size_t)(STEPS / 2) * (size_t)width, width);
+            assert_int_equal(set_real(u, on, "u", 1.0), fmi2OK);
+            if (pass > 0) assert_memory_equal(a, b, sizeof(double) * STEPS * (size_t)width);
+        }
+        assert_int_equal(u->f.FreeFMUstate(c[0], &saved), fmi2OK);
+        assert_int_equal(u->f.FreeFMUstate(c[1], &other_state), fmi2OK);
+        u->f.FreeInstance(c[0]);
+        u->f.FreeInstance(c[1]);
+        free(bytes);
+        free(a);
+        free(b);
+    }
+}
+
 /* A controller of the master's own through FMI: the limit-switch schedule on the outputs (motor
  * on until the plunger is at the top, off until it is back at the bottom) doses as the built-in
  * controller does, to the delay of one communication step. */
@@ -827,6 +886,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_two_seconds_at_one_millisecond_give_the_cycle_figures),
         cmocka_unit_test(test_states_replay_bit_for_bit_and_reset_starts_over),
         cmocka_unit_test(test_external_controller_in_the_loop),
+        cmocka_unit_test(test_states_replay_bit_for_bit_under_an_external_controller),
         cmocka_unit_test(test_sources_build_the_same_fmu),
         cmocka_unit_test(test_bad_sequences_are_refused),
     };

@@ -314,6 +314,9 @@ FUNCTIONS = {
     "dose_interrupt": (None, [_model]),
     "dose_set_progress": (c_int, [_model, PROGRESS_FN, c_void_p, c_uint64]),
     "dose_run_for": (c_int, [_model, c_double, POINTER(CycleRun), POINTER(Cycle), POINTER(Cycle)]),
+    "dose_snapshot_size": (c_size_t, []),
+    "dose_snapshot_save": (c_int, [_model, c_void_p, c_size_t]),
+    "dose_snapshot_restore": (c_int, [_model, c_void_p, c_size_t]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

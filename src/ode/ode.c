@@ -71,7 +71,7 @@ dose_ode_t *dose_ode_init_in(void *mem, size_t size, size_t n, dose_rhs_fn f, vo
 
     if (mem == NULL || f == NULL || need == 0 || size < need || (uintptr_t)mem % ODE_ALIGN != 0)
         return NULL;
-    memset(ode, 0, sizeof *ode);
+    memset(ode, 0, need); /* the vectors too: a snapshot (snapshot.c) copies the block as it is */
     ode->n = n;
     ode->rhs = f;
     ode->user = user;
