@@ -444,7 +444,8 @@ DOSE_API size_t dose_snapshot_size(void);
  *  dose_snapshot_size(), any alignment): the parameters, the state, the integrator where dose_step
  *  carries it on, the counters. Not saved: the hooks, observer, progress callback and their user
  *  pointers (the caller's; a restored model keeps its own). Plain bytes: they may be copied,
- *  stored and restored in another model of the same drive and build, also in another process. */
+ *  stored and restored in another model of the same drive and build, also in another process.
+ *  Refused (DOSE_EMISUSE) inside a hook or observer: a run mid-way is no point to go on from. */
 DOSE_API int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size);
 /** Make m what it was when buf was saved: the same calls then give the same results, to the bit.
  *  A snapshot of another drive, build or version (or damaged bytes) is refused with DOSE_EINVAL

@@ -10,7 +10,7 @@
 #include "test_util.h"
 
 enum { CALL_SET, CALL_SET_STRING, CALL_RESET, CALL_SET_STATE, CALL_STEP, CALL_RUN_CYCLE, CALL_SET_MOTOR,
-       CALL_SET_CAM, CALL_SET_OBSERVER, CALL_SET_PROGRESS, N_CALLS };
+       CALL_SET_CAM, CALL_SET_OBSERVER, CALL_SET_PROGRESS, CALL_SNAPSHOT_SAVE, CALL_SNAPSHOT_RESTORE, N_CALLS };
 
 typedef struct probe {
     dose_model_t *m;
@@ -49,8 +49,20 @@ static int make_call(probe_t *p)
     case CALL_SET_MOTOR: return dose_set_motor(m, kloss_like, NULL);
     case CALL_SET_CAM: return dose_set_cam(m, NULL, NULL);
     case CALL_SET_OBSERVER: return dose_set_observer(m, NULL, NULL, 0.0);
-    default: return dose_set_progress(m, progress_fn, NULL, 10);
+    case CALL_SET_PROGRESS: return dose_set_progress(m, progress_fn, NULL, 10);
+    default: break;
     }
+    /* a snapshot: saving one mid-run, or restoring a good one (of a fresh model of the drive) */
+    size_t size = dose_snapshot_size();
+    void *buf = malloc(size);
+    dose_model_t *fresh = dose_model_new(dose_model_drive(m));
+    assert_non_null(buf);
+    assert_non_null(fresh);
+    assert_int_equal(dose_snapshot_save(fresh, buf, size), DOSE_OK);
+    int rc = p->call == CALL_SNAPSHOT_SAVE ? dose_snapshot_save(m, buf, size) : dose_snapshot_restore(m, buf, size);
+    dose_model_free(fresh);
+    free(buf);
+    return rc;
 }
 
 static void probe_inside(probe_t *p)

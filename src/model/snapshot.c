@@ -44,6 +44,9 @@ static void clear_member(char *model, size_t offset, size_t size) { memset(model
 int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
 {
     if (m == NULL) return DOSE_EINVAL;
+    /* inside a hook or observer the run is mid-way (the model at a sample, the integrator at its
+     * step's end): no point to go on from */
+    if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     if (buf == NULL || size < dose_snapshot_size())
         return dose_model_fail(m, DOSE_EINVAL, "dose_snapshot_save: the buffer must hold %zu bytes (dose_snapshot_size()), "
                                "not %zu%s", dose_snapshot_size(), size, buf == NULL ? " at NULL" : "");
