@@ -836,6 +836,23 @@ class Model:
         self._refuse_inside("setting the state")
         self._check(self._native("dose_set_state", ctypes.byref(c)), "dose_set_state")
 
+    def snapshot(self):
+        """The whole run as bytes (dose_snapshot_save): parameters, state and the integrator
+        where :meth:`step` carries it on; :meth:`restore` goes on from it bit for bit. Assigning
+        :attr:`state` instead restarts the next step (docs/api.md, "Ticks")."""
+        size = self._cdll.dose_snapshot_size()
+        buf = ctypes.create_string_buffer(size)
+        self._refuse_inside("snapshot()")
+        self._check(self._cdll.dose_snapshot_save(self._handle, buf, size), "dose_snapshot_save")
+        return buf.raw
+
+    def restore(self, data):
+        """Make the model what it was when :meth:`snapshot` gave ``data`` (a model of the same
+        drive; dose_snapshot_restore): the same calls then give the same results, to the bit."""
+        data = bytes(data)
+        self._refuse_inside("restore()")
+        self._check(self._cdll.dose_snapshot_restore(self._handle, data, len(data)), "dose_snapshot_restore")
+
     def get_sample(self):
         """The instantaneous :class:`Sample` (state, flows, torques) of the current state."""
         c = _lib.new(_lib.Sample)

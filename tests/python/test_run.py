@@ -260,6 +260,8 @@ class StepAndStateTest(unittest.TestCase):
         self.assertEqual(m.state.t, 0.0)
 
     def test_state_round_trips_and_resumes_identically(self):
+        # a state set restarts the next step (docs/api.md, "Ticks"): two models given the same
+        # state go on identically; the one the state came from would carry its integration on
         for drive in dosing.DRIVES:
             a = dosing.Model(drive)
             a.step(0.3, 1.0)
@@ -268,7 +270,27 @@ class StepAndStateTest(unittest.TestCase):
             b = dosing.Model(drive)
             b.state = s
             self.assertEqual(b.state, s, drive)
+            a.state = s
             self.assertEqual(a.step(0.05, 1.0), b.step(0.05, 1.0), drive)
+
+    def test_snapshot_resumes_bit_for_bit(self):
+        for drive in dosing.DRIVES:
+            a = dosing.Model(drive)
+            for _ in range(300):
+                a.step(1e-3, 1.0)
+            saved = a.snapshot()
+            ahead = [a.step(1e-3, 1.0) for _ in range(200)]
+            a.restore(saved)
+            self.assertEqual([a.step(1e-3, 1.0) for _ in range(200)], ahead, drive)
+            b = dosing.Model(drive)
+            b.restore(saved)
+            self.assertEqual([b.step(1e-3, 1.0) for _ in range(200)], ahead, drive)
+            other = dosing.Model("cam" if drive != "cam" else "hydraulic")
+            with self.assertRaises(dosing.InvalidArgumentError) as cm:
+                other.restore(saved)
+            self.assertIn("drive", str(cm.exception))
+            with self.assertRaises(dosing.InvalidArgumentError):
+                b.restore(saved[:-1])
 
     def test_state_is_checked(self):
         m = dosing.Model("hydraulic")
