@@ -359,12 +359,30 @@ static void test_outputs_are_the_fmi2_fmus_to_the_bit(void **state)
     }
 }
 
+/* An instance under the built-in controller (controller = 0) or an external one (1: the master
+ * holds u = 1, dose_step carries the integration on from step to step). */
+static fmi3Instance initialized_under(int d, fmi3Int64 controller)
+{
+    if (controller == 0) return initialized(d);
+    fmi3Instance c = instantiate(d);
+    unsigned vr_controller = vr_of(&fmu3[d].md, "controller"), vr_u = vr_of(&fmu3[d].md, "u");
+    const fmi3Float64 u = 1.0;
+    assert_int_equal(f3[d].SetInt64(c, &vr_controller, 1, &controller, 1), fmi3OK);
+    assert_int_equal(f3[d].EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0), fmi3OK);
+    assert_int_equal(f3[d].ExitInitializationMode(c), fmi3OK);
+    assert_int_equal(f3[d].SetFloat64(c, &vr_u, 1, &u, 1), fmi3OK);
+    return c;
+}
+
+/* Under either controller the run from a state set back repeats bit for bit (under an external
+ * one the FMU state holds the integrator's continuation between the steps too). */
 static void test_states_replay_bit_for_bit(void **state)
 {
     (void)state;
     enum { STEPS = 600 };
-    for (int d = 0; d < ndrives; d++) {
-        fmi3Instance c = initialized(d);
+    for (int d = 0; d < ndrives; d++)
+      for (fmi3Int64 controller = 0; controller <= 1; controller++) {
+        fmi3Instance c = initialized_under(d, controller);
         double t = 0.0;
         for (int k = 0; k < 500; k++, t += 1e-3) assert_int_equal(step3(d, c, t, 1e-3), fmi3OK);
         fmi3FMUState saved = NULL, restored = NULL;
