@@ -38,8 +38,8 @@ size_t dose_snapshot_size(void)
 
 /* The members that are addresses or the caller's, cleared in a snapshot so that two snapshots of
  * the same state are the same bytes. */
-static void clear_member(char *model, size_t offset, size_t size) { memset(model + offset, 0, size); }
-#define CLEAR(model, member) clear_member(model, offsetof(dose_model_t, member), sizeof(((dose_model_t *)0)->member))
+static void snapshot_clear_member(char *model, size_t offset, size_t size) { memset(model + offset, 0, size); }
+#define SNAPSHOT_CLEAR(model, member) snapshot_clear_member(model, offsetof(dose_model_t, member), sizeof(((dose_model_t *)0)->member))
 
 int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
 {
@@ -63,17 +63,17 @@ int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
 
     char *model = out + SNAPSHOT_MODEL_AT;
     memcpy(model, m, sizeof *m);
-    CLEAR(model, ops), CLEAR(model, owns_memory), CLEAR(model, error), CLEAR(model, error_storage);
-    CLEAR(model, ode), CLEAR(model, guard), CLEAR(model, guard_storage), CLEAR(model, interrupt);
-    CLEAR(model, motor_hook), CLEAR(model, motor_user), CLEAR(model, cam_hook), CLEAR(model, cam_user);
-    CLEAR(model, observer), CLEAR(model, observer_user), CLEAR(model, observer_interval);
-    CLEAR(model, progress), CLEAR(model, progress_user), CLEAR(model, progress_every);
+    SNAPSHOT_CLEAR(model, ops), SNAPSHOT_CLEAR(model, owns_memory), SNAPSHOT_CLEAR(model, error), SNAPSHOT_CLEAR(model, error_storage);
+    SNAPSHOT_CLEAR(model, ode), SNAPSHOT_CLEAR(model, guard), SNAPSHOT_CLEAR(model, guard_storage), SNAPSHOT_CLEAR(model, interrupt);
+    SNAPSHOT_CLEAR(model, motor_hook), SNAPSHOT_CLEAR(model, motor_user), SNAPSHOT_CLEAR(model, cam_hook), SNAPSHOT_CLEAR(model, cam_user);
+    SNAPSHOT_CLEAR(model, observer), SNAPSHOT_CLEAR(model, observer_user), SNAPSHOT_CLEAR(model, observer_interval);
+    SNAPSHOT_CLEAR(model, progress), SNAPSHOT_CLEAR(model, progress_user), SNAPSHOT_CLEAR(model, progress_every);
     dose_ode_snapshot_save(m->ode, out + SNAPSHOT_ODE_AT);
     return DOSE_OK;
 }
 
 /* A snapshot this model can take: refused with the reason, or DOSE_OK. */
-static int check_head(dose_model_t *m, const void *buf, size_t size)
+static int snapshot_check_head(dose_model_t *m, const void *buf, size_t size)
 {
     snapshot_head_t head;
     if (buf == NULL || size != dose_snapshot_size())
@@ -94,7 +94,7 @@ int dose_snapshot_restore(dose_model_t *m, const void *buf, size_t size)
 {
     if (m == NULL) return DOSE_EINVAL;
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
-    int rc = check_head(m, buf, size);
+    int rc = snapshot_check_head(m, buf, size);
     if (rc != DOSE_OK) return rc;
     const char *in = buf;
     if (dose_ode_snapshot_restore(m->ode, in + SNAPSHOT_ODE_AT) != DOSE_OK)

@@ -19,12 +19,12 @@ typedef struct ode_snapshot_head {
 } ode_snapshot_head_t;
 
 /* The head, rounded up so that the block after it keeps a double's alignment. */
-#define HEAD_BYTES ((sizeof(ode_snapshot_head_t) + 15u) / 16u * 16u)
+#define ODE_SNAPSHOT_HEAD_BYTES ((sizeof(ode_snapshot_head_t) + 15u) / 16u * 16u)
 
 size_t dose_ode_snapshot_size(size_t n)
 {
     size_t block = dose_ode_size(n);
-    return block == 0 ? 0 : HEAD_BYTES + block;
+    return block == 0 ? 0 : ODE_SNAPSHOT_HEAD_BYTES + block;
 }
 
 void dose_ode_snapshot_save(const dose_ode_t *ode, void *buf)
@@ -34,16 +34,16 @@ void dose_ode_snapshot_save(const dose_ode_t *ode, void *buf)
     head.n = ode->n;
     head.y_swapped = ode->y > ode->ynew;
     head.f_swapped = ode->f > ode->fnew;
-    memset(buf, 0, HEAD_BYTES);
+    memset(buf, 0, ODE_SNAPSHOT_HEAD_BYTES);
     memcpy(buf, &head, sizeof head);
-    memcpy((char *)buf + HEAD_BYTES, ode, dose_ode_size(ode->n));
+    memcpy((char *)buf + ODE_SNAPSHOT_HEAD_BYTES, ode, dose_ode_size(ode->n));
 }
 
 int dose_ode_snapshot_restore(dose_ode_t *ode, const void *buf)
 {
     ode_snapshot_head_t head;
     int method_id;
-    const char *block = (const char *)buf + HEAD_BYTES;
+    const char *block = (const char *)buf + ODE_SNAPSHOT_HEAD_BYTES;
     memcpy(&head, buf, sizeof head);
     memcpy(&method_id, block + offsetof(struct dose_ode, method_id), sizeof method_id);
     const ode_method_t *method = dose_ode_method_of(method_id);
