@@ -348,7 +348,8 @@ DOSE_API int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user);     /* NU
 DOSE_API int dose_reset(dose_model_t *m);
 DOSE_API int dose_get_state(const dose_model_t *m, dose_state_t *s);
 /** Set the state (t, phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor, mode, u); p7, p8 come
- *  from the parameters. x must be within [0, L]; the mode must agree with x and v. */
+ *  from the parameters. x must be within [0, L]; the mode must agree with x and v. The next
+ *  dose_step restarts the integrator there (dose_snapshot_* save and restore a run whole). */
 DOSE_API int dose_set_state(dose_model_t *m, const dose_state_t *s);
 
 /** Advance exactly dt > 0 with the control input u in [0, 1] held, through any events. A tick

@@ -825,7 +825,8 @@ class Model:
     @property
     def state(self):
         """The state as a :class:`State`; assign a State (e.g. ``dataclasses.replace(m.state,
-        x=0.01)``) to set it."""
+        x=0.01)``) to set it (the next :meth:`step` restarts the integrator there; :meth:`snapshot`
+        saves a run whole)."""
         c = _lib.new(_lib.State)
         self._check(self._cdll.dose_get_state(self._handle, ctypes.byref(c)), "dose_get_state")
         return State._from_c(c)
