@@ -349,10 +349,14 @@ DOSE_API int dose_set_cam(dose_model_t *m, dose_cam_fn f, void *user);     /* NU
 DOSE_API int dose_reset(dose_model_t *m);
 DOSE_API int dose_get_state(const dose_model_t *m, dose_state_t *s);
 /** Set the state (t, phi, omega, x, v, p_pow, p_disp, v_out, v_in, e_motor, mode, u); p7, p8 come
- *  from the parameters. x must be within [0, L]; the mode must agree with x and v. */
+ *  from the parameters. x must be within [0, L]; the mode must agree with x and v. The next
+ *  dose_step restarts the integrator there (dose_snapshot_* save and restore a run whole). */
 DOSE_API int dose_set_state(dose_model_t *m, const dose_state_t *s);
 
-/** Advance exactly dt > 0 with the control input u in [0, 1] held, through any events. */
+/** Advance exactly dt > 0 with the control input u in [0, 1] held, through any events. A tick
+ *  with the same u as the last, when nothing was changed since (no dose_set, dose_set_state,
+ *  dose_reset, hook, other run or failure), carries the integration on where the last left it;
+ *  otherwise the integrator restarts at the tick's start (docs/api.md, "Ticks"). */
 DOSE_API int dose_step(dose_model_t *m, double dt, double u);
 /** One cycle with the built-in controller, its figures in *out (out may be NULL). The end state
  *  is the start of the next cycle. DOSE_ESTALL: cycle.t_max reached, the figures so far in *out,
@@ -429,7 +433,7 @@ typedef struct dose_cycle_run {
  *  cycle that lasts cycle.t_max ends there with DOSE_FLAG_STALLED. Returns the number of cycles
  *  that ended within dt (>= 0), the figures of the last of them in *ended (untouched if none),
  *  and those of the cycle under way, up to now, in *current (either may be NULL; the caller sets
- *  its size). The integrator restarts at every call, as for dose_step. On failure the model, *run
+ *  its size). The integrator restarts at every call (unlike dose_step's ticks, which carry on). On failure the model, *run
  *  and *current hold the last good point. */
 DOSE_API int dose_run_for(dose_model_t *m, double dt, dose_cycle_run_t *run, dose_cycle_t *current,
                           dose_cycle_t *ended);
@@ -495,6 +499,21 @@ DOSE_API size_t dose_cam_table_work_size(size_t n);
  *  removes the table. */
 DOSE_API int dose_set_cam_table(dose_model_t *m, const double *phi, const double *lift, size_t n, double *work,
                                 size_t nwork);
+/* ---- snapshots: the whole state of a run, to go on from it bit for bit (since 1.2) --------- */
+
+/** Bytes a snapshot takes (the same for every drive of this build). */
+DOSE_API size_t dose_snapshot_size(void);
+/** Save everything that makes m's next calls what they will be, into buf (size >=
+ *  dose_snapshot_size(), any alignment): the parameters, the state, the integrator where dose_step
+ *  carries it on, the counters. Not saved: the hooks, observer, progress callback and their user
+ *  pointers (the caller's; a restored model keeps its own). Plain bytes: they may be copied,
+ *  stored and restored in another model of the same drive and build, also in another process.
+ *  Refused (DOSE_EMISUSE) inside a hook or observer: a run mid-way is no point to go on from. */
+DOSE_API int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size);
+/** Make m what it was when buf was saved: the same calls then give the same results, to the bit.
+ *  A snapshot of another drive, build or version (or damaged bytes) is refused with DOSE_EINVAL
+ *  and changes nothing. */
+DOSE_API int dose_snapshot_restore(dose_model_t *m, const void *buf, size_t size);
 
 #ifdef __cplusplus
 }

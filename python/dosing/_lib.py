@@ -334,6 +334,9 @@ FUNCTIONS = {
     "dose_set_motor_table": (c_int, [_model, _pdouble, _pdouble, c_size_t]),
     "dose_cam_table_work_size": (c_size_t, [c_size_t]),
     "dose_set_cam_table": (c_int, [_model, _pdouble, _pdouble, c_size_t, _pdouble, c_size_t]),
+    "dose_snapshot_size": (c_size_t, []),
+    "dose_snapshot_save": (c_int, [_model, c_void_p, c_size_t]),
+    "dose_snapshot_restore": (c_int, [_model, c_void_p, c_size_t]),
 }
 
 # ---- loading ---------------------------------------------------------------------------------

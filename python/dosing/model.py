@@ -870,7 +870,8 @@ class Model:
     @property
     def state(self):
         """The state as a :class:`State`; assign a State (e.g. ``dataclasses.replace(m.state,
-        x=0.01)``) to set it."""
+        x=0.01)``) to set it (the next :meth:`step` restarts the integrator there; :meth:`snapshot`
+        saves a run whole)."""
         c = _lib.new(_lib.State)
         self._check(self._cdll.dose_get_state(self._handle, ctypes.byref(c)), "dose_get_state")
         return State._from_c(c)
@@ -880,6 +881,23 @@ class Model:
         c = s._to_c() if isinstance(s, State) else State(**dict(s))._to_c()
         self._refuse_inside("setting the state")
         self._check(self._native("dose_set_state", ctypes.byref(c)), "dose_set_state")
+
+    def snapshot(self):
+        """The whole run as bytes (dose_snapshot_save): parameters, state and the integrator
+        where :meth:`step` carries it on; :meth:`restore` goes on from it bit for bit. Assigning
+        :attr:`state` instead restarts the next step (docs/api.md, "Ticks")."""
+        size = self._cdll.dose_snapshot_size()
+        buf = ctypes.create_string_buffer(size)
+        self._refuse_inside("snapshot()")
+        self._check(self._cdll.dose_snapshot_save(self._handle, buf, size), "dose_snapshot_save")
+        return buf.raw
+
+    def restore(self, data):
+        """Make the model what it was when :meth:`snapshot` gave ``data`` (a model of the same
+        drive; dose_snapshot_restore): the same calls then give the same results, to the bit."""
+        data = bytes(data)
+        self._refuse_inside("restore()")
+        self._check(self._cdll.dose_snapshot_restore(self._handle, data, len(data)), "dose_snapshot_restore")
 
     def get_sample(self):
         """The instantaneous :class:`Sample` (state, flows, torques) of the current state."""

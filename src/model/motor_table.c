@@ -96,6 +96,7 @@ int dose_set_motor_table(dose_model_t *m, const double *omega, const double *tor
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     if (n == 0 && omega == NULL && torque == NULL) { /* removed: back to the Kloss law */
         m->motor_table.n = 0;
+        m->carry = 0; /* the next tick restarts under the new motor (docs/api.md, "Ticks") */
         m->error->code = DOSE_OK, m->error->text[0] = '\0';
         return DOSE_OK;
     }
@@ -105,6 +106,7 @@ int dose_set_motor_table(dose_model_t *m, const double *omega, const double *tor
     if (rc != DOSE_OK) return rc;
     m->motor_table.omega = omega, m->motor_table.torque = torque, m->motor_table.n = n;
     m->motor_hook = NULL, m->motor_user = NULL; /* one motor at a time: the table replaces a hook */
+    m->carry = 0;
     m->error->code = DOSE_OK, m->error->text[0] = '\0';
     return DOSE_OK;
 }

@@ -38,6 +38,7 @@ typedef struct run_loop {
     int last_good_mode;
     int pending, pending_rc;
     double pending_t, pending_y[DOSE_MODEL_MAX_STATES];
+    dose_ode_stats_t base; /* the integrator's counters when the piece began (carried ticks run them on) */
 } run_loop_t;
 
 typedef struct run_suspension {

@@ -9,6 +9,7 @@
 #include "model/recorder.h"
 #include "model/run.h"
 #include "model/tracker.h"
+#include "ode/ode_carry.h"
 #include "struct_copy.h"
 
 void dose_run_fill_cycle(const dose_model_t *m, const cycle_tracker_t *c, const dose_ode_stats_t *st,
@@ -356,6 +357,7 @@ void dose_run_begin(dose_model_t *m, control_kind_t control, double u)
     m->error->code = DOSE_OK;
     m->error->text[0] = '\0';
     dose_interrupt_flag_store(&m->interrupt, 0); /* a request made between runs is dropped */
+    m->carry = 0; /* the integrator restarts (dose_step says again when it may carry on) */
     m->u = u;
     memset(&m->run, 0, sizeof m->run);
     m->run.control = control;
@@ -377,6 +379,7 @@ static void run_go_on(dose_model_t *m)
     m->follows_defaults = 0;
     m->error->code = DOSE_OK;
     m->error->text[0] = '\0';
+    m->carry = 0;
     memset(&m->origin, 0, sizeof m->origin); /* (as dose_run_begin) */
     m->ops->begin_segment(m);
 }
@@ -390,6 +393,17 @@ static int observe_step_end(dose_model_t *m, const double *y)
     return observe_to(m, y, sinks);
 }
 
+/* The work of a piece: the integrator's counters now less those at its start (the step size and
+ * the stiffness flag as they are now). Carried ticks go on without a restart, so the counters
+ * run on over many calls. */
+static void stats_since(const dose_ode_stats_t *now, const dose_ode_stats_t *base, dose_ode_stats_t *st)
+{
+    *st = *now;
+    st->nfev -= base->nfev, st->nsteps -= base->nsteps, st->naccept -= base->naccept;
+    st->nreject -= base->nreject, st->nroots -= base->nroots;
+    st->njac -= base->njac, st->ndecomp -= base->ndecomp;
+}
+
 /* The run loop from the model's state (or the step a suspension left pending) to loop->t_end.
  * DOSE_FULL: the recorder is full before the step it has taken is applied; *loop holds what
  * the loop needs to go on with it, the model is at the step's start. */
@@ -401,7 +415,7 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
     double y[DOSE_MODEL_MAX_STATES];
     dose_ode_stats_t used = {sizeof used, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
     dose_ode_get_stats(m->ode, &used);
-    uint64_t steps_used = used.nsteps;
+    uint64_t steps_used = used.nsteps - loop->base.nsteps;
     while (m->t < t_end && !run->cycle_done) {
         double t, t_prev = m->t;
         int step_rc;
@@ -461,13 +475,13 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
         rc = DOSE_OK;
         dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
         dose_ode_get_stats(m->ode, &now);
-        steps_used = now.nsteps;
-        if (now.nsteps >= loop->max_steps) {
+        steps_used = now.nsteps - loop->base.nsteps;
+        if (steps_used >= loop->max_steps) {
             rc = budget_used_up(m, run->control, t_end);
             break;
         }
         if (!run->cycle_done && m->t < t_end &&
-            (rc = stop_requested(m, now.naccept, step_rc == DOSE_ROOT, &loop->next_progress)) != DOSE_OK)
+            (rc = stop_requested(m, now.naccept - loop->base.naccept, step_rc == DOSE_ROOT, &loop->next_progress)) != DOSE_OK)
             break;
     }
     /* A hook that fails where it once gave the state (the cam's x and v, unpacked again when a
@@ -477,28 +491,22 @@ static int run_loop(dose_model_t *m, run_loop_t *loop, cycle_tracker_t *tracker)
     return rc;
 }
 
-/* The end of a piece (or of a whole run): its flags and the integrator's work. */
-static void piece_done(dose_model_t *m, const cycle_tracker_t *tracker, dose_ode_stats_t *st)
+/* The end of a piece (or of a whole run): its flags and the integrator's work since the piece
+ * began (loop->base). */
+static void piece_done(dose_model_t *m, const cycle_tracker_t *tracker, const run_loop_t *loop, dose_ode_stats_t *st)
 {
+    dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
     if (tracker->lo[TRACK_P_DISP] < m->params.vapor_pressure) m->run.flags |= DOSE_FLAG_CAVITATION;
-    memset(st, 0, sizeof *st);
-    st->size = sizeof *st;
-    dose_ode_get_stats(m->ode, st);
+    dose_ode_get_stats(m->ode, &now);
+    stats_since(&now, &loop->base, st);
     accumulate_stats(m, st);
 }
 
-/* Begin a piece: the run (or its going on), the figures, the integrator, the first samples. */
-static int piece_begin(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
-                       run_loop_t *loop)
+/* The loop's start at the integrator's present point: its end, the grids, the first samples,
+ * the budget, the last good point (loop->base already taken). */
+static int loop_begin(dose_model_t *m, double t_end, run_loop_t *loop)
 {
     int rc;
-    if (start != NULL) dose_run_begin(m, start->control, start->u);
-    else run_go_on(m);
-    if (start != NULL) dose_tracker_start(m, tracker);
-    else dose_tracker_point(m, tracker);
-    if ((rc = restart_integrator(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
-
-    memset(loop, 0, sizeof *loop);
     loop->t_end = t_end;
     const double t_public = dose_model_time(m);
     loop->next_grid = first_grid(m->observer_interval, t_public);
@@ -511,6 +519,25 @@ static int piece_begin(dose_model_t *m, double t_end, const run_start_t *start, 
     return DOSE_OK;
 }
 
+/* Begin a piece: the run (or its going on), the figures, the integrator, the first samples. */
+static int piece_begin(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
+                       run_loop_t *loop)
+{
+    int rc;
+    if (start != NULL) dose_run_begin(m, start->control, start->u);
+    else run_go_on(m);
+    if (start != NULL) dose_tracker_start(m, tracker);
+    else dose_tracker_point(m, tracker);
+    memset(loop, 0, sizeof *loop);
+    loop->base.size = sizeof loop->base;
+    dose_ode_get_stats(m->ode, &loop->base);
+    /* Only dose_step's held runs pass their end, to carry on from there (carry_on below); a
+     * cycle's pieces end on their targets, as one long call would. */
+    dose_ode_set_pass_tout(m->ode, m->run.control == CONTROL_HELD);
+    if ((rc = restart_integrator(m)) != DOSE_OK) return dose_model_fail(m, rc, "cannot start the integrator: %s", dose_strerror(rc));
+    return loop_begin(m, t_end, loop);
+}
+
 /* Integrate from the current state to t_end, after dose_run_prepare succeeded (run.h). A piece
  * of dose_run_for never suspends: that call refuses to run with a recorder. */
 int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycle_tracker_t *tracker,
@@ -519,15 +546,16 @@ int dose_run_piece(dose_model_t *m, double t_end, const run_start_t *start, cycl
     run_loop_t loop;
     int rc = piece_begin(m, t_end, start, tracker, &loop);
     if (rc == DOSE_OK) rc = run_loop(m, &loop, tracker);
-    piece_done(m, tracker, st);
+    piece_done(m, tracker, &loop, st);
     return rc;
 }
 
 /* The end of a whole run (dose_step, dose_run_cycle): a stall, the figures, the result's check. */
-static int run_ended(dose_model_t *m, const cycle_tracker_t *tracker, dose_ode_stats_t *st, int rc,
+static int run_ended(dose_model_t *m, const run_loop_t *loop, const cycle_tracker_t *tracker, int rc,
                      dose_cycle_t *out)
 {
-    piece_done(m, tracker, st);
+    dose_ode_stats_t st_run = {sizeof st_run, 0, 0, 0, 0, 0, 0, 0.0, 0, 0}, *st = &st_run;
+    piece_done(m, tracker, loop, st);
     if (rc == DOSE_OK && m->run.control == CONTROL_CYCLE && !m->run.cycle_done) {
         m->run.flags |= DOSE_FLAG_STALLED;
         rc = dose_model_fail(m, DOSE_ESTALL, "cycle stalled: not finished after cycle.t_max = %g s (plunger %s at x = %g m)",
@@ -542,9 +570,10 @@ static int run_ended(dose_model_t *m, const cycle_tracker_t *tracker, dose_ode_s
 static int run_or_suspend(dose_model_t *m, const run_loop_t *loop, const cycle_tracker_t *tracker, int rc,
                           dose_cycle_t *out, suspended_kind_t kind, double dt, double u)
 {
-    dose_ode_stats_t st = {sizeof st, 0, 0, 0, 0, 0, 0, 0.0, 0, 0};
-    if (rc != DOSE_FULL) return run_ended(m, tracker, &st, rc, out);
-    dose_ode_get_stats(m->ode, &st); /* (added to the model's totals when the run ends) */
+    if (rc != DOSE_FULL) return run_ended(m, loop, tracker, rc, out);
+    dose_ode_stats_t now = {sizeof now, 0, 0, 0, 0, 0, 0, 0.0, 0, 0}, st;
+    dose_ode_get_stats(m->ode, &now); /* (added to the model's totals when the run ends) */
+    stats_since(&now, &loop->base, &st);
     dose_run_fill_cycle(m, tracker, &st, out);
     dose_suspend_run(m, kind, dt, u, loop, tracker);
     return DOSE_FULL;
@@ -574,6 +603,45 @@ static int run_call(dose_model_t *m, suspended_kind_t kind, double dt, double u,
     return run_or_suspend(m, &loop, &tracker, rc, out, kind, dt, u);
 }
 
+/* The run's time since its start, against dt, up to which ticks carry on: the tick's end is
+ * then still resolved to 2^-20 of dt (after 2^32 ticks, 5 days at 10 kHz, the run restarts). */
+#define CARRY_TICKS_MAX 4294967296.0
+
+/* May this tick go on where the last one left the integrator? Only when that tick succeeded
+ * and nothing changed since (m->carry, cleared by whatever changes the model: model.c), with
+ * the same input u. */
+static int may_carry_on(const dose_model_t *m, double dt, double u)
+{
+    /* a recorder's tick restarts: its suspension (DOSE_FULL) goes on as the run it began */
+    return m->carry && m->recorder == NULL && u == m->u && m->run.control == CONTROL_HELD &&
+           m->t < CARRY_TICKS_MAX * dt;
+}
+
+/* A tick that goes on with the integrator where the last one left it, its step past the last
+ * tick's end (docs/api.md, "Ticks"): no validation (nothing changed since the last run
+ * validated), no restart, no new segment; the observer, the figures' checks, the budget and the
+ * last good point as in any run. */
+static int carry_on(dose_model_t *m, double dt)
+{
+    double t_end, lo;
+    cycle_tracker_t tracker;
+    run_loop_t loop;
+    dose_model_tick_end(m, dt, &t_end, &lo);
+    m->error->code = DOSE_OK;
+    m->error->text[0] = '\0';
+    dose_interrupt_flag_store(&m->interrupt, 0); /* (as dose_run_begin) */
+    m->run.flags = 0, m->run.nevents = 0;
+    dose_tracker_start(m, &tracker);
+    memset(&loop, 0, sizeof loop);
+    loop.base.size = sizeof loop.base;
+    dose_ode_get_stats(m->ode, &loop.base);
+    int rc = loop_begin(m, t_end, &loop);
+    if (rc == DOSE_OK) rc = run_loop(m, &loop, &tracker);
+    rc = run_ended(m, &loop, &tracker, rc, NULL);
+    if (rc == DOSE_OK) dose_model_clock_tick_done(m, lo);
+    return rc;
+}
+
 int dose_step(dose_model_t *m, double dt, double u)
 {
     if (m == NULL) return DOSE_EINVAL;
@@ -581,7 +649,14 @@ int dose_step(dose_model_t *m, double dt, double u)
     if (!(dt > 0.0) || !isfinite(dt)) return dose_model_fail(m, DOSE_EINVAL, "dose_step: dt = %g: must be a finite number > 0", dt);
     if (!(u >= 0.0 && u <= 1.0)) return dose_model_fail(m, DOSE_ERANGE, "dose_step: u = %g: must be in [0, 1]", u);
     dose_model_enter(m);
-    const int rc = run_call(m, SUSPENDED_STEP, dt, u, NULL);
+    int rc;
+    if (may_carry_on(m, dt, u)) {
+        rc = carry_on(m, dt);
+    } else {
+        m->carry = 0;
+        rc = run_call(m, SUSPENDED_STEP, dt, u, NULL);
+    }
+    m->carry = rc == DOSE_OK; /* a failed tick leaves the last good point: the next one restarts */
     return dose_model_leave(m, rc);
 }
 

@@ -218,6 +218,7 @@ int dose_set_cam_table(dose_model_t *m, const double *phi, const double *lift, s
         t.phi = phi, t.lift = lift, t.curvature = work, t.n = n;
     }
     m->cam_table = t;
+    m->carry = 0; /* the next tick restarts on the new law (docs/api.md, "Ticks") */
     dose_model_derive(m); /* the phases of the turn */
     m->error->code = DOSE_OK, m->error->text[0] = '\0';
     if (!m->follows_defaults) return DOSE_OK;
