@@ -343,6 +343,61 @@ static void test_snapshot_replays_bit_for_bit(void **state)
     free(saved), free(copy), free(cam), free(a), free(b);
 }
 
+/* What is the caller's stays out of a snapshot: a model with a recorder and a motor table saves
+ * the same bytes as its twin without them, and restoring a snapshot of a cam on a table into a
+ * model with no table is a model that says so at its next tick (never runs on a missing law). */
+static void test_snapshot_leaves_out_the_callers_recorder_and_tables(void **state)
+{
+    (void)state;
+    const size_t size = dose_snapshot_size();
+    unsigned char *a = malloc(size), *b = malloc(size);
+    assert_non_null(a), assert_non_null(b);
+    static dose_sample_t samples[64];
+    static const double omega[] = {0.0, 100.0, 200.0}, torque[] = {3.0, 3.0, 3.0};
+    dose_recorder_t rec = {sizeof rec, sizeof(dose_sample_t), 1e-3, samples, NULL, NULL, 64, 0, 0};
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_HYDRAULIC), *twin = dose_model_new(DOSE_DRIVE_HYDRAULIC);
+    assert_non_null(m), assert_non_null(twin);
+    assert_int_equal(dose_set_recorder(m, &rec), DOSE_OK);
+    assert_int_equal(dose_set_motor_table(m, omega, torque, 3), DOSE_OK);
+    assert_int_equal(dose_set_motor_table(m, NULL, NULL, 0), DOSE_OK); /* removed again: the same law as twin's */
+    assert_int_equal(dose_set_motor_table(m, omega, torque, 3), DOSE_OK);
+    assert_int_equal(dose_snapshot_save(m, a, size), DOSE_OK);
+    assert_int_equal(dose_snapshot_save(twin, b, size), DOSE_OK);
+    assert_memory_equal(a, b, size);
+    dose_model_free(m), dose_model_free(twin);
+
+    /* a cam run on a table, restored where there is none */
+    enum { ROWS = 37 };
+    double phi[ROWS], lift[ROWS], work[3 * ROWS];
+    for (int k = 0; k < ROWS; k++) {
+        double tau = k <= 18 ? k / 18.0 : (k - 18) / 18.0, f = tau * tau * (3.0 - 2.0 * tau);
+        phi[k] = 6.283185307179586 * k / (ROWS - 1);
+        lift[k] = 0.02 * (k <= 18 ? f : 1.0 - f);
+    }
+    lift[ROWS - 1] = lift[0];
+    dose_model_t *c = dose_model_new(DOSE_DRIVE_CAM), *bare = dose_model_new(DOSE_DRIVE_CAM);
+    assert_non_null(c), assert_non_null(bare);
+    assert_int_equal(dose_set_cam_table(c, phi, lift, ROWS, work, 3 * ROWS), DOSE_OK);
+    assert_int_equal(dose_set_string(c, "cam.law", "table"), DOSE_OK);
+    for (int k = 0; k < 20; k++) assert_int_equal(dose_step(c, 1e-3, 1.0), DOSE_OK);
+    assert_int_equal(dose_snapshot_save(c, a, size), DOSE_OK);
+    assert_int_equal(dose_snapshot_restore(bare, a, size), DOSE_OK);
+    int rc = dose_step(bare, 1e-3, 1.0);
+    assert_true(rc < 0);
+    assert_non_null(strstr(dose_last_error(bare), "table"));
+    /* given its table again, it goes on as the model it came from */
+    assert_int_equal(dose_set_cam_table(bare, phi, lift, ROWS, work, 3 * ROWS), DOSE_OK);
+    assert_int_equal(dose_snapshot_restore(bare, a, size), DOSE_OK);
+    assert_int_equal(dose_step(bare, 1e-3, 1.0), DOSE_OK);
+    assert_int_equal(dose_step(c, 1e-3, 1.0), DOSE_OK);
+    dose_state_t sc = new_state(), sb = new_state();
+    assert_int_equal(dose_get_state(c, &sc), DOSE_OK);
+    assert_int_equal(dose_get_state(bare, &sb), DOSE_OK);
+    assert_memory_equal(&sc, &sb, sizeof sc);
+    dose_model_free(c), dose_model_free(bare);
+    free(a), free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -353,6 +408,7 @@ int main(void)
         cmocka_unit_test(test_carried_ticks_keep_the_clock_exact),
         cmocka_unit_test(test_same_calls_same_results),
         cmocka_unit_test(test_snapshot_replays_bit_for_bit),
+        cmocka_unit_test(test_snapshot_leaves_out_the_callers_recorder_and_tables),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

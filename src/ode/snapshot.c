@@ -36,7 +36,17 @@ void dose_ode_snapshot_save(const dose_ode_t *ode, void *buf)
     head.f_swapped = ode->f > ode->fnew;
     memset(buf, 0, ODE_SNAPSHOT_HEAD_BYTES);
     memcpy(buf, &head, sizeof head);
-    memcpy((char *)buf + ODE_SNAPSHOT_HEAD_BYTES, ode, dose_ode_size(ode->n));
+    char *block = (char *)buf + ODE_SNAPSHOT_HEAD_BYTES;
+    memcpy(block, ode, dose_ode_size(ode->n));
+    /* addresses mean nothing in a snapshot (restore takes them again): cleared, so that two
+     * integrators at the same point save the same bytes */
+#define ODE_SNAPSHOT_CLEAR(member) memset(block + offsetof(struct dose_ode, member), 0, sizeof ode->member)
+    ODE_SNAPSHOT_CLEAR(rhs), ODE_SNAPSHOT_CLEAR(user), ODE_SNAPSHOT_CLEAR(g), ODE_SNAPSHOT_CLEAR(jac);
+    ODE_SNAPSHOT_CLEAR(method), ODE_SNAPSHOT_CLEAR(owned), ODE_SNAPSHOT_CLEAR(mem_size);
+    ODE_SNAPSHOT_CLEAR(y), ODE_SNAPSHOT_CLEAR(ynew), ODE_SNAPSHOT_CLEAR(f), ODE_SNAPSHOT_CLEAR(fnew);
+    ODE_SNAPSHOT_CLEAR(atol), ODE_SNAPSHOT_CLEAR(yroot), ODE_SNAPSHOT_CLEAR(stage), ODE_SNAPSHOT_CLEAR(cont);
+    ODE_SNAPSHOT_CLEAR(jacobian), ODE_SNAPSHOT_CLEAR(lu), ODE_SNAPSHOT_CLEAR(pivots), ODE_SNAPSHOT_CLEAR(active);
+#undef ODE_SNAPSHOT_CLEAR
 }
 
 int dose_ode_snapshot_restore(dose_ode_t *ode, const void *buf)
