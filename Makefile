@@ -199,11 +199,13 @@ check-deps:
 	@PYTHON=$(PYTHON) sh tools/check-deps.sh
 
 # The documents against the program: computed numbers, runnable examples, references (tools/docs_check.py).
-docs-check: all
-	@DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) $(PYTHON) tools/docs_check.py
+DOCS_CHECK_ENV = DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) \
+                 SIL_HOST=$(CURDIR)/$(BUILD)/examples/sil_host
+docs-check: all $(BUILD)/examples/sil_host
+	@$(DOCS_CHECK_ENV) $(PYTHON) tools/docs_check.py
 
-docs-update: all
-	@DOSESIM=$(CURDIR)/$(BUILD)/dosesim DOSE_LIBRARY=$(CURDIR)/$(BUILD)/$(SONAME) $(PYTHON) tools/docs_check.py --update
+docs-update: all $(BUILD)/examples/sil_host
+	@$(DOCS_CHECK_ENV) $(PYTHON) tools/docs_check.py --update
 
 # Each C test program prints cmocka's summary; the loop goes on after a failure and fails at the end.
 # TEST_SKIP: test programs (by name) a wrapper leaves out, e.g. check-valgrind's slowest.

@@ -27,7 +27,8 @@ Three checks, each failing with the file and line of the drift:
 The namespace of the expressions: `hyd`, `cam` -- the cycles (dicts of `dosesim run --json`, 3
 cycles, the default method) of the default designs; `hyd_dopri5`, `cam_dopri5`, `hyd_rodas4`,
 `cam_rodas4` -- the same with those methods; `run(drive, method, rtol)` -- the same at another
-tolerance; `param(name, drive)` -- a parameter's default;
+tolerance; `sil(drive, k)` -- the k-th step of examples/sil's scenario (`settled`, `ppm`,
+`strokes`); `param(name, drive)` -- a parameter's default;
 `motor_probe(drive, method)` -- the motor speeds a motor hook is asked for over those 3 cycles
 (the Kloss law as a Python hook: "lo", "hi", "calls") beside the motor speeds of the solution
 ("omega_lo", "omega_hi", the cycles' extremes times gear.ratio); `math`. Runs are made once, on
@@ -61,6 +62,23 @@ def cycles(drive, method=None, rtol=None):
         args += ["--rtol", repr(rtol)]
     r = subprocess.run(args, capture_output=True, text=True, check=True)
     return json.loads(r.stdout)["cycles"]
+
+
+SIL_HOST = os.environ.get("SIL_HOST", os.path.join(ROOT, "build", "examples", "sil_host"))
+SIL_LINE = re.compile(r"# (?P<drive>\w+): (?P<step>[^:]+): settled in (?P<ms>\d+) ms .* within (?P<ppm>\d+) ppm "
+                      r".* over (?P<strokes>\d+) strokes")
+
+
+@functools.lru_cache(maxsize=None)
+def sil_runs():
+    r = subprocess.run([SIL_HOST], capture_output=True, text=True, check=True)
+    return [m.groupdict() for m in map(SIL_LINE.match, r.stdout.splitlines()) if m]
+
+
+def sil(drive, k):
+    """The k-th step of the drive's SIL scenario (examples/sil): settled after (s), ppm, strokes."""
+    row = [r for r in sil_runs() if r["drive"] == drive][k]
+    return {"settled": int(row["ms"]) / 1e3, "ppm": int(row["ppm"]), "strokes": int(row["strokes"])}
 
 
 @functools.lru_cache(maxsize=None)
@@ -123,7 +141,7 @@ def line_of(text, offset):
 
 def check_numbers(path, text, update):
     problems, out, last = [], [], 0
-    names = Namespace(math=math, param=param, motor_probe=motor_probe, run=cycles)
+    names = Namespace(math=math, param=param, motor_probe=motor_probe, run=cycles, sil=sil)
     for m in MARKER.finditer(text):
         try:
             want = formatted(eval(m.group("expr"), {"__builtins__": {}}, names), m.group("fmt"))
