@@ -151,8 +151,23 @@ static double cam_rest_torque(const dose_model_t *m, const double lift[3], doubl
     return drive_torque + lift[1] * dose_plunger_driving_force(m, lift[0], 0.0, p_disp);
 }
 
-/* The right-hand side of the segment at y (cam_rhs; cam_sample for the follower's acceleration). */
-static int cam_derivatives(const dose_model_t *m, const double *y, double *dydt)
+/* What the right-hand side computes on the way that a sample reports too (cam_sample): worked
+ * out once per point, so that a sample costs one evaluation of the cam law, the valves and the
+ * motor, not two. */
+typedef struct cam_terms {
+    double lift[3];
+    double motor, drive_torque, rest, q_out, q_in;
+} cam_terms_t;
+
+#if defined(__GNUC__)
+#define CAM_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define CAM_ALWAYS_INLINE inline
+#endif
+
+/* The right-hand side of the segment at y, and (terms not NULL) the terms it was made of;
+ * inlined into both callers, so that the right-hand side pays nothing for the sample's terms. */
+static CAM_ALWAYS_INLINE int cam_evaluate(const dose_model_t *m, const double *y, double *dydt, cam_terms_t *terms)
 {
     const cam_data_t *cd = cam_data(m);
     const model_params_t *p = &m->params;
@@ -185,13 +200,18 @@ static int cam_derivatives(const dose_model_t *m, const double *y, double *dydt)
     dydt[CY_V_OUT] = q_out;
     dydt[CY_V_IN] = q_in;
     dydt[CY_E_MOTOR] = motor * omega_m;
+    if (terms != NULL) {
+        memcpy(terms->lift, lift, sizeof lift);
+        terms->motor = motor, terms->drive_torque = drive_torque, terms->rest = rest;
+        terms->q_out = q_out, terms->q_in = q_in;
+    }
     return 0;
 }
 
 static int cam_rhs(double t, const double *y, double *dydt, void *user)
 {
     (void)t;
-    return cam_derivatives(user, y, dydt);
+    return cam_evaluate(user, y, dydt, NULL);
 }
 
 static int cam_roots(double t, const double *y, double *g, void *user)
@@ -319,7 +339,8 @@ static void cam_sample(const dose_model_t *m, const double *y, dose_sample_t *s)
 {
     const cam_data_t *cd = cam_data(m);
     const model_params_t *p = &m->params;
-    double lift[3] = {0.0, 0.0, 0.0}, dydt[CY_N_STATES];
+    double dydt[CY_N_STATES];
+    cam_terms_t terms;
     memset(s, 0, sizeof *s);
     s->size = sizeof *s;
     s->mode = m->mode;
@@ -329,14 +350,15 @@ static void cam_sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     s->p8 = p->dispenser_overflow_pressure;
     s->v_out = o->v_out + y[CY_V_OUT], s->v_in = o->v_in + y[CY_V_IN], s->e_motor = o->e_motor + y[CY_E_MOTOR];
     s->u = m->u;
-    if (dose_cam_profile(m, s->phi, lift) != 0 || cam_derivatives(m, y, dydt) != 0) return;
+    if (cam_evaluate(m, y, dydt, &terms) != 0) return;
+    const double *lift = terms.lift;
     s->x = lift[0];
     s->v = lift[1] * y[CY_OMEGA];
-    dose_dispenser_valve_flows(m, y[CY_P_DISP], &s->q_delivery, &s->q_supply);
-    s->motor_torque = m->u * dose_motor_torque(m, p->gear_ratio * y[CY_OMEGA]);
-    s->drive_torque = s->motor_torque * p->gear_ratio * p->gear_efficiency;
+    s->q_delivery = terms.q_out, s->q_supply = terms.q_in;
+    s->motor_torque = terms.motor;
+    s->drive_torque = terms.drive_torque;
     double accel = lift[2] * y[CY_OMEGA] * y[CY_OMEGA] + lift[1] * dydt[CY_OMEGA];
-    double follower = cd->inertial_mass * accel + cam_follower_rest_force(m, lift, y[CY_OMEGA], y[CY_P_DISP]);
+    double follower = cd->inertial_mass * accel + terms.rest;
     /* held at rest, static friction takes whatever value balances the drive */
     s->load_torque = cd->stuck ? s->drive_torque : follower * lift[1];
     s->pressure_angle = dose_cam_pressure_angle(m, lift);
