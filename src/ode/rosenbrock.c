@@ -410,22 +410,58 @@ static void rosenbrock_accepted(struct dose_ode *ode, double h)
     ode->method_state.rosenbrock.jac_valid = 0;
 }
 
+/* The interpolant of the last step at t. The recorder asks it at every grid point inside a step
+ * (thousands per cycle at 1e-4 s), so with GCC or Clang the components go in pairs, as one
+ * vector of two: the same operations in the same order for each component as one at a time,
+ * no contraction into fused multiply-adds (ISO C mode), so the results are identical to the bit. */
+#define ROS_DENSE3(c) (y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * (w2[c] + s * w3[c]))))
+#define ROS_DENSE2(c) (y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * w2[c])))
+#if defined(__GNUC__)
+typedef double ros_pair_t __attribute__((vector_size(2 * sizeof(double))));
+static ros_pair_t ros_pair_at(const double *p)
+{
+    ros_pair_t v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+#define ROS_PAIRS 1
+#else
+#define ROS_PAIRS 0
+#endif
+
 static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
 {
     const int nd = tableau(ode)->ndense;
+    const size_t n = ode->n;
     const double s = (t - ode->t_old) / ode->h_done, s1 = 1.0 - s;
     const double *restrict y0 = ode->cont[0], *restrict y1 = ode->cont[1];
     const double *restrict w1 = ode->cont[2], *restrict w2 = ode->cont[3], *restrict w3 = ode->cont[4];
-    size_t c;
+    size_t c = 0;
     int r;
-    if (nd == 2) {
-        for (c = 0; c < ode->n; c++)
-            y[c] = y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * w2[c]));
-    } else if (nd == 3) {
-        for (c = 0; c < ode->n; c++)
-            y[c] = y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * (w2[c] + s * w3[c])));
+    if (nd == 3) {
+#if ROS_PAIRS
+        const ros_pair_t ps = {s, s}, ps1 = {s1, s1};
+        for (; c + 1 < n; c += 2) {
+            ros_pair_t v = ps1 * (ros_pair_at(w1 + c) + ps * (ros_pair_at(w2 + c) + ps * ros_pair_at(w3 + c)));
+            v = ros_pair_at(y0 + c) * ps1 + ps * (ros_pair_at(y1 + c) + v);
+            memcpy(y + c, &v, sizeof v);
+        }
+#endif
+        for (; c < n; c++)
+            y[c] = ROS_DENSE3(c);
+    } else if (nd == 2) {
+#if ROS_PAIRS
+        const ros_pair_t ps = {s, s}, ps1 = {s1, s1};
+        for (; c + 1 < n; c += 2) {
+            ros_pair_t v = ps1 * (ros_pair_at(w1 + c) + ps * ros_pair_at(w2 + c));
+            v = ros_pair_at(y0 + c) * ps1 + ps * (ros_pair_at(y1 + c) + v);
+            memcpy(y + c, &v, sizeof v);
+        }
+#endif
+        for (; c < n; c++)
+            y[c] = ROS_DENSE2(c);
     } else {
-        for (c = 0; c < ode->n; c++) {
+        for (; c < n; c++) {
             double w = ode->cont[1 + nd][c];
             for (r = nd - 1; r >= 1; r--)
                 w = ode->cont[1 + r][c] + s * w;
@@ -433,6 +469,9 @@ static void rosenbrock_dense(const struct dose_ode *ode, double t, double *y)
         }
     }
 }
+#undef ROS_DENSE3
+#undef ROS_DENSE2
+#undef ROS_PAIRS
 
 const ode_method_t dose_ode_method_rodas4 = {
     "rodas4", rosenbrock_reset, rosenbrock_initial_step, rosenbrock_attempt,
