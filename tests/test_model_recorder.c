@@ -123,6 +123,53 @@ static void test_recorder_records_the_observers_samples(void **state)
     }
 }
 
+/* A sample's derived members agree with the trajectory its states trace: on the cam drive (whose
+ * sample reuses the right-hand side's terms) the shaft's balance J dw/dt = drive - load - b w, the
+ * follower's v = dx/dt and the delivery flow dV_out/dt, each derivative a central difference over
+ * the neighbouring grid samples of one segment. The difference's own error (and the kinks at the
+ * valves' switches) leaves a few samples off: nearly all must agree to 0.01% of the largest drive
+ * torque (the balance; measured: 1.4e-5 at most) and 0.1% of the largest speed and flow. */
+static void test_cam_samples_agree_with_their_trajectory(void **state)
+{
+    (void)state;
+    const double interval = 1e-5;
+    record_t r = {0};
+    record_run(DOSE_DRIVE_CAM, interval, 1u << 20, 1, &r, NULL);
+    dose_model_t *m = dose_model_new(DOSE_DRIVE_CAM);
+    double motor_inertia, ratio, shaft_inertia, viscous;
+    assert_int_equal(dose_get(m, "motor.inertia", &motor_inertia), DOSE_OK);
+    assert_int_equal(dose_get(m, "gear.ratio", &ratio), DOSE_OK);
+    assert_int_equal(dose_get(m, "shaft.inertia", &shaft_inertia), DOSE_OK);
+    assert_int_equal(dose_get(m, "shaft.viscous_friction", &viscous), DOSE_OK);
+    dose_model_free(m);
+    const double inertia = motor_inertia * ratio * ratio + shaft_inertia;
+    double torque_scale = 0.0, speed_scale = 0.0, flow_scale = 0.0;
+    for (size_t k = 0; k < r.n; k++) {
+        torque_scale = fmax(torque_scale, fabs(r.samples[k].drive_torque));
+        speed_scale = fmax(speed_scale, fabs(r.samples[k].v));
+        flow_scale = fmax(flow_scale, fabs(r.samples[k].q_delivery));
+    }
+    assert_true(torque_scale > 0.0 && speed_scale > 0.0 && flow_scale > 0.0);
+    size_t checked = 0, shaft_ok = 0, follower_ok = 0, flow_ok = 0;
+    for (size_t k = 1; k + 1 < r.n; k++) {
+        const dose_sample_t *a = &r.samples[k - 1], *s = &r.samples[k], *b = &r.samples[k + 1];
+        const double dt = b->t - a->t;
+        /* grid neighbours of one segment, the shaft turning */
+        if (fabs(dt - 2.0 * interval) > 1e-3 * interval || a->mode != s->mode || b->mode != s->mode) continue;
+        if (s->mode == DOSE_MODE_STUCK) continue;
+        checked++;
+        const double shaft = inertia * (b->omega - a->omega) / dt - (s->drive_torque - s->load_torque - viscous * s->omega);
+        shaft_ok += fabs(shaft) <= 1e-4 * torque_scale;
+        follower_ok += fabs((b->x - a->x) / dt - s->v) <= 1e-3 * speed_scale;
+        flow_ok += fabs((b->v_out - a->v_out) / dt - s->q_delivery) <= 1e-3 * flow_scale;
+    }
+    assert_true(checked > r.n / 2);
+    assert_true(shaft_ok >= 0.99 * (double)checked);
+    assert_true(follower_ok >= 0.99 * (double)checked);
+    assert_true(flow_ok >= 0.99 * (double)checked);
+    record_free(&r);
+}
+
 /* The envelope of a coarse grid holds every point of the record of every step, so its peaks are
  * those of that record or, where a grid point on the interpolant rises above the steps' ends,
  * a little beyond (and inside the cycle's own extremes, taken on the interpolant too); each
@@ -227,6 +274,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tiny_buffer_gives_the_large_buffers_samples),
         cmocka_unit_test(test_recorder_records_the_observers_samples),
+        cmocka_unit_test(test_cam_samples_agree_with_their_trajectory),
         cmocka_unit_test(test_envelope_keeps_every_peak),
         cmocka_unit_test(test_full_and_refused_recorders),
     };
