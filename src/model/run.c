@@ -178,17 +178,19 @@ static int record_grid(dose_model_t *m, double t)
 {
     const double interval = m->recorder->interval;
     if (interval <= 0.0) return 0;
-    double y[DOSE_MODEL_MAX_STATES], t_model = m->t;
+    double y[DOSE_MODEL_MAX_STATES], t_model = m->t, t_grid;
     int left = 0;
-    while (dose_model_time_since_epoch(m, m->recorder_next_grid) <= t) {
+    /* the sample made straight into its slot: thousands per cycle at 1e-4 s */
+    while ((t_grid = dose_model_time_since_epoch(m, m->recorder_next_grid)) <= t) {
+        dose_sample_t own, *slot = dose_recorder_slot(m);
         if (dose_recorder_room(m) == 0) {
             left = 1;
             break;
         }
-        const double t_grid = dose_model_time_since_epoch(m, m->recorder_next_grid);
         if (dose_ode_dense(m->ode, t_grid, y) == DOSE_OK) {
             m->t = t_grid;
-            observe_to(m, y, TO_RECORDER);
+            m->ops->sample(m, y, slot != NULL ? slot : &own);
+            dose_recorder_put(m, slot != NULL ? slot : &own);
         }
         m->recorder_next_grid = next_grid_after(m->recorder_next_grid, interval);
     }
