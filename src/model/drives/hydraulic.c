@@ -211,7 +211,7 @@ static void hydraulic_sample(const dose_model_t *m, const double *y, dose_sample
 {
     const model_params_t *p = &m->params;
     const hydraulic_params_t *hp = hydraulic_params(m);
-    memset(s, 0, sizeof *s);
+    /* every member is set below (no memset first: thousands of samples per cycle at 1e-4 s) */
     s->size = sizeof *s;
     s->mode = m->mode;
     s->t = dose_model_time(m);
@@ -387,6 +387,13 @@ const dose_drive_t dose_drive_hydraulic = {
     .on_roots = hydraulic_on_roots,
     .sample = hydraulic_sample,
 };
+
+/* hydraulic_sample sets every member of dose_sample_t: q_relief is its last, and it has no
+ * padding (a C99 compile-time check; a member added to dose_sample_t must be set there) */
+typedef char hydraulic_sample_complete[offsetof(dose_sample_t, q_relief) + sizeof(double) == sizeof(dose_sample_t) &&
+                                               offsetof(dose_sample_t, t) == sizeof(uint32_t) + sizeof(int)
+                                           ? 1
+                                           : -1];
 
 /* quiet_sign has room for every root function (a C99 compile-time check) */
 typedef char hydraulic_roots_fit[HR_N_ROOTS <= DOSE_MODEL_MAX_ROOTS ? 1 : -1];
