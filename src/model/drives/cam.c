@@ -341,16 +341,22 @@ static void cam_sample(const dose_model_t *m, const double *y, dose_sample_t *s)
     const model_params_t *p = &m->params;
     double dydt[CY_N_STATES];
     cam_terms_t terms;
-    memset(s, 0, sizeof *s);
+    /* every member is set here (no memset first: thousands of samples per cycle at 1e-4 s); the
+     * ones the cam drive does not have are 0, and so are the derived ones if the law fails */
     s->size = sizeof *s;
     s->mode = m->mode;
     s->t = dose_model_time(m);
     const plant_state_t *o = &m->origin;
     s->phi = o->phi + y[CY_PHI], s->omega = y[CY_OMEGA], s->p_disp = y[CY_P_DISP];
-    s->p8 = p->dispenser_overflow_pressure;
+    s->p_pow = 0.0, s->p7 = 0.0, s->p8 = p->dispenser_overflow_pressure;
     s->v_out = o->v_out + y[CY_V_OUT], s->v_in = o->v_in + y[CY_V_IN], s->e_motor = o->e_motor + y[CY_E_MOTOR];
     s->u = m->u;
-    if (cam_evaluate(m, y, dydt, &terms) != 0) return;
+    s->q_unload = 0.0, s->q_relief = 0.0;
+    if (cam_evaluate(m, y, dydt, &terms) != 0) {
+        s->x = s->v = s->q_delivery = s->q_supply = 0.0;
+        s->motor_torque = s->drive_torque = s->load_torque = s->pressure_angle = 0.0;
+        return;
+    }
     const double *lift = terms.lift;
     s->x = lift[0];
     s->v = lift[1] * y[CY_OMEGA];
@@ -537,6 +543,13 @@ const dose_drive_t dose_drive_cam = {
     .run_data_offset = offsetof(cam_data_t, cycle),
     .run_data_size = sizeof(cam_data_t) - offsetof(cam_data_t, cycle),
 };
+
+/* cam_sample sets every member of dose_sample_t: q_relief is its last, and it has no padding (a
+ * C99 compile-time check; a member added to dose_sample_t must be set there) */
+typedef char cam_sample_complete[offsetof(dose_sample_t, q_relief) + sizeof(double) == sizeof(dose_sample_t) &&
+                                         offsetof(dose_sample_t, t) == sizeof(uint32_t) + sizeof(int)
+                                     ? 1
+                                     : -1];
 
 /* quiet_sign has room for every root function (a C99 compile-time check) */
 typedef char cam_roots_fit[CR_N_ROOTS <= DOSE_MODEL_MAX_ROOTS ? 1 : -1];
