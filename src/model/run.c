@@ -182,15 +182,15 @@ static int record_grid(dose_model_t *m, double t)
     int left = 0;
     /* the sample made straight into its slot: thousands per cycle at 1e-4 s */
     while ((t_grid = dose_model_time_since_epoch(m, m->recorder_next_grid)) <= t) {
-        dose_sample_t own, *slot = dose_recorder_slot(m);
         if (dose_recorder_room(m) == 0) {
             left = 1;
             break;
         }
         if (dose_ode_dense(m->ode, t_grid, y) == DOSE_OK) {
+            dose_sample_t own, *slot = dose_recorder_slot(m), *sample = slot != NULL ? slot : &own;
             m->t = t_grid;
-            m->ops->sample(m, y, slot != NULL ? slot : &own);
-            dose_recorder_put(m, slot != NULL ? slot : &own);
+            m->ops->sample(m, y, sample);
+            dose_recorder_put(m, sample);
         }
         m->recorder_next_grid = next_grid_after(m->recorder_next_grid, interval);
     }

@@ -410,10 +410,10 @@ static void rosenbrock_accepted(struct dose_ode *ode, double h)
     ode->method_state.rosenbrock.jac_valid = 0;
 }
 
-/* The interpolant of the last step at t. The recorder asks it at every grid point inside a step
- * (thousands per cycle at 1e-4 s), so with GCC or Clang the components go in pairs, as one
- * vector of two: the same operations in the same order for each component as one at a time,
- * no contraction into fused multiply-adds (ISO C mode), so the results are identical to the bit. */
+/* The interpolant of the last step at t. A caller sampling a fine grid asks it at many points
+ * inside each step, so with GCC or Clang the components go in pairs, as one vector of two: the
+ * same operations in the same order for each component as one at a time, and no contraction
+ * into fused multiply-adds in ISO C mode, so the results are identical to the bit. */
 #define ROS_DENSE3(c) (y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * (w2[c] + s * w3[c]))))
 #define ROS_DENSE2(c) (y0[c] * s1 + s * (y1[c] + s1 * (w1[c] + s * w2[c])))
 #if defined(__GNUC__)
