@@ -131,6 +131,8 @@ struct dose_model {
     dose_progress_fn progress;
     void *progress_user;
     uint64_t progress_every;
+    /* From here to the end: the caller's (its recorder and tables), which a snapshot leaves out
+     * and a restore keeps (snapshot.c checks that they stay the last members). */
     /* the recorder (dose_set_recorder, recorder.c): the caller's struct, the recorder's next grid
      * time (public time), the envelope of the points since its last sample (empty: !recorder_seen)
      * and a run it suspended (run_suspension_t of recorder.h) */

@@ -37,6 +37,21 @@ size_t dose_snapshot_size(void)
     return SNAPSHOT_ODE_AT + dose_ode_snapshot_size(DOSE_MODEL_MAX_STATES);
 }
 
+/* From the recorder on, the model's members are all the caller's (its recorder, the recorder's
+ * grid, envelope and suspended run, the law tables): left out of a snapshot and kept by a
+ * restore without a copy on the stack (a firmware's). The checks say they are the last. */
+#define OWN_FROM offsetof(dose_model_t, recorder)
+typedef char snapshot_own_members_last[offsetof(dose_model_t, recorder_next_grid) > OWN_FROM &&
+                                               offsetof(dose_model_t, recorder_seen) > OWN_FROM &&
+                                               offsetof(dose_model_t, recorder_lo) > OWN_FROM &&
+                                               offsetof(dose_model_t, recorder_hi) > OWN_FROM &&
+                                               offsetof(dose_model_t, suspended) > OWN_FROM &&
+                                               offsetof(dose_model_t, motor_table) > OWN_FROM &&
+                                               offsetof(dose_model_t, cam_table) + sizeof(dose_cam_table_t) ==
+                                                   sizeof(dose_model_t)
+                                           ? 1
+                                           : -1];
+
 /* The members that are addresses or the caller's, cleared in a snapshot so that two snapshots of
  * the same state are the same bytes. */
 static void snapshot_clear_member(char *model, size_t offset, size_t size) { memset(model + offset, 0, size); }
@@ -70,10 +85,8 @@ int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
     SNAPSHOT_CLEAR(model, observer), SNAPSHOT_CLEAR(model, observer_user), SNAPSHOT_CLEAR(model, observer_interval);
     SNAPSHOT_CLEAR(model, progress), SNAPSHOT_CLEAR(model, progress_user), SNAPSHOT_CLEAR(model, progress_every);
     /* the caller's recorder with its grid, envelope and a run it suspended, and the caller's
-     * tables: the restored model's own, as its hooks are */
-    SNAPSHOT_CLEAR(model, recorder), SNAPSHOT_CLEAR(model, recorder_next_grid), SNAPSHOT_CLEAR(model, recorder_seen);
-    SNAPSHOT_CLEAR(model, recorder_lo), SNAPSHOT_CLEAR(model, recorder_hi), SNAPSHOT_CLEAR(model, suspended);
-    SNAPSHOT_CLEAR(model, motor_table), SNAPSHOT_CLEAR(model, cam_table);
+     * tables: the restored model's own, as its hooks are (the model's last members, OWN_FROM) */
+    memset(model + OWN_FROM, 0, sizeof(dose_model_t) - OWN_FROM);
     dose_ode_snapshot_save(m->ode, out + SNAPSHOT_ODE_AT);
     return DOSE_OK;
 }
@@ -122,16 +135,8 @@ int dose_snapshot_restore(dose_model_t *m, const void *buf, size_t size)
     const dose_progress_fn progress = m->progress;
     void *progress_user = m->progress_user;
     const uint64_t progress_every = m->progress_every;
-    dose_recorder_t *recorder = m->recorder;
-    const double recorder_next_grid = m->recorder_next_grid;
-    const int recorder_seen = m->recorder_seen;
-    const dose_sample_t recorder_lo = m->recorder_lo, recorder_hi = m->recorder_hi;
-    double suspended[DOSE_SUSPENSION_DOUBLES];
-    memcpy(suspended, m->suspended, sizeof suspended);
-    const dose_motor_table_t motor_table = m->motor_table;
-    const dose_cam_table_t cam_table = m->cam_table;
 
-    memcpy(m, in + SNAPSHOT_MODEL_AT, sizeof *m);
+    memcpy(m, in + SNAPSHOT_MODEL_AT, OWN_FROM); /* the members from OWN_FROM on stay the model's */
     m->ops = ops, m->owns_memory = owns_memory, m->ode = ode;
     m->error = &m->error_storage, m->guard = &m->guard_storage, m->guard_storage = guard;
     dose_interrupt_flag_store(&m->interrupt, interrupt);
@@ -139,10 +144,6 @@ int dose_snapshot_restore(dose_model_t *m, const void *buf, size_t size)
     m->cam_hook = cam_hook, m->cam_user = cam_user;
     m->observer = observer, m->observer_user = observer_user, m->observer_interval = observer_interval;
     m->progress = progress, m->progress_user = progress_user, m->progress_every = progress_every;
-    m->recorder = recorder, m->recorder_next_grid = recorder_next_grid, m->recorder_seen = recorder_seen;
-    m->recorder_lo = recorder_lo, m->recorder_hi = recorder_hi;
-    memcpy(m->suspended, suspended, sizeof suspended);
-    m->motor_table = motor_table, m->cam_table = cam_table;
     /* a tick carries on without validating: only where the restored model is valid with its own
      * hooks and tables (a cam.law = table without a table is not); else the next tick restarts
      * and says why */
