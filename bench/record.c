@@ -37,8 +37,15 @@ static const char *const kind_names[NKINDS] = {"dose_run_cycle", "observer copyi
 /* One cycle of the kind on m; the samples it gave in *n. */
 static double one_cycle(dose_model_t *m, kind_t kind, size_t *n)
 {
-    dose_recorder_t rec = {sizeof rec, sizeof(dose_sample_t), SAMPLE, samples, kind == ENVELOPE ? lo : NULL,
-                           kind == ENVELOPE ? hi : NULL, CAPACITY, 0, 0};
+    dose_recorder_t rec = {sizeof rec,
+                           sizeof(dose_sample_t),
+                           SAMPLE,
+                           samples,
+                           kind == ENVELOPE ? lo : NULL,
+                           kind == ENVELOPE ? hi : NULL,
+                           CAPACITY,
+                           0,
+                           0};
     observed = 0;
     if (kind == OBSERVER) dose_set_observer(m, copy_sample, NULL, SAMPLE);
     if (kind >= RECORDER) dose_set_recorder(m, &rec);
@@ -84,8 +91,10 @@ int main(void)
         for (int k = 0; k < NKINDS; k++) {
             printf("| %s | %s | %zu | %.3f | %.2f | ", info.name, kind_names[k], n[k], 1e3 * median[k],
                    median[k] / median[BARE]);
-            if (k == BARE) printf("|\n");
-            else printf("%.0f |\n", 1e9 * (median[k] - median[BARE]) / (double)n[k]);
+            if (k == BARE)
+                printf("|\n");
+            else
+                printf("%.0f |\n", 1e9 * (median[k] - median[BARE]) / (double)n[k]);
         }
         for (int k = 0; k < NKINDS; k++) dose_model_free(m[k]);
     }

@@ -76,8 +76,10 @@ static void bench(int drive, const char *method, size_t rows)
         dose_model_free(m);
     }
     char law[32];
-    if (rows) snprintf(law, sizeof law, "table of %zu", rows);
-    else snprintf(law, sizeof law, "%s", drive == DOSE_DRIVE_CAM ? "poly5" : "Kloss");
+    if (rows)
+        snprintf(law, sizeof law, "table of %zu", rows);
+    else
+        snprintf(law, sizeof law, "%s", drive == DOSE_DRIVE_CAM ? "poly5" : "Kloss");
     printf("%-9s %-8s %-14s %10.0f %8llu %8llu %9llu %12.7f\n", drive == DOSE_DRIVE_CAM ? "cam" : "hydraulic", method,
            law, best, (unsigned long long)c.nsteps, (unsigned long long)c.nrejected, (unsigned long long)c.nfev,
            c.v_delivered * 1e6);

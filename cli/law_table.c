@@ -22,16 +22,20 @@
 #include "quantity.h"
 
 typedef struct law_kind {
-    const char *setting;            /* "cam.table" */
-    const char *what;               /* "cam table": how the library's messages begin */
+    const char *setting;             /* "cam.table" */
+    const char *what;                /* "cam table": how the library's messages begin */
     const char *column[2], *unit[2]; /* what each column is, its SI unit */
-    const char *example;            /* a header line */
-    int reports;                    /* DOSE_REPORTS_* the drive needs */
+    const char *example;             /* a header line */
+    int reports;                     /* DOSE_REPORTS_* the drive needs */
 } law_kind_t;
 
 static const law_kind_t law_kinds[] = {
     {"cam.table", "cam table", {"angle", "lift"}, {"rad", "m"}, "angle [deg], lift [mm]", DOSE_REPORTS_CAM},
-    {"motor.table", "motor table", {"speed", "torque"}, {"rad/s", "N*m"}, "speed [rpm], torque [N*m]",
+    {"motor.table",
+     "motor table",
+     {"speed", "torque"},
+     {"rad/s", "N*m"},
+     "speed [rpm], torque [N*m]",
      DOSE_REPORTS_SHAFT},
 };
 
@@ -85,8 +89,7 @@ static int law_split(char *line, char **a, char **b)
 }
 
 /* The factor to SI of a header field "NAME [UNIT]" (or "NAME (UNIT)"); 0, or -1 after a message. */
-static int law_header_unit(const law_kind_t *kind, int column, char *field, const char *path, long line,
-                           double *factor)
+static int law_header_unit(const law_kind_t *kind, int column, char *field, const char *path, long line, double *factor)
 {
     char *open = strpbrk(field, "[("), *close = open != NULL ? strchr(open, *open == '[' ? ']' : ')') : NULL;
     if (open == NULL || close == NULL || law_trim(close + 1)[0] != '\0') {
@@ -277,8 +280,10 @@ int law_tables_apply_setting(law_tables_t *t, dose_model_t *m, const setting_t *
         }
     }
     law_tables_t trial = *t; /* the design's tables change only once m has taken the new one */
-    if (kind == &law_kinds[0]) trial.cam = read;
-    else trial.motor = read;
+    if (kind == &law_kinds[0])
+        trial.cam = read;
+    else
+        trial.motor = read;
     int rc = law_give(&trial, kind, m, work);
     if (rc != DOSE_OK) {
         law_report(kind, &read, s, dose_last_error(m));

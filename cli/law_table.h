@@ -12,10 +12,10 @@
 #include "settings.h"
 
 typedef struct law_column_pair {
-    double *x, *y;   /* SI: rad and m, or rad/s and N*m */
-    long *lines;     /* the file's line of each row */
+    double *x, *y; /* SI: rad and m, or rad/s and N*m */
+    long *lines;   /* the file's line of each row */
     size_t n;
-    char *path;      /* as resolved (relative to the config file's directory) */
+    char *path; /* as resolved (relative to the config file's directory) */
 } law_column_pair_t;
 
 /* The tables of a design, owned by it (the models point into them). */

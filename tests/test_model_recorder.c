@@ -158,7 +158,8 @@ static void test_cam_samples_agree_with_their_trajectory(void **state)
         if (fabs(dt - 2.0 * interval) > 1e-3 * interval || a->mode != s->mode || b->mode != s->mode) continue;
         if (s->mode == DOSE_MODE_STUCK) continue;
         checked++;
-        const double shaft = inertia * (b->omega - a->omega) / dt - (s->drive_torque - s->load_torque - viscous * s->omega);
+        const double shaft =
+            inertia * (b->omega - a->omega) / dt - (s->drive_torque - s->load_torque - viscous * s->omega);
         shaft_ok += fabs(shaft) <= 1e-4 * torque_scale;
         follower_ok += fabs((b->x - a->x) / dt - s->v) <= 1e-3 * speed_scale;
         flow_ok += fabs((b->v_out - a->v_out) / dt - s->q_delivery) <= 1e-3 * flow_scale;

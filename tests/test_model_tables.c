@@ -117,7 +117,8 @@ static void test_cam_table_spline_is_consistent_and_continuous(void **state)
         dose_cam_table_lift(m, at * (1 - 1e-14) - 1e-13, left, NULL);
         dose_cam_table_lift(m, at * (1 + 1e-14) + 1e-13, right, NULL);
         for (int j = 0; j < 3; j++) jump = fmax(jump, fabs(left[j] - right[j]) / stroke);
-        assert_close_at(left[0], (cam_lift[k] - lo) * stroke / (hi - lo), 1e-9, stroke, "lift at a row", __FILE__, __LINE__);
+        assert_close_at(left[0], (cam_lift[k] - lo) * stroke / (hi - lo), 1e-9, stroke, "lift at a row", __FILE__,
+                        __LINE__);
     }
     print_message("spline: |ds - s'| %.3g, |ds' - s''| %.3g, largest jump at a row %.3g (of the stroke)\n", worst1,
                   worst2, jump);
@@ -139,7 +140,10 @@ static void test_cam_table_phases_from_rows(void **state)
     size_t n = 0;
     for (int deg = 0; deg <= 360; deg += 5, n++) {
         double a = (deg < 40 ? deg + 360 : deg) - 40.0; /* from the lowest row */
-        double s = a < 120 ? poly5_lift(a / 120.0 * PI, 1) : a < 160 ? 1 : a < 280 ? poly5_lift(PI + (a - 160) / 120.0 * PI, 1) : 0;
+        double s = a < 120   ? poly5_lift(a / 120.0 * PI, 1)
+                   : a < 160 ? 1
+                   : a < 280 ? poly5_lift(PI + (a - 160) / 120.0 * PI, 1)
+                             : 0;
         cam_phi[n] = deg * PI / 180.0;
         cam_lift[n] = 0.003 + stroke * s; /* an offset: lift measured from elsewhere */
     }
@@ -319,8 +323,10 @@ static void test_motor_table_is_monotone_c1_and_held_outside(void **state)
         while (w[k + 1] < x) k++; /* the interval of x */
         double lo = fmin(tq[k], tq[k + 1]), hi = fmax(tq[k], tq[k + 1]);
         assert_true(y >= lo - 1e-12 && y <= hi + 1e-12); /* no overshoot between rows */
-        if (tq[k + 1] >= tq[k]) assert_true(y >= prev - 1e-12);
-        else assert_true(y <= prev + 1e-12);
+        if (tq[k + 1] >= tq[k])
+            assert_true(y >= prev - 1e-12);
+        else
+            assert_true(y <= prev + 1e-12);
         up = dose_motor_table_torque(&t, x + 1e-6, NULL), down = dose_motor_table_torque(&t, x - 1e-6, NULL);
         if (x > 1e-5 && x < 157.08 - 1e-5) worst = fmax(worst, fabs((up - down) / 2e-6 - slope));
         prev = y;

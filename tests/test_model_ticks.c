@@ -52,7 +52,8 @@ static dose_state_t tick_run(int drive, double dt, int ticks, int restart, dose_
 static void assert_near(double a, double b, double tol, double floor_value, const char *what, int k)
 {
     double scale = fmax(fmax(fabs(a), fabs(b)), floor_value);
-    if (!(fabs(a - b) <= tol * scale)) fail_msg("%s at tick %d: %.12g against %.12g (tolerance %g of %g)", what, k, a, b, tol, scale);
+    if (!(fabs(a - b) <= tol * scale))
+        fail_msg("%s at tick %d: %.12g against %.12g (tolerance %g of %g)", what, k, a, b, tol, scale);
 }
 
 static void assert_states_near(const dose_state_t *a, const dose_state_t *b, double tol, int k)
@@ -79,7 +80,8 @@ static void test_carried_ticks_agree_with_restarts_and_one_call(void **state)
     for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++)
         for (size_t j = 0; j < sizeof dts / sizeof dts[0]; j++) {
             const int ticks = (int)(1.0 / dts[j] + 0.5);
-            dose_state_t *carried = calloc((size_t)ticks, sizeof *carried), *restarted = calloc((size_t)ticks, sizeof *restarted);
+            dose_state_t *carried = calloc((size_t)ticks, sizeof *carried),
+                         *restarted = calloc((size_t)ticks, sizeof *restarted);
             assert_non_null(carried);
             assert_non_null(restarted);
             uint64_t nfev_carried = 0, nfev_restarted = 0;
@@ -139,7 +141,8 @@ static void test_events_are_taken_in_their_tick(void **state)
         /* tick k ends at (k + 1) dt: the first to end after the event (to its location's tolerance) */
         const double end = (first_top + 1) * dts[j];
         if (!(end >= t_top - 1e-6 && end - dts[j] < t_top + 1e-6))
-            fail_msg("dt %g: the top stop shows at the tick ending %.9g s; one call located it at %.9g s", dts[j], end, t_top);
+            fail_msg("dt %g: the top stop shows at the tick ending %.9g s; one call located it at %.9g s", dts[j], end,
+                     t_top);
         dose_model_free(t);
     }
 }

@@ -53,8 +53,10 @@ double dose_motor_table_torque(const dose_motor_table_t *t, double omega_m, doub
     size_t lo = 0, hi = last; /* omega[lo] < omega_m < omega[hi] */
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
-        if (t->omega[mid] <= omega_m) lo = mid;
-        else hi = mid;
+        if (t->omega[mid] <= omega_m)
+            lo = mid;
+        else
+            hi = mid;
     }
     double h = t->omega[hi] - t->omega[lo], s = (omega_m - t->omega[lo]) / h;
     double y0 = t->torque[lo], y1 = t->torque[hi];
@@ -120,8 +122,9 @@ void dose_motor_table_validate(const dose_model_t *m, dose_rule_report_t *r)
     if (t->n == 0 || !(m->ops->reports & DOSE_REPORTS_SHAFT)) return;
     double sync = m->params.motor_sync_speed, lo = t->omega[0], hi = t->omega[t->n - 1];
     if (lo > 0.0 || hi < sync)
-        dose_rule_broken(r,
-                         "motor table: its rows cover motor speeds %g .. %g rad/s; they must cover 0 .. motor.sync_speed "
-                         "= %g rad/s (the run starts at motor.sync_speed and slows under load)",
-                         lo, hi, sync);
+        dose_rule_broken(
+            r,
+            "motor table: its rows cover motor speeds %g .. %g rad/s; they must cover 0 .. motor.sync_speed "
+            "= %g rad/s (the run starts at motor.sync_speed and slows under load)",
+            lo, hi, sync);
 }

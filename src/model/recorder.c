@@ -15,10 +15,11 @@
 #include "model/recorder.h"
 
 /* The members of dose_sample_t whose extremes the envelope keeps: all but size. */
-#define SAMPLE_REALS(X)                                                                                        \
-    X(t) X(phi) X(omega) X(x) X(v) X(p_pow) X(p_disp) X(p7) X(p8) X(v_out) X(v_in) X(e_motor) X(u)             \
-    X(q_delivery) X(q_supply) X(q_unload) X(motor_torque) X(drive_torque) X(load_torque) X(pressure_angle) \
-    X(q_relief)
+#define SAMPLE_REALS(X)                                                                                          \
+    X(t)                                                                                                         \
+    X(phi)                                                                                                       \
+    X(omega) X(x) X(v) X(p_pow) X(p_disp) X(p7) X(p8) X(v_out) X(v_in) X(e_motor) X(u) X(q_delivery) X(q_supply) \
+        X(q_unload) X(motor_torque) X(drive_torque) X(load_torque) X(pressure_angle) X(q_relief)
 
 /* Comparisons rather than fmin/fmax: a NaN leaves the extremes as they were (as tracker.c). */
 static void envelope_add(dose_model_t *m, const dose_sample_t *s)
@@ -31,8 +32,8 @@ static void envelope_add(dose_model_t *m, const dose_sample_t *s)
     }
     if (s->mode < lo->mode) lo->mode = s->mode;
     if (s->mode > hi->mode) hi->mode = s->mode;
-#define ENVELOPE_FIELD_(f)             \
-    if (s->f < lo->f) lo->f = s->f;    \
+#define ENVELOPE_FIELD_(f)          \
+    if (s->f < lo->f) lo->f = s->f; \
     if (s->f > hi->f) hi->f = s->f;
     SAMPLE_REALS(ENVELOPE_FIELD_)
 #undef ENVELOPE_FIELD_
@@ -97,11 +98,14 @@ static int recorder_refused(dose_model_t *m, const dose_recorder_t *r)
     if (!(r->interval >= 0.0) || !(r->interval <= 1e300))
         return dose_model_fail(m, DOSE_EINVAL, "recorder: interval = %g: must be a finite number >= 0", r->interval);
     if (r->samples == NULL || (r->lo == NULL) != (r->hi == NULL))
-        return dose_model_fail(m, DOSE_EINVAL, "recorder: %s", r->samples == NULL ? "samples is NULL"
-                               : "lo and hi go together: both arrays or neither");
+        return dose_model_fail(m, DOSE_EINVAL, "recorder: %s",
+                               r->samples == NULL ? "samples is NULL"
+                                                  : "lo and hi go together: both arrays or neither");
     if (r->capacity < 2 || r->capacity > SIZE_MAX / r->sample_size)
-        return dose_model_fail(m, DOSE_EINVAL, "recorder: capacity = %zu: must be at least 2 samples (an event "
-                               "writes two at once)", r->capacity);
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "recorder: capacity = %zu: must be at least 2 samples (an event "
+                               "writes two at once)",
+                               r->capacity);
     if (r->count > r->capacity)
         return dose_model_fail(m, DOSE_EINVAL, "recorder: count = %zu is more than capacity = %zu", r->count,
                                r->capacity);
@@ -171,8 +175,8 @@ int dose_resume_run(dose_model_t *m, suspended_kind_t kind, double dt, double u,
 {
     run_suspension_t *s = suspension(m);
     if (s->kind == SUSPENDED_NONE) return 0;
-    const int same = s->kind == kind && (kind != SUSPENDED_STEP || (s->dt == dt && s->u == u)) &&
-                     fingerprint(m) == s->fingerprint;
+    const int same =
+        s->kind == kind && (kind != SUSPENDED_STEP || (s->dt == dt && s->u == u)) && fingerprint(m) == s->fingerprint;
     if (same) *loop = s->loop, *tracker = s->tracker;
     s->kind = SUSPENDED_NONE;
     return same;

@@ -32,30 +32,28 @@ typedef struct snapshot_head {
 #define SNAPSHOT_MODEL_AT SNAPSHOT_ALIGN(sizeof(snapshot_head_t))
 #define SNAPSHOT_ODE_AT (SNAPSHOT_MODEL_AT + SNAPSHOT_ALIGN(sizeof(dose_model_t)))
 
-size_t dose_snapshot_size(void)
-{
-    return SNAPSHOT_ODE_AT + dose_ode_snapshot_size(DOSE_MODEL_MAX_STATES);
-}
+size_t dose_snapshot_size(void) { return SNAPSHOT_ODE_AT + dose_ode_snapshot_size(DOSE_MODEL_MAX_STATES); }
 
 /* From the recorder on, the model's members are all the caller's (its recorder, the recorder's
  * grid, envelope and suspended run, the law tables): left out of a snapshot and kept by a
  * restore without a copy on the stack (a firmware's). The checks say they are the last. */
 #define OWN_FROM offsetof(dose_model_t, recorder)
-typedef char snapshot_own_members_last[offsetof(dose_model_t, recorder_next_grid) > OWN_FROM &&
-                                               offsetof(dose_model_t, recorder_seen) > OWN_FROM &&
-                                               offsetof(dose_model_t, recorder_lo) > OWN_FROM &&
-                                               offsetof(dose_model_t, recorder_hi) > OWN_FROM &&
-                                               offsetof(dose_model_t, suspended) > OWN_FROM &&
-                                               offsetof(dose_model_t, motor_table) > OWN_FROM &&
-                                               offsetof(dose_model_t, cam_table) + sizeof(dose_cam_table_t) ==
-                                                   sizeof(dose_model_t)
-                                           ? 1
-                                           : -1];
+#define SNAPSHOT_OWN(member) typedef char snapshot_own_##member[offsetof(dose_model_t, member) >= OWN_FROM ? 1 : -1]
+SNAPSHOT_OWN(recorder_next_grid);
+SNAPSHOT_OWN(recorder_seen);
+SNAPSHOT_OWN(recorder_lo);
+SNAPSHOT_OWN(recorder_hi);
+SNAPSHOT_OWN(suspended);
+SNAPSHOT_OWN(motor_table);
+SNAPSHOT_OWN(cam_table);
+#define CAM_TABLE_END (offsetof(dose_model_t, cam_table) + sizeof(dose_cam_table_t))
+typedef char snapshot_cam_table_last[CAM_TABLE_END == sizeof(dose_model_t) ? 1 : -1];
 
 /* The members that are addresses or the caller's, cleared in a snapshot so that two snapshots of
  * the same state are the same bytes. */
 static void snapshot_clear_member(char *model, size_t offset, size_t size) { memset(model + offset, 0, size); }
-#define SNAPSHOT_CLEAR(model, member) snapshot_clear_member(model, offsetof(dose_model_t, member), sizeof(((dose_model_t *)0)->member))
+#define SNAPSHOT_CLEAR(model, member) \
+    snapshot_clear_member(model, offsetof(dose_model_t, member), sizeof(((dose_model_t *)0)->member))
 
 int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
 {
@@ -64,8 +62,10 @@ int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
      * step's end): no point to go on from */
     if (dose_model_refuse_busy(m)) return DOSE_EMISUSE;
     if (buf == NULL || size < dose_snapshot_size())
-        return dose_model_fail(m, DOSE_EINVAL, "dose_snapshot_save: the buffer must hold %zu bytes (dose_snapshot_size()), "
-                               "not %zu%s", dose_snapshot_size(), size, buf == NULL ? " at NULL" : "");
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "dose_snapshot_save: the buffer must hold %zu bytes (dose_snapshot_size()), "
+                               "not %zu%s",
+                               dose_snapshot_size(), size, buf == NULL ? " at NULL" : "");
     char *out = buf;
     snapshot_head_t head;
     memset(&head, 0, sizeof head);
@@ -79,9 +79,12 @@ int dose_snapshot_save(const dose_model_t *m, void *buf, size_t size)
 
     char *model = out + SNAPSHOT_MODEL_AT;
     memcpy(model, m, sizeof *m);
-    SNAPSHOT_CLEAR(model, ops), SNAPSHOT_CLEAR(model, owns_memory), SNAPSHOT_CLEAR(model, error), SNAPSHOT_CLEAR(model, error_storage);
-    SNAPSHOT_CLEAR(model, ode), SNAPSHOT_CLEAR(model, guard), SNAPSHOT_CLEAR(model, guard_storage), SNAPSHOT_CLEAR(model, interrupt);
-    SNAPSHOT_CLEAR(model, motor_hook), SNAPSHOT_CLEAR(model, motor_user), SNAPSHOT_CLEAR(model, cam_hook), SNAPSHOT_CLEAR(model, cam_user);
+    SNAPSHOT_CLEAR(model, ops), SNAPSHOT_CLEAR(model, owns_memory), SNAPSHOT_CLEAR(model, error),
+        SNAPSHOT_CLEAR(model, error_storage);
+    SNAPSHOT_CLEAR(model, ode), SNAPSHOT_CLEAR(model, guard), SNAPSHOT_CLEAR(model, guard_storage),
+        SNAPSHOT_CLEAR(model, interrupt);
+    SNAPSHOT_CLEAR(model, motor_hook), SNAPSHOT_CLEAR(model, motor_user), SNAPSHOT_CLEAR(model, cam_hook),
+        SNAPSHOT_CLEAR(model, cam_user);
     SNAPSHOT_CLEAR(model, observer), SNAPSHOT_CLEAR(model, observer_user), SNAPSHOT_CLEAR(model, observer_interval);
     SNAPSHOT_CLEAR(model, progress), SNAPSHOT_CLEAR(model, progress_user), SNAPSHOT_CLEAR(model, progress_every);
     /* the caller's recorder with its grid, envelope and a run it suspended, and the caller's
@@ -96,15 +99,18 @@ static int snapshot_check_head(dose_model_t *m, const void *buf, size_t size)
 {
     snapshot_head_t head;
     if (buf == NULL || size != dose_snapshot_size())
-        return dose_model_fail(m, DOSE_EINVAL, "dose_snapshot_restore: %zu bytes%s: a snapshot of this build is %zu bytes",
-                               size, buf == NULL ? " at NULL" : "", dose_snapshot_size());
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "dose_snapshot_restore: %zu bytes%s: a snapshot of this build is %zu bytes", size,
+                               buf == NULL ? " at NULL" : "", dose_snapshot_size());
     memcpy(&head, buf, sizeof head);
     if (memcmp(head.magic, SNAPSHOT_MAGIC, sizeof head.magic) != 0 || head.version != SNAPSHOT_VERSION ||
         head.size != dose_snapshot_size() || head.model_bytes != sizeof(dose_model_t))
-        return dose_model_fail(m, DOSE_EINVAL, "dose_snapshot_restore: the bytes are not a snapshot of this build and "
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "dose_snapshot_restore: the bytes are not a snapshot of this build and "
                                "version of the library");
     if (head.drive != m->drive)
-        return dose_model_fail(m, DOSE_EINVAL, "dose_snapshot_restore: a snapshot of drive %d, but the model's drive is %d",
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "dose_snapshot_restore: a snapshot of drive %d, but the model's drive is %d",
                                (int)head.drive, m->drive);
     return DOSE_OK;
 }

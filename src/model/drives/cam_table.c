@@ -33,10 +33,7 @@
  * dose_cam_phase_tau holds the built-in laws to their phase for the same reason). */
 #define CAM_TABLE_SLOPE_NOISE 1e-12
 
-int dose_cam_uses_table(const dose_model_t *m)
-{
-    return (int)cam_params(m)->law == CAM_TABLE && m->cam_table.n > 0;
-}
+int dose_cam_uses_table(const dose_model_t *m) { return (int)cam_params(m)->law == CAM_TABLE && m->cam_table.n > 0; }
 
 size_t dose_cam_table_work_size(size_t n)
 {
@@ -100,18 +97,20 @@ static int cam_table_phases_of_rows(const dose_model_t *m, const double *phi, co
     double lo = lift[0], hi = lift[0];
     for (size_t k = 1; k < N; k++) lo = fmin(lo, lift[k]), hi = fmax(hi, lift[k]);
     if (!(hi > lo))
-        return dose_model_fail(m, DOSE_EINVAL, "cam table: the lift is %g m in every row: a cam must lift the plunger", lo);
+        return dose_model_fail(m, DOSE_EINVAL, "cam table: the lift is %g m in every row: a cam must lift the plunger",
+                               lo);
     size_t a = 0;
     while (!(lift[a] == lo && lift[(a + 1) % N] > lo)) a++;
     size_t k = a, b, c, d;
     while (lift[k] < hi) { /* the rise */
         size_t next = (k + 1) % N;
         if (lift[next] < lift[k])
-            return dose_model_fail(m, DOSE_EINVAL,
-                                   "cam table row %zu (phi = %g rad): lift %.9g m is below row %zu's %.9g m within the rise "
-                                   "(from row %zu, the lowest, to the highest): the lift must rise from its lowest row "
-                                   "to its highest and fall back, once per turn",
-                                   next + 1, phi[next], lift[next], k + 1, lift[k], a + 1);
+            return dose_model_fail(
+                m, DOSE_EINVAL,
+                "cam table row %zu (phi = %g rad): lift %.9g m is below row %zu's %.9g m within the rise "
+                "(from row %zu, the lowest, to the highest): the lift must rise from its lowest row "
+                "to its highest and fall back, once per turn",
+                next + 1, phi[next], lift[next], k + 1, lift[k], a + 1);
         k = next;
     }
     b = k;
@@ -130,11 +129,12 @@ static int cam_table_phases_of_rows(const dose_model_t *m, const double *phi, co
     d = k;
     for (k = d; k != a; k = (k + 1) % N)
         if (lift[k] != lo)
-            return dose_model_fail(m, DOSE_EINVAL,
-                                   "cam table row %zu (phi = %g rad): lift %.9g m rises again after the return ended at "
-                                   "row %zu: the lift must rise from its lowest row to its highest and fall back, once "
-                                   "per turn",
-                                   k + 1, phi[k], lift[k], d + 1);
+            return dose_model_fail(
+                m, DOSE_EINVAL,
+                "cam table row %zu (phi = %g rad): lift %.9g m rises again after the return ended at "
+                "row %zu: the lift must rise from its lowest row to its highest and fall back, once "
+                "per turn",
+                k + 1, phi[k], lift[k], d + 1);
     const double s = t->angle_scale;
     double at[4] = {cam_table_angle(phi, a, s), cam_table_angle(phi, b, s), cam_table_angle(phi, c, s),
                     cam_table_angle(phi, d, s)};
@@ -177,13 +177,15 @@ static int cam_table_check(const dose_model_t *m, const double *phi, const doubl
                                    k + 1, phi[k], k, phi[k - 1]);
     }
     if (!(fabs(phi[0]) <= CAM_TABLE_TURN_TOLERANCE))
-        return dose_model_fail(m, DOSE_EINVAL, "cam table row 1: angle %.17g rad: the table begins the turn at 0 (to within %g rad)",
+        return dose_model_fail(m, DOSE_EINVAL,
+                               "cam table row 1: angle %.17g rad: the table begins the turn at 0 (to within %g rad)",
                                phi[0], CAM_TABLE_TURN_TOLERANCE);
     if (!(fabs(phi[n - 1] - DOSE_TWO_PI) <= CAM_TABLE_TURN_TOLERANCE))
-        return dose_model_fail(m, DOSE_EINVAL,
-                               "cam table row %zu: angle %.17g rad: the last row closes the turn at 2*pi = %.17g rad (to "
-                               "within %g rad; 360 deg)",
-                               n, phi[n - 1], DOSE_TWO_PI, CAM_TABLE_TURN_TOLERANCE);
+        return dose_model_fail(
+            m, DOSE_EINVAL,
+            "cam table row %zu: angle %.17g rad: the last row closes the turn at 2*pi = %.17g rad (to "
+            "within %g rad; 360 deg)",
+            n, phi[n - 1], DOSE_TWO_PI, CAM_TABLE_TURN_TOLERANCE);
     double lo = lift[0], hi = lift[0];
     for (size_t k = 1; k < n; k++) lo = fmin(lo, lift[k]), hi = fmax(hi, lift[k]);
     if (!(fabs(lift[n - 1] - lift[0]) <= CAM_TABLE_CLOSE_TOLERANCE * (hi - lo)))
@@ -218,7 +220,7 @@ int dose_set_cam_table(dose_model_t *m, const double *phi, const double *lift, s
         t.phi = phi, t.lift = lift, t.curvature = work, t.n = n;
     }
     m->cam_table = t;
-    m->carry = 0; /* the next tick restarts on the new law (docs/api.md, "Ticks") */
+    m->carry = 0;         /* the next tick restarts on the new law (docs/api.md, "Ticks") */
     dose_model_derive(m); /* the phases of the turn */
     m->error->code = DOSE_OK, m->error->text[0] = '\0';
     if (!m->follows_defaults) return DOSE_OK;
@@ -236,8 +238,10 @@ void dose_cam_table_lift(const dose_model_t *m, double phi, double s[3], double 
     size_t lo = 0, hi = last; /* phi[lo] <= u <= phi[hi] (u is held to the table's span) */
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
-        if (t->phi[mid] <= u) lo = mid;
-        else hi = mid;
+        if (t->phi[mid] <= u)
+            lo = mid;
+        else
+            hi = mid;
     }
     const double *M = t->curvature;
     double h = t->phi[hi] - t->phi[lo], a = t->phi[hi] - u, b = u - t->phi[lo];
