@@ -247,13 +247,14 @@ static double constant_torque(double omega_m, void *user)
 }
 
 /* A constant torque as a table (two rows) runs exactly as the same torque given by a hook, for
- * both drives, under DOPRI5 and the stiff RODAS5P (whose Jacobian takes the table's slope, 0,
- * and the hook's central difference, 0). */
+ * both drives under the stiff RODAS5P (whose Jacobian takes the table's slope, 0, and the hook's
+ * central difference, 0), and on the cam under DOPRI5 too (no Jacobian; the hydraulic cycle's
+ * 1.5 million evaluations under DOPRI5 would take minutes under valgrind, for the same code). */
 static void test_constant_motor_table_equals_constant_hook(void **state)
 {
     (void)state;
     for (int drive = DOSE_DRIVE_CAM; drive <= DOSE_DRIVE_HYDRAULIC; drive++)
-        for (int method = 0; method < 2; method++) {
+        for (int method = drive == DOSE_DRIVE_CAM ? 0 : 1; method < 2; method++) {
             double torque = drive == DOSE_DRIVE_CAM ? 3.0 : 4.0;
             double w[2] = {0.0, 200.0}, tq[2] = {torque, torque};
             dose_model_t *a = dose_model_new(drive), *b = dose_model_new(drive);
