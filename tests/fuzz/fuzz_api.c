@@ -156,6 +156,8 @@ static int cam(double phi, double s[3], void *user)
     }
 }
 
+enum { MAX_SAMPLES = 200000 }; /* an input's samples at the most (observer below) */
+
 static int observer(const dose_sample_t *s, void *user)
 {
     hooks_t *h = user;
@@ -164,6 +166,10 @@ static int observer(const dose_sample_t *s, void *user)
                              s->motor_torque, s->drive_torque, s->load_torque};
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++)
         if (!isfinite(fields[k])) h->bad_sample = 1;
+    /* a grid of 1 s over a dose_step of 1e12 s asks for 1e12 samples, which the library gives:
+     * the harness's observer stops such a run itself (a stop is a path worth fuzzing too), so
+     * that libFuzzer's time limit never stands for a finding */
+    if (h->samples >= MAX_SAMPLES) return 1;
     return h->observer_kind == 1 && h->samples >= h->observer_stop_at;
 }
 
